@@ -1,0 +1,33 @@
+//! `sslplan`: the command-line program. Thin: parsing, printing, wiring; the work is in the
+//! library crates.
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+
+mod bench;
+mod traj;
+
+/// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
+/// RoboCup Small Size League.
+#[derive(Parser)]
+#[command(name = "sslplan", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate trajectories: JSON lines in on stdin, JSON lines out on stdout.
+    Traj(traj::Args),
+    /// Benchmarks (`sslplan bench traj`).
+    Bench(bench::Args),
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Traj(a) => traj::run(a),
+        Command::Bench(a) => bench::run(a),
+    }
+}

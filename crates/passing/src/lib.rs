@@ -1,0 +1,1 @@
+//! sslplan-passing: see the crate description. Work in progress.

@@ -1,0 +1,1 @@
+//! sslplan-sim: see the crate description. Work in progress.

@@ -1,0 +1,1 @@
+//! sslplan-ssl: see the crate description. Work in progress.

@@ -1,0 +1,109 @@
+//! Composition: follow one trajectory until a switch time, then a second one.
+
+use crate::{check_finite, DVec2, Limits, State2d, Traj2d, TrajError};
+
+/// Follows `first` until `t_switch`, then `second`, which starts from `first`'s state at
+/// `t_switch`. Without a second part it is just `first`. `Copy`, no allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Composed2d {
+    first: Traj2d,
+    second: Option<Traj2d>,
+    t_switch: f64,
+}
+
+impl Composed2d {
+    /// A composition of a single trajectory (no switch).
+    #[inline]
+    pub fn single(first: Traj2d) -> Self {
+        Composed2d {
+            first,
+            second: None,
+            t_switch: first.total_time(),
+        }
+    }
+
+    /// Follows `first` until `t_switch` (s, clamped to `[0, first.total_time()]`), then the
+    /// trajectory from `first`'s state at that time to rest at `dest` (m) under `limits`.
+    pub fn new(
+        first: Traj2d,
+        t_switch: f64,
+        dest: DVec2,
+        limits: Limits,
+    ) -> Result<Self, TrajError> {
+        check_finite("t_switch", t_switch)?;
+        check_finite("dest.x", dest.x)?;
+        check_finite("dest.y", dest.y)?;
+        limits.validate()?;
+        let t_switch = t_switch.clamp(0.0, first.total_time());
+        let s = first.state(t_switch);
+        let second = Traj2d::generate(s.pos, s.vel, dest, limits.vmax, limits.amax);
+        Ok(Composed2d {
+            first,
+            second: Some(second),
+            t_switch,
+        })
+    }
+
+    /// The first trajectory.
+    #[inline]
+    pub fn first(&self) -> &Traj2d {
+        &self.first
+    }
+
+    /// The second trajectory, if any (its time 0 is `t_switch`).
+    #[inline]
+    pub fn second(&self) -> Option<&Traj2d> {
+        self.second.as_ref()
+    }
+
+    /// When the second trajectory takes over (s).
+    #[inline]
+    pub fn t_switch(&self) -> f64 {
+        self.t_switch
+    }
+
+    /// Total duration (s).
+    #[inline]
+    pub fn total_time(&self) -> f64 {
+        match &self.second {
+            Some(s) => self.t_switch + s.total_time(),
+            None => self.first.total_time(),
+        }
+    }
+
+    /// Final position (m).
+    #[inline]
+    pub fn target(&self) -> DVec2 {
+        match &self.second {
+            Some(s) => s.target(),
+            None => self.first.target(),
+        }
+    }
+
+    /// State at `t` (s).
+    #[inline]
+    pub fn state(&self, t: f64) -> State2d {
+        match &self.second {
+            Some(s) if t >= self.t_switch => s.state(t - self.t_switch),
+            _ => self.first.state(t),
+        }
+    }
+
+    /// Position at `t` (m).
+    #[inline]
+    pub fn position(&self, t: f64) -> DVec2 {
+        match &self.second {
+            Some(s) if t >= self.t_switch => s.position(t - self.t_switch),
+            _ => self.first.position(t),
+        }
+    }
+
+    /// Velocity at `t` (m/s).
+    #[inline]
+    pub fn velocity(&self, t: f64) -> DVec2 {
+        match &self.second {
+            Some(s) if t >= self.t_switch => s.velocity(t - self.t_switch),
+            _ => self.first.velocity(t),
+        }
+    }
+}

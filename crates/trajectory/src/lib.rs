@@ -1,0 +1,83 @@
+//! Time-optimal bang-bang trajectories with zero end velocity (design paper, section 2.1).
+//!
+//! * [`Traj1d`]: one axis, from position `s0` and velocity `v0` to rest at `s1`, with
+//!   `|v| <= vmax` and `|a| = amax` or `0`.
+//! * [`Traj2d`]: two synchronized axes (Purwin & D'Andrea 2005, the paper's reference \[6\]):
+//!   the limits are split by an angle `alpha` so that both axes arrive at the same time.
+//! * [`TrajOrientation`]: one axis on the angle, the short way round.
+//! * [`Composed2d`]: follow one trajectory until `t_switch`, then a second one generated from
+//!   the first one's state at `t_switch`.
+//!
+//! Everything is in SI units (m, s, rad, f64), allocation-free and `no_std` (math via `libm`).
+//!
+//! ```
+//! use sslplan_trajectory::{Limits, Traj2d};
+//! use glam::DVec2;
+//! let traj = Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 1.0), Limits::new(3.0, 3.0)?)?;
+//! assert!((traj.position(traj.total_time()) - DVec2::new(3.0, 1.0)).length() < 1e-9);
+//! # Ok::<(), sslplan_trajectory::TrajError>(())
+//! ```
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod compose;
+mod error;
+mod one_d;
+mod orientation;
+mod two_d;
+
+pub use compose::Composed2d;
+pub use error::TrajError;
+pub use glam::DVec2;
+pub use one_d::{Part, State1d, Traj1d, MAX_PARTS};
+pub use orientation::{wrap_angle, TrajOrientation};
+pub use two_d::{State2d, Traj2d};
+
+/// Initial speeds above `vmax` by less than this (m/s) are clamped to `vmax` instead of
+/// producing a braking phase: they come from numeric drift when replanning every frame.
+pub const OVERSPEED_CLAMP: f64 = 0.2;
+
+/// Velocity and acceleration limits of one trajectory (m/s, m/s^2; rad/s, rad/s^2 for
+/// orientation). Both are finite and strictly positive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Maximum speed (m/s), > 0.
+    pub vmax: f64,
+    /// Maximum acceleration magnitude (m/s^2), > 0.
+    pub amax: f64,
+}
+
+impl Limits {
+    /// Checked limits: both values finite and > 0, else [`TrajError::InvalidLimit`].
+    pub fn new(vmax: f64, amax: f64) -> Result<Self, TrajError> {
+        let l = Limits { vmax, amax };
+        l.validate()?;
+        Ok(l)
+    }
+
+    /// Checks that both limits are finite and > 0.
+    pub fn validate(&self) -> Result<(), TrajError> {
+        if !(self.vmax.is_finite() && self.vmax > 0.0) {
+            return Err(TrajError::InvalidLimit {
+                name: "vmax",
+                value: self.vmax,
+            });
+        }
+        if !(self.amax.is_finite() && self.amax > 0.0) {
+            return Err(TrajError::InvalidLimit {
+                name: "amax",
+                value: self.amax,
+            });
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), TrajError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(TrajError::NonFinite { name, value })
+    }
+}

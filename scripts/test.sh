@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Every test of the workspace: formatting, lints, unit, property, integration and doc tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo test --workspace --locked
+# The trajectory crate must build without std for the robot's microcontroller.
+cargo build -p sslplan-trajectory --no-default-features --locked
