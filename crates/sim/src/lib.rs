@@ -1,1 +1,10 @@
-//! sslplan-sim: see the crate description. Work in progress.
+//! The built-in simulator, the design paper's benchmark scenarios and their evaluation
+//! (section 2.7).
+
+#![warn(missing_docs)]
+
+pub mod file;
+pub mod scenario;
+
+pub use file::{FileError, ScenarioFile};
+pub use scenario::{BallSetup, Motion, RobotSetup, Scenario, ScenarioError, Side};

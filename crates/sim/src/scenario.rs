@@ -1,0 +1,368 @@
+//! Scenarios: who is on the field, where they start, where the planner-controlled robots go.
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use sslplan_trajectory::Limits;
+use sslplan_world::{Field, ROBOT_RADIUS};
+
+/// The two teams as the simulator sees them: `Own` is the team whose robot 0 the benchmarks
+/// follow (drawn yellow), `Opponent` the other one (drawn blue). In `rows` both teams are
+/// planner-controlled; each plans with its own team as own robots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// Our team.
+    Own,
+    /// The other team.
+    Opponent,
+}
+
+impl Side {
+    /// The other side.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Own => Side::Opponent,
+            Side::Opponent => Side::Own,
+        }
+    }
+
+    /// The name used in traces and JSON: `"own"` or `"opponent"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Own => "own",
+            Side::Opponent => "opponent",
+        }
+    }
+}
+
+/// How a robot moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Motion {
+    /// Planner-controlled: plans every tick towards `dest` (m) under `limits`.
+    Planned {
+        /// Destination (m).
+        dest: DVec2,
+        /// Translational limits.
+        limits: Limits,
+    },
+    /// Moves with constant velocity (the robot's `start_vel`, m/s), bouncing off the field
+    /// border; at rest when the velocity is zero.
+    ConstantVelocity,
+}
+
+/// One robot of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotSetup {
+    /// Robot id (unique within its side).
+    pub id: u32,
+    /// Its team.
+    pub side: Side,
+    /// Start position (m).
+    pub start: DVec2,
+    /// Start velocity (m/s).
+    pub start_vel: DVec2,
+    /// How it moves.
+    pub motion: Motion,
+}
+
+impl RobotSetup {
+    /// Whether a planner controls the robot.
+    pub fn is_planned(&self) -> bool {
+        matches!(self.motion, Motion::Planned { .. })
+    }
+
+    /// The destination of a planner-controlled robot.
+    pub fn dest(&self) -> Option<DVec2> {
+        match self.motion {
+            Motion::Planned { dest, .. } => Some(dest),
+            Motion::ConstantVelocity => None,
+        }
+    }
+}
+
+/// The ball at the start of a run (moves on the two-phase ball model).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BallSetup {
+    /// Position (m).
+    pub pos: DVec2,
+    /// Velocity (m/s).
+    pub vel: DVec2,
+}
+
+/// A complete scenario for one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Field geometry.
+    pub field: Field,
+    /// Whether the defense areas are obstacles for planner-controlled robots (and entries
+    /// into them are counted).
+    pub defense_areas: bool,
+    /// All robots, planner-controlled or not.
+    pub robots: Vec<RobotSetup>,
+    /// The ball, if any.
+    pub ball: Option<BallSetup>,
+    /// A run that has not reached within this time (s) counts as not reached.
+    pub time_limit_s: f64,
+}
+
+/// Default limits of planner-controlled robots in the benchmarks: 3 m/s, 3 m/s^2.
+pub const DEFAULT_LIMITS: Limits = Limits {
+    vmax: 3.0,
+    amax: 3.0,
+};
+
+/// Default time limit of a run (s).
+pub const DEFAULT_TIME_LIMIT_S: f64 = 30.0;
+
+/// What makes a scenario impossible to run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{place}: {message}")]
+pub struct ScenarioError {
+    /// Where, for example `robots[2].dest`.
+    pub place: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ScenarioError {
+    fn new(place: impl Into<String>, message: impl Into<String>) -> Self {
+        ScenarioError {
+            place: place.into(),
+            message: message.into(),
+        }
+    }
+}
+
+impl Scenario {
+    /// The planner-controlled robots' indices into `robots`.
+    pub fn planned_indices(&self) -> impl Iterator<Item = usize> + '_ {
+        self.robots
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_planned())
+            .map(|(i, _)| i)
+    }
+
+    /// Checks the scenario can be run: finite numbers, a valid field, every robot and
+    /// destination inside the field, no two robots overlapping at the start, no robot
+    /// starting inside a defense area that is an obstacle, unique ids per side, valid limits
+    /// and time limit. `place` of the error names the robot by its index in `robots`.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.field
+            .validate()
+            .map_err(|m| ScenarioError::new("field", m))?;
+        if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
+            return Err(ScenarioError::new(
+                "time_limit_s",
+                format!("must be finite and > 0, got {}", self.time_limit_s),
+            ));
+        }
+        if self.time_limit_s > 3600.0 {
+            return Err(ScenarioError::new(
+                "time_limit_s",
+                format!("at most 3600 s, got {}", self.time_limit_s),
+            ));
+        }
+        if self.robots.iter().filter(|r| r.is_planned()).count() == 0 {
+            return Err(ScenarioError::new(
+                "robots",
+                "no planner-controlled robot: nothing to evaluate",
+            ));
+        }
+        let inside = self.field.boundary().grown(-ROBOT_RADIUS);
+        let das = [
+            self.field.own_defense_area(),
+            self.field.opponent_defense_area(),
+        ];
+        for (i, r) in self.robots.iter().enumerate() {
+            let place = format!("robots[{i}]");
+            let finite = |name: &str, v: DVec2| {
+                if v.is_finite() {
+                    Ok(())
+                } else {
+                    Err(ScenarioError::new(
+                        format!("{place}.{name}"),
+                        format!("must be finite, got [{}, {}]", v.x, v.y),
+                    ))
+                }
+            };
+            finite("start", r.start)?;
+            finite("start_vel", r.start_vel)?;
+            if !inside.contains(r.start) {
+                return Err(ScenarioError::new(
+                    format!("{place}.start"),
+                    format!(
+                        "[{}, {}] is outside the field (the robot must fit inside the \
+                         boundary walls)",
+                        r.start.x, r.start.y
+                    ),
+                ));
+            }
+            if let Motion::Planned { dest, limits } = r.motion {
+                finite("dest", dest)?;
+                if !inside.contains(dest) {
+                    return Err(ScenarioError::new(
+                        format!("{place}.dest"),
+                        format!("[{}, {}] is outside the field", dest.x, dest.y),
+                    ));
+                }
+                limits
+                    .validate()
+                    .map_err(|e| ScenarioError::new(format!("{place}.limits"), e.to_string()))?;
+                if self.defense_areas {
+                    for da in das {
+                        if da.contains(dest) {
+                            return Err(ScenarioError::new(
+                                format!("{place}.dest"),
+                                format!(
+                                    "[{}, {}] is inside a defense area, which is an obstacle",
+                                    dest.x, dest.y
+                                ),
+                            ));
+                        }
+                        if da.contains(r.start) {
+                            return Err(ScenarioError::new(
+                                format!("{place}.start"),
+                                format!(
+                                    "[{}, {}] is inside a defense area, which is an obstacle",
+                                    r.start.x, r.start.y
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+            for (j, o) in self.robots.iter().enumerate().take(i) {
+                if o.side == r.side && o.id == r.id {
+                    return Err(ScenarioError::new(
+                        format!("{place}.id"),
+                        format!(
+                            "id {} is used twice in team {} (also robots[{j}])",
+                            r.id,
+                            r.side.as_str()
+                        ),
+                    ));
+                }
+                if (o.start - r.start).length() < 2.0 * ROBOT_RADIUS {
+                    return Err(ScenarioError::new(
+                        format!("{place}.start"),
+                        format!(
+                            "overlaps robots[{j}] at the start (centers {:.3} m apart, \
+                             less than two robot radii)",
+                            (o.start - r.start).length()
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Some(b) = &self.ball {
+            if !(b.pos.is_finite() && b.vel.is_finite()) {
+                return Err(ScenarioError::new(
+                    "ball",
+                    "position and velocity must be finite",
+                ));
+            }
+            if !self.field.boundary().contains(b.pos) {
+                return Err(ScenarioError::new(
+                    "ball.pos",
+                    format!("[{}, {}] is outside the field", b.pos.x, b.pos.y),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The `rows` scenario (the paper's 16 vs 16 video): two teams of `per_team` (at most 16)
+/// planner-controlled robots on a Division A field. Each team starts spread over its own
+/// half on a jittered 4 x 4 grid drawn from `seed`, and every robot is sent to a slot of a row on
+/// the other side of the half-way line (own team to x = +1.0 m, opponents to x = -1.0 m,
+/// slots 0.5 m apart), so all robots cross each other. The ball lies at the center.
+pub fn rows(seed: u64, per_team: usize) -> Scenario {
+    use rand::{Rng, SeedableRng};
+    let per_team = per_team.clamp(1, 16);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let field = Field::DIVISION_A;
+    let mut robots = Vec::with_capacity(2 * per_team);
+    for side in [Side::Own, Side::Opponent] {
+        let sign = if side == Side::Own { -1.0 } else { 1.0 };
+        // A 4 x 4 grid over x in [0.5, 3.8] m from the half-way line (clear of the defense
+        // area), y in [-3.6, 3.6] m; each cell's robot jittered by up to 0.2 m.
+        for k in 0..per_team {
+            let (gx, gy) = ((k / 4) as f64, (k % 4) as f64);
+            let jitter = DVec2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
+            let start = DVec2::new(sign * (0.5 + 1.1 * gx), -3.6 + 2.4 * gy) + jitter;
+            // Row slots: 0.5 m apart along y, centered, on the other side.
+            let slot_y = (k as f64 - (per_team as f64 - 1.0) / 2.0) * 0.5;
+            let dest = DVec2::new(-sign * 1.0, slot_y);
+            robots.push(RobotSetup {
+                id: k as u32,
+                side,
+                start,
+                start_vel: DVec2::ZERO,
+                motion: Motion::Planned {
+                    dest,
+                    limits: DEFAULT_LIMITS,
+                },
+            });
+        }
+    }
+    Scenario {
+        field,
+        defense_areas: true,
+        robots,
+        ball: Some(BallSetup {
+            pos: DVec2::ZERO,
+            vel: DVec2::ZERO,
+        }),
+        time_limit_s: DEFAULT_TIME_LIMIT_S,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_is_valid_and_every_robot_crosses_the_half_way_line() {
+        for seed in 0..20 {
+            let s = rows(seed, 16);
+            assert_eq!(s.robots.len(), 32);
+            s.validate().unwrap();
+            for r in &s.robots {
+                let d = r.dest().unwrap();
+                assert!(r.start.x * d.x < 0.0, "{r:?} does not cross");
+            }
+            // destinations pairwise at least 0.5 m apart within a team
+            for a in &s.robots {
+                for b in &s.robots {
+                    if a.side == b.side && a.id != b.id {
+                        assert!((a.dest().unwrap() - b.dest().unwrap()).length() >= 0.5 - 1e-9);
+                    }
+                }
+            }
+        }
+        assert_eq!(rows(7, 16), rows(7, 16));
+        assert_ne!(rows(7, 16), rows(8, 16));
+    }
+
+    #[test]
+    fn impossible_scenarios_are_reported_with_place() {
+        let mut s = rows(1, 2);
+        s.robots[1].start = DVec2::new(20.0, 0.0);
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.place, "robots[1].start");
+        let mut s = rows(1, 2);
+        s.robots[0].motion = Motion::Planned {
+            dest: DVec2::new(-5.9, 0.0),
+            limits: DEFAULT_LIMITS,
+        };
+        assert_eq!(s.validate().unwrap_err().place, "robots[0].dest");
+        let mut s = rows(1, 2);
+        s.robots[1].start = s.robots[0].start + DVec2::new(0.1, 0.0);
+        assert_eq!(s.validate().unwrap_err().place, "robots[1].start");
+        let mut s = rows(1, 2);
+        s.time_limit_s = f64::NAN;
+        assert!(s.validate().is_err());
+    }
+}
