@@ -1,0 +1,545 @@
+//! The simulator: 100 Hz ticks; planner-controlled robots follow the trajectory planned in
+//! their tick (exactly, or with measurement noise and a one-tick execution delay);
+//! other robots rest or move with constant velocity, bouncing off the field lines; the ball
+//! moves on the two-phase model. Contacts, bot crashes, defense area entries and reaching
+//! are detected every tick; planning time is measured around each planning call alone.
+
+use crate::obstacles::{build_obstacles, TeamView};
+use crate::scenario::{Motion, Scenario, Side};
+use glam::DVec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use sslplan_planner::{PlanRequest, PlanResult, Planner, PlannerParams};
+use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+use sslplan_world::{BallModel, BallTrajectory, ROBOT_RADIUS};
+use std::time::Instant;
+
+/// A robot has reached its destination within this distance (m) ...
+pub const REACH_DISTANCE: f64 = 0.05;
+/// ... at a speed below this (m/s).
+pub const REACH_SPEED: f64 = 0.1;
+/// A contact with a relative speed above this (m/s) is a bot crash (automatic referee).
+pub const CRASH_SPEED: f64 = 1.5;
+
+/// Measurement noise added to what planner-controlled robots see of themselves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Standard deviation of the measured position per axis (m).
+    pub pos_sigma: f64,
+    /// Standard deviation of the measured velocity per axis (m/s).
+    pub vel_sigma: f64,
+}
+
+/// Simulator settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Tick length (s). Default 0.01 (100 Hz).
+    pub dt: f64,
+    /// Parameters of every robot's planner.
+    pub planner: PlannerParams,
+    /// Measurement noise; default none (the paper's assumption: exact execution).
+    pub noise: Option<Noise>,
+    /// Execute each plan one tick late (the command reaches the robot a tick after it was
+    /// planned). Default off.
+    pub execution_delay: bool,
+    /// The ball model.
+    pub ball_model: BallModel,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 0.01,
+            planner: PlannerParams::default(),
+            noise: None,
+            execution_delay: false,
+            ball_model: BallModel::default(),
+        }
+    }
+}
+
+/// One robot's state as the simulator holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Robot id.
+    pub id: u32,
+    /// Team.
+    pub side: Side,
+    /// Position (m).
+    pub pos: DVec2,
+    /// Velocity (m/s).
+    pub vel: DVec2,
+    /// Whether a planner controls it.
+    pub planned: bool,
+}
+
+/// A planner-controlled robot's controller.
+#[derive(Debug, Clone)]
+pub(crate) struct Controller {
+    pub(crate) body: usize,
+    pub(crate) dest: DVec2,
+    pub(crate) limits: Limits,
+    pub(crate) planner: Planner,
+    /// The trajectory being executed and its time at the current tick (s).
+    pub(crate) exec: Composed2d,
+    pub(crate) exec_t: f64,
+    pub(crate) reached_at: Option<f64>,
+    pub(crate) has_plan: bool,
+}
+
+/// Per-call planning statistics of one run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CallStats {
+    /// Planning time of every call (ms), in call order.
+    pub planning_ms: Vec<f64>,
+    /// Trajectories generated per call, in call order.
+    pub trajectories: Vec<u32>,
+    /// Calls that returned an error (the robot kept its previous trajectory).
+    pub errors: u32,
+}
+
+/// Event counts of one run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Events {
+    /// Starts of an overlap of two robots' circles, at least one planner-controlled.
+    pub contacts: u32,
+    /// Contacts whose relative speed at the start exceeded [`CRASH_SPEED`].
+    pub bot_crashes: u32,
+    /// Times a planner-controlled robot's circle started to overlap a defense area (when
+    /// defense areas are obstacles).
+    pub defense_area_entries: u32,
+}
+
+/// One tick as seen from outside, for traces and pictures.
+#[derive(Debug, Clone, Copy)]
+pub struct TickView<'a> {
+    /// Simulated time (s).
+    pub t: f64,
+    /// All robots.
+    pub robots: &'a [BodyState],
+    /// Ball position (m), if there is a ball.
+    pub ball: Option<DVec2>,
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// Per planner-controlled robot (in scenario order): when it reached (s), if it did.
+    pub reach_times: Vec<Option<f64>>,
+    /// Per planner-controlled robot: distance to its destination at the end (m).
+    pub final_distance: Vec<f64>,
+    /// Per planner-controlled robot: executed path, one point per tick from the start.
+    pub paths: Vec<Vec<DVec2>>,
+    /// Simulated time at the end (s).
+    pub end_time: f64,
+    /// Planning calls.
+    pub calls: CallStats,
+    /// Collisions and rule events.
+    pub events: Events,
+}
+
+impl RunResult {
+    /// Whether every planner-controlled robot reached.
+    pub fn all_reached(&self) -> bool {
+        self.reach_times.iter().all(|t| t.is_some())
+    }
+
+    /// The latest reach time of all robots, when all reached (s).
+    pub fn reach_time(&self) -> Option<f64> {
+        self.reach_times
+            .iter()
+            .try_fold(0.0f64, |m, t| t.map(|t| m.max(t)))
+    }
+}
+
+/// A running simulation.
+pub struct Sim {
+    scenario: Scenario,
+    config: SimConfig,
+    rng: ChaCha8Rng,
+    bodies: Vec<BodyState>,
+    controllers: Vec<Controller>,
+    ball: Option<(BallTrajectory, f64)>,
+    t: f64,
+    tick: u64,
+    contact: Vec<bool>,
+    in_defense: Vec<bool>,
+    pub(crate) calls: CallStats,
+    events: Events,
+    paths: Vec<Vec<DVec2>>,
+}
+
+fn stationary(p: DVec2) -> Composed2d {
+    // A trajectory from rest to the same point: stays at p.
+    let l = Limits {
+        vmax: 1.0,
+        amax: 1.0,
+    };
+    let t = Traj2d::new(p, DVec2::ZERO, p, l).unwrap_or_else(|_| {
+        Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::ZERO, l).expect("finite zero trajectory")
+    });
+    Composed2d::single(t)
+}
+
+impl Sim {
+    /// A simulation of `scenario` (validated by the caller) whose noise comes from `seed`.
+    pub fn new(scenario: &Scenario, config: SimConfig, seed: u64) -> Sim {
+        let bodies: Vec<BodyState> = scenario
+            .robots
+            .iter()
+            .map(|r| BodyState {
+                id: r.id,
+                side: r.side,
+                pos: r.start,
+                vel: r.start_vel,
+                planned: r.is_planned(),
+            })
+            .collect();
+        let controllers: Vec<Controller> = scenario
+            .robots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| match r.motion {
+                Motion::Planned { dest, limits } => Some(Controller {
+                    body: i,
+                    dest,
+                    limits,
+                    planner: Planner::new(config.planner),
+                    exec: stationary(r.start),
+                    exec_t: 0.0,
+                    reached_at: None,
+                    has_plan: false,
+                }),
+                Motion::ConstantVelocity => None,
+            })
+            .collect();
+        let ball = scenario
+            .ball
+            .map(|b| (config.ball_model.trajectory(b.pos, b.vel), 0.0));
+        let n = bodies.len();
+        let paths = controllers.iter().map(|c| vec![bodies[c.body].pos]).collect();
+        Sim {
+            scenario: scenario.clone(),
+            config,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            bodies,
+            controllers,
+            ball,
+            t: 0.0,
+            tick: 0,
+            contact: vec![false; n * n],
+            in_defense: vec![false; n],
+            calls: CallStats::default(),
+            events: Events::default(),
+            paths,
+        }
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The robots now.
+    pub fn bodies(&self) -> &[BodyState] {
+        &self.bodies
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The ball position now (m).
+    pub fn ball_pos(&self) -> Option<DVec2> {
+        self.ball.map(|(b, t)| b.position(t))
+    }
+
+    /// The ball's trajectory from now on.
+    pub fn ball_trajectory(&self) -> Option<BallTrajectory> {
+        self.ball.map(|(b, t)| {
+            self.config
+                .ball_model
+                .trajectory(b.position(t), b.velocity(t))
+        })
+    }
+
+    /// The current view for traces.
+    pub fn view(&self) -> TickView<'_> {
+        TickView {
+            t: self.t,
+            robots: &self.bodies,
+            ball: self.ball_pos(),
+        }
+    }
+
+    /// Whether every planner-controlled robot has reached.
+    pub fn all_reached(&self) -> bool {
+        self.controllers.iter().all(|c| c.reached_at.is_some())
+    }
+
+    /// Whether the run is over: all reached or the time limit passed.
+    pub fn finished(&self) -> bool {
+        self.all_reached() || self.t >= self.scenario.time_limit_s - 1e-9
+    }
+
+    /// What the team `side` knows for planning.
+    pub(crate) fn team_view(&self, side: Side) -> TeamView<'_> {
+        TeamView {
+            side,
+            field: &self.scenario.field,
+            defense_areas: self.scenario.defense_areas,
+            bodies: &self.bodies,
+            executing: self
+                .controllers
+                .iter()
+                .map(|c| (c.body, c.exec, c.exec_t))
+                .collect(),
+            ball: self.ball_trajectory(),
+        }
+    }
+
+    /// The plan request a controller would make now, with noise drawn if configured.
+    fn request(&mut self, k: usize) -> PlanRequest {
+        let c = &self.controllers[k];
+        let b = &self.bodies[c.body];
+        let (mut pos, mut vel) = (b.pos, b.vel);
+        let (dest, limits) = (c.dest, c.limits);
+        if let Some(n) = self.config.noise {
+            pos += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.pos_sigma;
+            vel += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.vel_sigma;
+        }
+        make_request(b.id, pos, vel, dest, limits, false)
+    }
+
+    /// One planning call of controller `k` against the current world with the debug record
+    /// on, without changing the simulation (the planner state is cloned). For pictures.
+    pub fn debug_plan(&self, planned_index: usize) -> Option<PlanResult> {
+        let c = self.controllers.get(planned_index)?;
+        let b = &self.bodies[c.body];
+        let view = self.team_view(b.side);
+        let obstacles = build_obstacles(&view, c.body);
+        let mut planner = c.planner.clone();
+        let req = make_request(b.id, b.pos, b.vel, c.dest, c.limits, true);
+        planner.plan(&req, &obstacles).ok()
+    }
+
+    /// Advances one tick.
+    pub fn step(&mut self) {
+        let dt = self.config.dt;
+        // 1. Every team plans, all its robots in parallel against one snapshot.
+        for side in [Side::Own, Side::Opponent] {
+            let ks: Vec<usize> = (0..self.controllers.len())
+                .filter(|&k| self.bodies[self.controllers[k].body].side == side)
+                .collect();
+            if ks.is_empty() {
+                continue;
+            }
+            let requests: Vec<PlanRequest> = ks.iter().map(|&k| self.request(k)).collect();
+            let view = self.team_view(side);
+            let sets: Vec<_> = ks
+                .iter()
+                .map(|&k| build_obstacles(&view, self.controllers[k].body))
+                .collect();
+            drop(view);
+            let mut mine: Vec<&mut Controller> = self
+                .controllers
+                .iter_mut()
+                .filter(|c| self.bodies[c.body].side == side)
+                .collect();
+            let plan_one = |(c, (req, obs)): (&mut &mut Controller, (&PlanRequest, &_))| {
+                let start = Instant::now();
+                let res = c.planner.plan(req, obs);
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                (res.map(|r| (r.trajectory, r.trajectories_generated)), ms)
+            };
+            let outcomes: Vec<_> = if mine.len() == 1 {
+                mine.iter_mut()
+                    .zip(requests.iter().zip(sets.iter()))
+                    .map(plan_one)
+                    .collect()
+            } else {
+                mine.par_iter_mut()
+                    .zip(requests.par_iter().zip(sets.par_iter()))
+                    .map(plan_one)
+                    .collect()
+            };
+            for (c, (res, ms)) in mine.iter_mut().zip(outcomes) {
+                self.calls.planning_ms.push(ms);
+                match res {
+                    Ok((traj, n)) => {
+                        self.calls.trajectories.push(n);
+                        if self.config.execution_delay && c.has_plan {
+                            // The robot still follows the previous command this tick.
+                            let s = c.exec.state(c.exec_t + dt);
+                            let b = &mut self.bodies[c.body];
+                            b.pos = s.pos;
+                            b.vel = s.vel;
+                            c.exec = traj;
+                            c.exec_t = dt;
+                        } else {
+                            c.exec = traj;
+                            c.exec_t = 0.0;
+                            let s = c.exec.state(dt);
+                            let b = &mut self.bodies[c.body];
+                            b.pos = s.pos;
+                            b.vel = s.vel;
+                            c.exec_t = dt;
+                        }
+                        c.has_plan = true;
+                    }
+                    Err(_) => {
+                        self.calls.trajectories.push(0);
+                        self.calls.errors += 1;
+                        let s = c.exec.state(c.exec_t + dt);
+                        let b = &mut self.bodies[c.body];
+                        b.pos = s.pos;
+                        b.vel = s.vel;
+                        c.exec_t += dt;
+                    }
+                }
+            }
+        }
+        // 2. Robots without a planner.
+        let play = self.scenario.field.playing_area().grown(-ROBOT_RADIUS);
+        for b in self.bodies.iter_mut().filter(|b| !b.planned) {
+            if b.vel == DVec2::ZERO {
+                continue;
+            }
+            b.pos += b.vel * dt;
+            // Bounce off the field lines (reflect position and velocity).
+            if b.pos.x < play.min.x {
+                b.pos.x = 2.0 * play.min.x - b.pos.x;
+                b.vel.x = b.vel.x.abs();
+            } else if b.pos.x > play.max.x {
+                b.pos.x = 2.0 * play.max.x - b.pos.x;
+                b.vel.x = -b.vel.x.abs();
+            }
+            if b.pos.y < play.min.y {
+                b.pos.y = 2.0 * play.min.y - b.pos.y;
+                b.vel.y = b.vel.y.abs();
+            } else if b.pos.y > play.max.y {
+                b.pos.y = 2.0 * play.max.y - b.pos.y;
+                b.vel.y = -b.vel.y.abs();
+            }
+            b.pos = b.pos.clamp(play.min, play.max);
+        }
+        // 3. The ball; it stops at the boundary wall.
+        if let Some((traj, t)) = &mut self.ball {
+            *t += dt;
+            let wall = self.scenario.field.boundary();
+            let p = traj.position(*t);
+            if !wall.contains(p) {
+                *traj = self
+                    .config
+                    .ball_model
+                    .trajectory(wall.clamp(p), DVec2::ZERO);
+                *t = 0.0;
+            }
+        }
+        self.t = (self.tick + 1) as f64 * dt;
+        self.tick += 1;
+        // 4. Events.
+        self.detect_events();
+        for (k, c) in self.controllers.iter_mut().enumerate() {
+            let b = &self.bodies[c.body];
+            self.paths[k].push(b.pos);
+            if c.reached_at.is_none()
+                && (b.pos - c.dest).length() < REACH_DISTANCE
+                && b.vel.length() < REACH_SPEED
+            {
+                c.reached_at = Some(self.t);
+            }
+        }
+    }
+
+    fn detect_events(&mut self) {
+        let n = self.bodies.len();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let (a, b) = (&self.bodies[i], &self.bodies[j]);
+                if !(a.planned || b.planned) {
+                    continue;
+                }
+                let overlap = (a.pos - b.pos).length() < 2.0 * ROBOT_RADIUS;
+                let was = self.contact[i * n + j];
+                if overlap && !was {
+                    self.events.contacts += 1;
+                    if (a.vel - b.vel).length() > CRASH_SPEED {
+                        self.events.bot_crashes += 1;
+                    }
+                }
+                self.contact[i * n + j] = overlap;
+            }
+        }
+        if self.scenario.defense_areas {
+            let das = [
+                self.scenario.field.own_defense_area(),
+                self.scenario.field.opponent_defense_area(),
+            ];
+            for (i, b) in self.bodies.iter().enumerate() {
+                if !b.planned {
+                    continue;
+                }
+                let inside = das
+                    .iter()
+                    .any(|da| da.signed_distance(b.pos) < ROBOT_RADIUS);
+                if inside && !self.in_defense[i] {
+                    self.events.defense_area_entries += 1;
+                }
+                self.in_defense[i] = inside;
+            }
+        }
+    }
+
+    /// Runs to the end, calling `on_tick` with the start and after every tick.
+    pub fn run(mut self, mut on_tick: impl FnMut(&TickView<'_>)) -> RunResult {
+        on_tick(&self.view());
+        while !self.finished() {
+            self.step();
+            on_tick(&self.view());
+        }
+        self.result()
+    }
+
+    /// The result so far.
+    pub fn result(&self) -> RunResult {
+        RunResult {
+            reach_times: self.controllers.iter().map(|c| c.reached_at).collect(),
+            final_distance: self
+                .controllers
+                .iter()
+                .map(|c| (self.bodies[c.body].pos - c.dest).length())
+                .collect(),
+            paths: self.paths.clone(),
+            end_time: self.t,
+            calls: self.calls.clone(),
+            events: self.events,
+        }
+    }
+}
+
+fn make_request(
+    _id: u32,
+    pos: DVec2,
+    vel: DVec2,
+    dest: DVec2,
+    limits: Limits,
+    debug: bool,
+) -> PlanRequest {
+    PlanRequest {
+        pos,
+        vel,
+        dest,
+        limits,
+        debug,
+    }
+}
+
+/// A standard normal sample (Box-Muller).
+fn gauss(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
