@@ -11,3 +11,5 @@ pub use scenario::{BallSetup, Motion, RobotSetup, Scenario, ScenarioError, Side}
 pub mod obstacles;
 pub mod sim;
 pub use sim::{RunResult, Sim, SimConfig};
+pub mod eval;
+pub use eval::{evaluate, Evaluation, Summary};

@@ -1,10 +1,20 @@
-//! What a team knows of the world, turned into the planner's obstacles.
+//! What a team knows of the world at one tick, turned into the planner's obstacles
+//! (section 2.5): own robots by their trajectories (planner-controlled ones with their
+//! priority), opponents by the motion model, the ball by the two-phase model, the defense
+//! areas and the field border.
 
 use crate::scenario::Side;
 use crate::sim::BodyState;
-use sslplan_planner::ObstacleSet;
+use sslplan_planner::{
+    default_priority, BallObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet,
+    OpponentObstacle, OwnRobotObstacle,
+};
 use sslplan_trajectory::Composed2d;
-use sslplan_world::{BallTrajectory, Field};
+use sslplan_world::{BallTrajectory, Field, ROBOT_RADIUS};
+
+/// The field border obstacle keeps a robot's center this far inside the boundary walls (m):
+/// the robot's radius plus 5 cm.
+pub const BORDER_MARGIN: f64 = ROBOT_RADIUS + 0.05;
 
 /// A team's view of the world at one tick.
 #[derive(Debug, Clone)]
@@ -17,14 +27,43 @@ pub struct TeamView<'a> {
     pub defense_areas: bool,
     /// All robots.
     pub bodies: &'a [BodyState],
-    /// Planner-controlled robots' executed trajectories: (body index, trajectory, time into it).
+    /// Planner-controlled robots' executed trajectories: (body index, trajectory, time into
+    /// it now in s).
     pub executing: Vec<(usize, Composed2d, f64)>,
     /// The ball's trajectory from now on.
     pub ball: Option<BallTrajectory>,
 }
 
-/// The obstacles for the robot `body` of the view's team. PLACEHOLDER until the planner's
-/// obstacle types land.
-pub fn build_obstacles(_view: &TeamView<'_>, _body: usize) -> ObstacleSet {
-    ObstacleSet::new()
+/// Fills `set` (cleared first) with the obstacles of the view's team. The set is shared by
+/// all robots of the team; each planner skips its own robot by id.
+pub fn build_obstacles(view: &TeamView<'_>, set: &mut ObstacleSet) {
+    set.clear();
+    set.push(FieldBorderObstacle::new(
+        view.field.boundary(),
+        BORDER_MARGIN,
+    ));
+    if view.defense_areas {
+        set.push(DefenseAreaObstacle::new(view.field.own_defense_area()));
+        set.push(DefenseAreaObstacle::new(view.field.opponent_defense_area()));
+    }
+    for (i, b) in view.bodies.iter().enumerate() {
+        if b.side == view.side {
+            let exec = view.executing.iter().find(|(k, _, _)| *k == i);
+            match exec {
+                Some((_, traj, t)) => set.push(
+                    OwnRobotObstacle::new(b.id, *traj, *t).with_priority(default_priority(b.id)),
+                ),
+                None if b.vel == glam::DVec2::ZERO => {
+                    set.push(OwnRobotObstacle::standing(b.id, b.pos))
+                }
+                // An own robot that moves without a planner: the opponents' motion model.
+                None => set.push(OpponentObstacle::new(b.pos, b.vel)),
+            }
+        } else {
+            set.push(OpponentObstacle::new(b.pos, b.vel));
+        }
+    }
+    if let Some(ball) = view.ball {
+        set.push(BallObstacle::from_trajectory(ball));
+    }
 }

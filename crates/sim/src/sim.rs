@@ -10,7 +10,9 @@ use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use sslplan_planner::{PlanRequest, PlanResult, Planner, PlannerParams};
+use sslplan_planner::{
+    DebugCandidate, ObstacleSet, PlanError, PlanRequest, PlanResult, Planner, PlannerParams, Safety,
+};
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::{BallModel, BallTrajectory, ROBOT_RADIUS};
 use std::time::Instant;
@@ -97,6 +99,13 @@ pub struct CallStats {
     pub trajectories: Vec<u32>,
     /// Calls that returned an error (the robot kept its previous trajectory).
     pub errors: u32,
+    /// Calls whose safety verdict was a reduced velocity limit (not applied: robots follow
+    /// the planned trajectory exactly).
+    pub reduce_speed: u32,
+    /// Calls whose safety verdict was the emergency brake (not applied, see above).
+    pub emergency_brakes: u32,
+    /// Calls that reset the planner's assumed state from the measurement.
+    pub state_resets: u32,
 }
 
 /// Event counts of one run.
@@ -168,6 +177,7 @@ pub struct Sim {
     pub(crate) calls: CallStats,
     events: Events,
     paths: Vec<Vec<DVec2>>,
+    obstacles: ObstacleSet,
 }
 
 fn stationary(p: DVec2) -> Composed2d {
@@ -218,7 +228,10 @@ impl Sim {
             .ball
             .map(|b| (config.ball_model.trajectory(b.pos, b.vel), 0.0));
         let n = bodies.len();
-        let paths = controllers.iter().map(|c| vec![bodies[c.body].pos]).collect();
+        let paths = controllers
+            .iter()
+            .map(|c| vec![bodies[c.body].pos])
+            .collect();
         Sim {
             scenario: scenario.clone(),
             config,
@@ -233,6 +246,7 @@ impl Sim {
             calls: CallStats::default(),
             events: Events::default(),
             paths,
+            obstacles: ObstacleSet::with_capacity(n + 4),
         }
     }
 
@@ -310,25 +324,34 @@ impl Sim {
             pos += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.pos_sigma;
             vel += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.vel_sigma;
         }
-        make_request(b.id, pos, vel, dest, limits, false)
+        PlanRequest::new(b.id, pos, vel, dest, limits).at_time(self.t)
     }
 
     /// One planning call of controller `k` against the current world with the debug record
     /// on, without changing the simulation (the planner state is cloned). For pictures.
-    pub fn debug_plan(&self, planned_index: usize) -> Option<PlanResult> {
+    pub fn debug_plan(
+        &self,
+        planned_index: usize,
+    ) -> Option<(PlanResult, Vec<DebugCandidate>, ObstacleSet)> {
         let c = self.controllers.get(planned_index)?;
         let b = &self.bodies[c.body];
         let view = self.team_view(b.side);
-        let obstacles = build_obstacles(&view, c.body);
+        let mut obstacles = ObstacleSet::new();
+        build_obstacles(&view, &mut obstacles);
         let mut planner = c.planner.clone();
-        let req = make_request(b.id, b.pos, b.vel, c.dest, c.limits, true);
-        planner.plan(&req, &obstacles).ok()
+        let req = PlanRequest::new(b.id, b.pos, b.vel, c.dest, c.limits)
+            .at_time(self.t)
+            .with_debug(true);
+        let result = planner.plan(&req, &obstacles).ok()?;
+        Some((result, planner.debug_candidates().to_vec(), obstacles))
     }
 
     /// Advances one tick.
     pub fn step(&mut self) {
         let dt = self.config.dt;
-        // 1. Every team plans, all its robots in parallel against one snapshot.
+        // 1. Every team plans, all its robots in parallel, against one snapshot of the world.
+        let mut outcomes: Vec<(usize, Result<PlanResult, PlanError>, f64)> =
+            Vec::with_capacity(self.controllers.len());
         for side in [Side::Own, Side::Opponent] {
             let ks: Vec<usize> = (0..self.controllers.len())
                 .filter(|&k| self.bodies[self.controllers[k].body].side == side)
@@ -337,71 +360,80 @@ impl Sim {
                 continue;
             }
             let requests: Vec<PlanRequest> = ks.iter().map(|&k| self.request(k)).collect();
-            let view = self.team_view(side);
-            let sets: Vec<_> = ks
-                .iter()
-                .map(|&k| build_obstacles(&view, self.controllers[k].body))
-                .collect();
-            drop(view);
-            let mut mine: Vec<&mut Controller> = self
+            let mut set = std::mem::take(&mut self.obstacles);
+            build_obstacles(&self.team_view(side), &mut set);
+            let bodies = &self.bodies;
+            let mut mine: Vec<(usize, &mut Controller)> = self
                 .controllers
                 .iter_mut()
-                .filter(|c| self.bodies[c.body].side == side)
+                .enumerate()
+                .filter(|(_, c)| bodies[c.body].side == side)
                 .collect();
-            let plan_one = |(c, (req, obs)): (&mut &mut Controller, (&PlanRequest, &_))| {
+            let obs = &set;
+            let plan_one = |((k, c), req): (&mut (usize, &mut Controller), &PlanRequest)| {
                 let start = Instant::now();
                 let res = c.planner.plan(req, obs);
                 let ms = start.elapsed().as_secs_f64() * 1e3;
-                (res.map(|r| (r.trajectory, r.trajectories_generated)), ms)
+                (*k, res, ms)
             };
-            let outcomes: Vec<_> = if mine.len() == 1 {
-                mine.iter_mut()
-                    .zip(requests.iter().zip(sets.iter()))
-                    .map(plan_one)
-                    .collect()
+            if mine.len() == 1 {
+                outcomes.extend(mine.iter_mut().zip(requests.iter()).map(plan_one));
             } else {
-                mine.par_iter_mut()
-                    .zip(requests.par_iter().zip(sets.par_iter()))
+                let par: Vec<_> = mine
+                    .par_iter_mut()
+                    .zip(requests.par_iter())
                     .map(plan_one)
-                    .collect()
-            };
-            for (c, (res, ms)) in mine.iter_mut().zip(outcomes) {
-                self.calls.planning_ms.push(ms);
-                match res {
-                    Ok((traj, n)) => {
-                        self.calls.trajectories.push(n);
-                        if self.config.execution_delay && c.has_plan {
-                            // The robot still follows the previous command this tick.
-                            let s = c.exec.state(c.exec_t + dt);
-                            let b = &mut self.bodies[c.body];
-                            b.pos = s.pos;
-                            b.vel = s.vel;
-                            c.exec = traj;
-                            c.exec_t = dt;
-                        } else {
-                            c.exec = traj;
-                            c.exec_t = 0.0;
-                            let s = c.exec.state(dt);
-                            let b = &mut self.bodies[c.body];
-                            b.pos = s.pos;
-                            b.vel = s.vel;
-                            c.exec_t = dt;
-                        }
-                        c.has_plan = true;
+                    .collect();
+                outcomes.extend(par);
+            }
+            drop(mine);
+            self.obstacles = set;
+        }
+        // 2. Planner-controlled robots follow their trajectories.
+        for (k, res, ms) in outcomes {
+            let c = &mut self.controllers[k];
+            self.calls.planning_ms.push(ms);
+            match res {
+                Ok(r) => {
+                    self.calls
+                        .trajectories
+                        .push(r.counters.trajectories_generated);
+                    match r.safety {
+                        Safety::Free => {}
+                        Safety::ReduceSpeed { .. } => self.calls.reduce_speed += 1,
+                        Safety::EmergencyBrake { .. } => self.calls.emergency_brakes += 1,
                     }
-                    Err(_) => {
-                        self.calls.trajectories.push(0);
-                        self.calls.errors += 1;
+                    if r.state_reset {
+                        self.calls.state_resets += 1;
+                    }
+                    let s = if self.config.execution_delay && c.has_plan {
+                        // The command reaches the robot a tick late: this tick it still
+                        // follows the previous one; the new one from the next tick on.
                         let s = c.exec.state(c.exec_t + dt);
-                        let b = &mut self.bodies[c.body];
-                        b.pos = s.pos;
-                        b.vel = s.vel;
-                        c.exec_t += dt;
-                    }
+                        c.exec = r.trajectory;
+                        s
+                    } else {
+                        c.exec = r.trajectory;
+                        c.exec.state(dt)
+                    };
+                    c.exec_t = dt;
+                    c.has_plan = true;
+                    let b = &mut self.bodies[c.body];
+                    b.pos = s.pos;
+                    b.vel = s.vel;
+                }
+                Err(_) => {
+                    self.calls.trajectories.push(0);
+                    self.calls.errors += 1;
+                    let s = c.exec.state(c.exec_t + dt);
+                    c.exec_t += dt;
+                    let b = &mut self.bodies[c.body];
+                    b.pos = s.pos;
+                    b.vel = s.vel;
                 }
             }
         }
-        // 2. Robots without a planner.
+        // 3. Robots without a planner.
         let play = self.scenario.field.playing_area().grown(-ROBOT_RADIUS);
         for b in self.bodies.iter_mut().filter(|b| !b.planned) {
             if b.vel == DVec2::ZERO {
@@ -425,7 +457,7 @@ impl Sim {
             }
             b.pos = b.pos.clamp(play.min, play.max);
         }
-        // 3. The ball; it stops at the boundary wall.
+        // 4. The ball; it stops at the boundary wall.
         if let Some((traj, t)) = &mut self.ball {
             *t += dt;
             let wall = self.scenario.field.boundary();
@@ -440,7 +472,7 @@ impl Sim {
         }
         self.t = (self.tick + 1) as f64 * dt;
         self.tick += 1;
-        // 4. Events.
+        // 5. Events and reaching.
         self.detect_events();
         for (k, c) in self.controllers.iter_mut().enumerate() {
             let b = &self.bodies[c.body];
@@ -517,23 +549,6 @@ impl Sim {
             calls: self.calls.clone(),
             events: self.events,
         }
-    }
-}
-
-fn make_request(
-    _id: u32,
-    pos: DVec2,
-    vel: DVec2,
-    dest: DVec2,
-    limits: Limits,
-    debug: bool,
-) -> PlanRequest {
-    PlanRequest {
-        pos,
-        vel,
-        dest,
-        limits,
-        debug,
     }
 }
 
