@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod ball;
+pub mod constellation;
 pub mod field;
 pub mod robot;
 
