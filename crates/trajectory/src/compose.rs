@@ -1,6 +1,7 @@
 //! Composition: follow one trajectory until a switch time, then a second one.
 
-use crate::{check_finite, DVec2, Limits, State2d, Traj2d, TrajError};
+use crate::two_d::clamp_overspeed_2d;
+use crate::{check_finite, check_finite_any, DVec2, Limits, State2d, Traj2d, TrajError};
 
 /// Follows `first` until `t_switch`, then `second`, which starts from `first`'s state at
 /// `t_switch`. Without a second part it is just `first`. `Copy`, no allocation.
@@ -24,19 +25,26 @@ impl Composed2d {
 
     /// Follows `first` until `t_switch` (s, clamped to `[0, first.total_time()]`), then the
     /// trajectory from `first`'s state at that time to rest at `dest` (m) under `limits`.
+    /// Like [`Traj2d::new`], a speed above `limits.vmax` by less than
+    /// [`crate::OVERSPEED_CLAMP`] is scaled down to `vmax` (then the velocity jumps by that
+    /// much at `t_switch`; the position is always continuous).
+    ///
+    /// Errors: `t_switch` or `dest` NaN or infinite, invalid limits, or overflow.
     pub fn new(
         first: Traj2d,
         t_switch: f64,
         dest: DVec2,
         limits: Limits,
     ) -> Result<Self, TrajError> {
-        check_finite("t_switch", t_switch)?;
+        check_finite_any("t_switch", t_switch)?;
         check_finite("dest.x", dest.x)?;
         check_finite("dest.y", dest.y)?;
         limits.validate()?;
         let t_switch = t_switch.clamp(0.0, first.total_time());
         let s = first.state(t_switch);
-        let second = Traj2d::generate(s.pos, s.vel, dest, limits.vmax, limits.amax);
+        // Replanning from a state slightly above the new vmax clamps, like Traj2d::new.
+        let v = clamp_overspeed_2d(s.vel, limits.vmax);
+        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax).checked()?;
         Ok(Composed2d {
             first,
             second: Some(second),

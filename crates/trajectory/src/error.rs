@@ -10,7 +10,14 @@ pub enum TrajError {
         /// The offending value.
         value: f64,
     },
-    /// A limit is not finite and strictly positive.
+    /// A position or velocity is finite but beyond [`crate::MAX_MAGNITUDE`] in magnitude.
+    OutOfRange {
+        /// Which input (for example `"v0.y"`).
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A limit is not finite and within [[`crate::MIN_LIMIT`], [`crate::MAX_LIMIT`]].
     InvalidLimit {
         /// `"vmax"` or `"amax"`.
         name: &'static str,
@@ -25,9 +32,17 @@ impl fmt::Display for TrajError {
             TrajError::NonFinite { name, value } => {
                 write!(f, "{name} must be a finite number, got {value}")
             }
-            TrajError::InvalidLimit { name, value } => {
-                write!(f, "{name} must be finite and greater than 0, got {value}")
-            }
+            TrajError::OutOfRange { name, value } => write!(
+                f,
+                "{name} must be at most {:e} in magnitude, got {value}",
+                crate::MAX_MAGNITUDE
+            ),
+            TrajError::InvalidLimit { name, value } => write!(
+                f,
+                "{name} must be greater than 0 (between {:e} and {:e}), got {value}",
+                crate::MIN_LIMIT,
+                crate::MAX_LIMIT
+            ),
         }
     }
 }

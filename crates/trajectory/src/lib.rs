@@ -38,8 +38,18 @@ pub use two_d::{State2d, Traj2d};
 /// producing a braking phase: they come from numeric drift when replanning every frame.
 pub const OVERSPEED_CLAMP: f64 = 0.2;
 
+/// Largest supported magnitude of a position (m, rad) or velocity (m/s, rad/s). Larger
+/// finite values are [`TrajError::OutOfRange`]: they would overflow the arithmetic.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+
+/// Smallest supported limit (`vmax` in m/s, `amax` in m/s^2).
+pub const MIN_LIMIT: f64 = 1e-15;
+
+/// Largest supported limit (`vmax` in m/s, `amax` in m/s^2).
+pub const MAX_LIMIT: f64 = 1e15;
+
 /// Velocity and acceleration limits of one trajectory (m/s, m/s^2; rad/s, rad/s^2 for
-/// orientation). Both are finite and strictly positive.
+/// orientation). Both are finite and strictly positive (within [`MIN_LIMIT`], [`MAX_LIMIT`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     /// Maximum speed (m/s), > 0.
@@ -49,22 +59,23 @@ pub struct Limits {
 }
 
 impl Limits {
-    /// Checked limits: both values finite and > 0, else [`TrajError::InvalidLimit`].
+    /// Checked limits: both values finite, > 0 and within [[`MIN_LIMIT`], [`MAX_LIMIT`]],
+    /// else [`TrajError::InvalidLimit`].
     pub fn new(vmax: f64, amax: f64) -> Result<Self, TrajError> {
         let l = Limits { vmax, amax };
         l.validate()?;
         Ok(l)
     }
 
-    /// Checks that both limits are finite and > 0.
+    /// Checks that both limits are finite, > 0 and within [[`MIN_LIMIT`], [`MAX_LIMIT`]].
     pub fn validate(&self) -> Result<(), TrajError> {
-        if !(self.vmax.is_finite() && self.vmax > 0.0) {
+        if !(self.vmax >= MIN_LIMIT && self.vmax <= MAX_LIMIT) {
             return Err(TrajError::InvalidLimit {
                 name: "vmax",
                 value: self.vmax,
             });
         }
-        if !(self.amax.is_finite() && self.amax > 0.0) {
+        if !(self.amax >= MIN_LIMIT && self.amax <= MAX_LIMIT) {
             return Err(TrajError::InvalidLimit {
                 name: "amax",
                 value: self.amax,
@@ -74,7 +85,19 @@ impl Limits {
     }
 }
 
+/// A finite position or velocity within [`MAX_MAGNITUDE`].
 pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), TrajError> {
+    if !value.is_finite() {
+        Err(TrajError::NonFinite { name, value })
+    } else if value.abs() > MAX_MAGNITUDE {
+        Err(TrajError::OutOfRange { name, value })
+    } else {
+        Ok(())
+    }
+}
+
+/// A finite value of any magnitude (times, angles before wrapping).
+pub(crate) fn check_finite_any(name: &'static str, value: f64) -> Result<(), TrajError> {
     if value.is_finite() {
         Ok(())
     } else {

@@ -1,11 +1,12 @@
 //! One-dimensional time-optimal bang-bang trajectory to rest.
 
-use crate::{check_finite, Limits, TrajError, OVERSPEED_CLAMP};
+use crate::{check_finite, check_finite_any, Limits, TrajError, OVERSPEED_CLAMP};
 
-/// Most constant-acceleration parts a [`Traj1d`] needs: braking from above `vmax`, braking
-/// through an overshoot, then accelerate / cruise / decelerate (adjacent parts with the same
-/// acceleration are merged).
-pub const MAX_PARTS: usize = 5;
+/// Most constant-acceleration parts a [`Traj1d`] needs. Every case is at most "accelerate
+/// (or brake) / cruise / decelerate": braking from above `vmax`, braking after moving away
+/// and braking through an overshoot all use the same acceleration as the part that follows
+/// them, and adjacent parts with the same acceleration are merged.
+pub const MAX_PARTS: usize = 3;
 
 /// One constant-acceleration part of a 1D trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -32,7 +33,7 @@ pub struct State1d {
 }
 
 /// A time-optimal 1D trajectory from `(s0, v0)` to rest at `s1`, stored as at most
-/// [`MAX_PARTS`] constant-acceleration parts. `Copy`, 200 bytes, no allocation.
+/// [`MAX_PARTS`] constant-acceleration parts. `Copy`, 120 bytes, no allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Traj1d {
     parts: [Part; MAX_PARTS],
@@ -53,7 +54,32 @@ impl Traj1d {
         check_finite("s1", s1)?;
         limits.validate()?;
         let v0 = clamp_overspeed(v0, limits.vmax);
-        Ok(Self::generate(s0, v0, s1, limits.vmax, limits.amax))
+        Self::generate(s0, v0, s1, limits.vmax, limits.amax).checked()
+    }
+
+    /// Like [`Traj1d::new`] but without the [`OVERSPEED_CLAMP`]: any `|v0| > vmax` is braked
+    /// down at `amax` first. This is what each axis of a [`crate::Traj2d`] does with its
+    /// share of the limits.
+    ///
+    /// Errors: any input NaN or infinite, or invalid limits.
+    pub fn new_unclamped(s0: f64, v0: f64, s1: f64, limits: Limits) -> Result<Self, TrajError> {
+        check_finite("s0", s0)?;
+        check_finite("v0", v0)?;
+        check_finite("s1", s1)?;
+        limits.validate()?;
+        Self::generate(s0, v0, s1, limits.vmax, limits.amax).checked()
+    }
+
+    /// Rejects trajectories whose numbers overflowed (finite but extreme inputs, such as
+    /// `s1 - s0` beyond `f64::MAX` or a distance of 1e300 m at 1e-300 m/s).
+    #[inline]
+    pub(crate) fn checked(self) -> Result<Self, TrajError> {
+        check_finite_any("total_time", self.total)?;
+        for p in self.parts() {
+            check_finite_any("part position", p.s)?;
+            check_finite_any("part velocity", p.v)?;
+        }
+        Ok(self)
     }
 
     /// Generation without input checks or clamping: the inputs must be finite and the limits
@@ -148,51 +174,103 @@ pub(crate) fn clamp_overspeed(v0: f64, vmax: f64) -> f64 {
     }
 }
 
-/// Only the total time of [`Traj1d::generate`], without storing parts (s).
-/// Used by the 2D synchronization in its root finding.
-#[inline]
-pub(crate) fn total_time_only(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> f64 {
-    let mut t = 0.0;
-    let mut s = s0;
-    let mut v = v0;
-    // Brake down to vmax when faster.
-    if v.abs() > vmax {
-        let dt = (v.abs() - vmax) / amax;
-        let a = -amax.copysign(v);
-        s += v * dt + 0.5 * a * dt * dt;
-        v = vmax.copysign(v);
-        t += dt;
-    }
-    let d = s1 - s;
-    // Mirror so that the target lies in the positive direction.
-    let (d, v) = if d < 0.0 { (-d, -v) } else { (d, v) };
-    t + time_to_rest_ahead(d, v, vmax, amax)
+/// One axis as the 2D synchronization sees it: distance `d >= 0` to the target and start
+/// velocity `u` towards it (mirrored so the target lies ahead).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axis {
+    pub d: f64,
+    pub u: f64,
 }
 
-/// Time from velocity `v` (|v| <= vmax) to rest at distance `d >= 0` ahead (s).
+impl Axis {
+    /// Mirrors like [`Builder::solve`]: a target at `s1 == s0` counts as ahead.
+    #[inline]
+    pub(crate) fn new(s0: f64, v0: f64, s1: f64) -> Self {
+        let d = s1 - s0;
+        if d < 0.0 {
+            Axis { d: -d, u: -v0 }
+        } else {
+            Axis { d, u: v0 }
+        }
+    }
+
+    /// True when the axis is at rest on its target: it needs no share of the limits.
+    #[inline]
+    pub(crate) fn at_rest_on_target(&self) -> bool {
+        self.d == 0.0 && self.u == 0.0
+    }
+
+    /// Total time `T(k)` of [`Traj1d::generate`] with the share `k` (> 0) of the limits,
+    /// `vmax_k = k vmax`, `amax_k = k amax`, and its derivative `dT/dk`, in closed form
+    /// (same case split as [`Builder::ahead`]). Returns `(T, dT/dk)` in (s, s).
+    #[inline]
+    pub(crate) fn time_and_slope(&self, k: f64, vmax: f64, amax: f64) -> (f64, f64) {
+        let vm = k * vmax;
+        let am = k * amax;
+        let (d, u) = (self.d, self.u);
+        let inv_am = 1.0 / am;
+        if u < 0.0 {
+            // Moving away: brake to rest (|u| / am), then rest to rest over d + u^2 / (2 am).
+            let w = -u;
+            let e = d + 0.5 * w * w * inv_am;
+            let de = -e_slope(w, inv_am, k);
+            let (t, dt) = rest_to_rest(e, de, k, vm, inv_am);
+            return (w * inv_am + t, -w * inv_am / k + dt);
+        }
+        let d_stop = 0.5 * u * u * inv_am;
+        if d_stop > d {
+            // Too fast to stop in time: brake to rest beyond the target, come back.
+            let e = d_stop - d;
+            let de = -e_slope(u, inv_am, k);
+            let (t, dt) = rest_to_rest(e, de, k, vm, inv_am);
+            return (u * inv_am + t, -u * inv_am / k + dt);
+        }
+        if u > vm {
+            // Brake down to vm, cruise, brake to rest: T = u/am + (d - u^2/(2 am)) / vm.
+            let cruise = d - d_stop;
+            let t = u * inv_am + cruise / vm;
+            let dt = (-u * inv_am + (d_stop - cruise) / vm) / k;
+            return (t, dt);
+        }
+        let vp2 = am * d + 0.5 * u * u;
+        let vp = libm::sqrt(vp2);
+        if vp <= vm {
+            // Triangle: T = (2 vp - u) / am.
+            let t = (2.0 * vp - u) * inv_am;
+            let dt = if vp > 0.0 { (d / vp - t) / k } else { 0.0 };
+            (t, dt)
+        } else {
+            // Trapezoid: T = d/vm + ((vm - u)^2 + vm^2) / (2 am vm).
+            let t = d / vm + ((vm - u) * (vm - u) + vm * vm) * 0.5 * inv_am / vm;
+            let dt = (-d / vm + u * inv_am - u * u * inv_am / vm) / k;
+            (t, dt)
+        }
+    }
+}
+
+/// `-dE/dk` of the braking distance `E = w^2 / (2 am)` with `am = k amax` (m per unit share).
 #[inline]
-fn time_to_rest_ahead(d: f64, v: f64, vmax: f64, amax: f64) -> f64 {
-    if v < 0.0 {
-        // Moving away: brake to rest first (eq. of motion at +amax), then from rest.
-        let tb = -v / amax;
-        return tb + time_to_rest_ahead(d + v * v / (2.0 * amax), 0.0, vmax, amax);
+fn e_slope(w: f64, inv_am: f64, k: f64) -> f64 {
+    0.5 * w * w * inv_am / k
+}
+
+/// Time from rest to rest over `e >= 0` with `vm = k vmax`, `am = k amax`, and its derivative
+/// in `k` given `de = dE/dk`.
+#[inline]
+fn rest_to_rest(e: f64, de: f64, k: f64, vm: f64, inv_am: f64) -> (f64, f64) {
+    if e <= 0.0 {
+        return (0.0, 0.0);
     }
-    let d_stop = v * v / (2.0 * amax);
-    if d_stop > d {
-        // Too fast to stop in time: brake to rest beyond the target, then come back.
-        let tb = v / amax;
-        return tb + time_to_rest_ahead(d_stop - d, 0.0, vmax, amax);
-    }
-    // Accelerate, maybe cruise, decelerate. Peak speed of the triangle:
-    let vp2 = amax * d + 0.5 * v * v;
-    let vp = libm::sqrt(vp2);
-    if vp <= vmax {
-        (vp - v) / amax + vp / amax
+    let g = e * inv_am;
+    let t_vm = vm * inv_am;
+    // Peak speed sqrt(am e) <= vm, i.e. e / am <= (vm / am)^2.
+    if g <= t_vm * t_vm {
+        // Triangle: T = 2 sqrt(e / am).
+        let r = libm::sqrt(g);
+        (2.0 * r, (de - e / k) * inv_am / r)
     } else {
-        let t1 = (vmax - v) / amax;
-        let t3 = vmax / amax;
-        let d_cruise = d - (vmax * vmax - v * v) / (2.0 * amax) - vmax * vmax / (2.0 * amax);
-        t1 + d_cruise / vmax + t3
+        // Trapezoid: T = e / vm + vm / am.
+        (e / vm + vm * inv_am, (de - e / k) / vm)
     }
 }
 
@@ -208,13 +286,15 @@ impl Builder {
     /// when the acceleration is the same.
     #[inline]
     fn push(&mut self, dt: f64, a: f64) {
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return;
         }
         let n = self.traj.n as usize;
         let merge = n > 0 && self.traj.parts[n - 1].a == a;
         if !merge {
-            // n < MAX_PARTS by construction: at most five distinct consecutive phases.
+            // n < MAX_PARTS by construction (see MAX_PARTS); the min() only keeps a
+            // violated invariant from panicking.
+            debug_assert!(n < MAX_PARTS);
             let idx = n.min(MAX_PARTS - 1);
             self.traj.parts[idx] = Part {
                 t_start: self.t,
@@ -231,10 +311,13 @@ impl Builder {
 
     fn solve(&mut self, s1: f64, vmax: f64, amax: f64) {
         if self.v.abs() > vmax {
-            let dt = (self.v.abs() - vmax) / amax;
-            let a = -amax.copysign(self.v);
+            let v0 = self.v;
+            let dt = (v0.abs() - vmax) / amax;
+            let a = -amax.copysign(v0);
             self.push(dt, a);
-            self.v = vmax.copysign(self.v);
+            // Set exactly: v0 + a dt can round past vmax, even past zero when vmax is tiny
+            // compared with |v0|.
+            self.v = vmax.copysign(v0);
         }
         let d = s1 - self.s;
         // dir: +1 when the target lies ahead in +s.
@@ -244,7 +327,7 @@ impl Builder {
         self.ahead(d, v, dir, vmax, amax);
     }
 
-    /// Same case split as [`time_to_rest_ahead`], in mirrored coordinates (`dir` = +-1).
+    /// Same case split as [`Axis::time_and_slope`], in mirrored coordinates (`dir` = +-1).
     fn ahead(&mut self, d: f64, v: f64, dir: f64, vmax: f64, amax: f64) {
         if v < 0.0 {
             let tb = -v / amax;

@@ -1,13 +1,17 @@
 //! Orientation trajectory: 1D on the angle, the short way round.
 
-use crate::{check_finite, Limits, State1d, Traj1d, TrajError};
+use crate::{check_finite_any, Limits, State1d, Traj1d, TrajError};
 use core::f64::consts::{PI, TAU};
 
-/// Wraps an angle to (-pi, pi] (rad).
+/// Wraps an angle to (-pi, pi] (rad). Non-finite input gives NaN.
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
-    let w = a - TAU * libm::floor((a + PI) / TAU);
-    // w is in [-pi, pi); map -pi to pi.
+    if a > -PI && a <= PI {
+        return a;
+    }
+    // The IEEE remainder is exact: a - n TAU with the integer n nearest to a / TAU, in
+    // [-pi, pi] (TAU / 2 == PI exactly in binary).
+    let w = libm::remainder(a, TAU);
     if w <= -PI {
         w + TAU
     } else {
@@ -26,8 +30,8 @@ impl TrajOrientation {
     /// From orientation `s0` (rad) and angular velocity `v0` (rad/s) to rest at `s1` (rad),
     /// the short way round, with angular limits (rad/s, rad/s^2).
     pub fn new(s0: f64, v0: f64, s1: f64, limits: Limits) -> Result<Self, TrajError> {
-        check_finite("s0", s0)?;
-        check_finite("s1", s1)?;
+        check_finite_any("s0", s0)?;
+        check_finite_any("s1", s1)?;
         let start = wrap_angle(s0);
         let target = start + wrap_angle(s1 - start);
         Ok(TrajOrientation {
