@@ -34,6 +34,7 @@
 
 #![warn(missing_docs)]
 
+mod bound;
 pub mod obstacle;
 mod search;
 
@@ -68,6 +69,11 @@ pub struct PlannerParams {
     pub collision_lookahead: f64,
     /// Step of the collision check along a candidate (s). Default 0.1.
     pub collision_step: f64,
+    /// Test at each collision step the motion since the previous step (the segment, relative
+    /// to each moving circle) instead of the point alone, so that nothing slips between two
+    /// steps (0.3 m apart at 3 m/s). Ours; `false` gives the paper's point check. Default
+    /// true.
+    pub swept_collision_check: bool,
     /// Step of the switch time along the first trajectory (s). Default 0.2.
     pub switch_step: f64,
     /// Finer switch step for re-evaluating the previous intermediate destination
@@ -121,6 +127,7 @@ impl Default for PlannerParams {
         PlannerParams {
             collision_lookahead: 3.0,
             collision_step: 0.1,
+            swept_collision_check: true,
             switch_step: 0.2,
             hysteresis_step: 0.0625,
             hysteresis_bonus: 0.15,

@@ -1,6 +1,22 @@
 //! The search of one planning call (sections 2.3, 2.4, 2.6): direct trajectory, intermediate
 //! destinations, collision stepping, penalties, hysteresis, safety.
+//!
+//! Speed without changing the result:
+//! * obstacle shapes are sampled once per call at the collision steps (t = 0, 0.1, ... 3 s)
+//!   into buffers owned by the planner; circles are tested by squared distance;
+//! * per candidate and window of steps, only obstacles whose bounding box over that window
+//!   meets the candidate's bounding box over that window are tested;
+//! * a candidate whose total time (or a cheap lower bound of it, [`crate::bound`]) is not
+//!   below the best penalty it would have to beat is not generated or stepped; it can never
+//!   be chosen. Whether it is collision-free matters only for "stop stepping along this
+//!   intermediate destination", and is checked lazily when a later switch time of the same
+//!   intermediate destination could still win;
+//! * stepping stops at the first intermediate collision: then every penalty term is known;
+//! * the collision flags of the first trajectory's steps before the switch time are shared
+//!   by all switch times of one intermediate destination, and the start step by all
+//!   candidates.
 
+use crate::bound::lower_bound_2d;
 use crate::obstacle::{ObstacleEntry, ObstacleKind, ObstacleSet, Shape};
 use crate::{
     CandidateKind, CollisionInfo, DebugCandidate, Penalty, PlanCounters, PlanError, PlanRequest,
@@ -10,15 +26,84 @@ use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 
+/// Steps per culling window.
+const WINDOW: usize = 8;
+/// Tolerance of the pruning comparison (s).
+const PRUNE_EPS: f64 = 1e-9;
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Circle {
+    center: DVec2,
+    r2: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    min: DVec2,
+    max: DVec2,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        min: DVec2::splat(f64::INFINITY),
+        max: DVec2::splat(f64::NEG_INFINITY),
+    };
+    #[inline]
+    fn add_point(&mut self, p: DVec2) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+    #[inline]
+    fn overlaps(&self, o: &Aabb) -> bool {
+        self.min.x <= o.max.x
+            && o.min.x <= self.max.x
+            && self.min.y <= o.max.y
+            && o.min.y <= self.max.y
+    }
+}
+
+/// Obstacles sampled at the collision steps of one call (read-only while rating).
+#[derive(Debug, Clone, Default)]
+struct Sampled {
+    n_steps: usize,
+    n_windows: usize,
+    n_circ: usize,
+    n_other: usize,
+    /// `circles[k * n_circ + j]`: circle obstacle j at step k.
+    circles: Vec<Circle>,
+    circle_kind: Vec<ObstacleKind>,
+    /// `circle_box[w * n_circ + j]`: its bounding box over the steps of window w.
+    circle_box: Vec<Aabb>,
+    /// `others[k * n_other + j]`: any other obstacle j at step k.
+    others: Vec<Shape>,
+    other_kind: Vec<ObstacleKind>,
+}
+
+/// Per-candidate scratch space.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    positions: Vec<DVec2>,
+    /// Culled circle indices per window: `lists[w * n_circ ..][.. list_len[w]]`.
+    lists: Vec<u16>,
+    list_len: Vec<u32>,
+    /// Collision flags of the current first trajectory's steps: `None` unknown.
+    prefix: Vec<Option<Option<ObstacleKind>>>,
+    /// The start step's flag, shared by all candidates of a call.
+    step0: Option<Option<ObstacleKind>>,
+    /// Switch times skipped by pruning, not yet known to be collision-free or not.
+    pending: Vec<f64>,
+}
+
+const NOT_BUILT: u32 = u32::MAX;
+
 /// What the planner carries from one call to the next, plus reusable buffers.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct State {
     previous: Option<Previous>,
     previous_intermediate: Option<DVec2>,
     debug: Vec<DebugCandidate>,
-    /// Obstacle shapes per collision step: `shapes[k * n + j]` for step k, obstacle j.
-    shapes: Vec<Shape>,
-    kinds: Vec<ObstacleKind>,
+    sampled: Sampled,
+    scratch: Scratch,
     calls: u64,
 }
 
@@ -52,18 +137,6 @@ fn check(name: &'static str, value: f64) -> Result<(), PlanError> {
     }
 }
 
-/// Everything fixed during one call.
-struct Ctx<'a> {
-    params: &'a PlannerParams,
-    shapes: &'a [Shape],
-    kinds: &'a [ObstacleKind],
-    n_obstacles: usize,
-    n_steps: usize,
-    dest: DVec2,
-    limits: Limits,
-    counters: PlanCounters,
-}
-
 /// A rated candidate.
 #[derive(Debug, Clone, Copy)]
 struct Rated {
@@ -75,60 +148,215 @@ struct Rated {
 }
 
 impl Rated {
+    #[inline]
     fn collision_free(&self) -> bool {
         self.penalty.collision == 0.0
     }
 }
 
+/// Everything of one call while rating.
+struct Ctx<'a> {
+    params: &'a PlannerParams,
+    sampled: &'a Sampled,
+    scratch: &'a mut Scratch,
+    debug: Option<&'a mut Vec<DebugCandidate>>,
+    dest: DVec2,
+    limits: Limits,
+    start_pos: DVec2,
+    start_vel: DVec2,
+    /// Pruning allowed (off while the debug record is on).
+    prune: bool,
+    /// The lower bound is valid (start speed within the limit).
+    bound_valid: bool,
+    counters: PlanCounters,
+}
+
+/// The penalty of eq. (1) to (6) from the stepping results.
+fn penalty_from(
+    p: &PlannerParams,
+    total_time: f64,
+    pos_at_lookahead: DVec2,
+    dest: DVec2,
+    info: &CollisionInfo,
+    first_free_time: f64,
+) -> Penalty {
+    let t_cl = p.collision_lookahead;
+    let front_present = info.front_collision_duration > 0.0;
+    let collision_present =
+        info.always_colliding || front_present || info.first_collision_time.is_some();
+    let mut pen = Penalty {
+        total_time, // eq. (1)
+        ..Penalty::default()
+    };
+    if collision_present {
+        pen.collision = p.collision_penalty; // eq. (2)
+    }
+    if total_time >= t_cl {
+        pen.far_collision = (pos_at_lookahead - dest).length().max(0.0); // eq. (3)
+    }
+    if let Some(t_fc) = info.first_collision_time {
+        // eq. (4), the first collision time counted from the first non-colliding step
+        pen.first_collision = (t_cl - (t_fc - first_free_time)).max(0.0);
+    }
+    if !info.always_colliding {
+        pen.front_collision = p.front_collision_factor * info.front_collision_duration;
+        // eq. (5)
+    }
+    pen.total = pen.total_time
+        + pen.collision
+        + pen.far_collision
+        + pen.first_collision
+        + pen.front_collision; // eq. (6)
+    pen
+}
+
 impl Ctx<'_> {
-    /// Whether `p` collides at step `k`; the kind of the first obstacle hit.
+    /// Whether the candidate collides at step `k` (uncached), the kind of the obstacle hit.
+    /// With the swept check (default) step `k > 0` tests the motion since step `k - 1`
+    /// relative to each circle (exact for motion linear within a step), else only the point.
     #[inline]
-    fn colliding_at(&mut self, k: usize, p: DVec2) -> Option<ObstacleKind> {
-        let row = &self.shapes[k * self.n_obstacles..(k + 1) * self.n_obstacles];
-        for (j, s) in row.iter().enumerate() {
-            if s.contains(p) {
+    fn hit(&mut self, k: usize) -> Option<ObstacleKind> {
+        let s = self.sampled;
+        self.counters.steps += 1;
+        let p = self.scratch.positions[k];
+        let swept = self.params.swept_collision_check && k > 0;
+        let prev = if swept {
+            self.scratch.positions[k - 1]
+        } else {
+            p
+        };
+        let no = s.n_other;
+        for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
+            if shape.contains(p) || (swept && shape.contains(0.5 * (p + prev))) {
                 self.counters.collision_checks += j as u32 + 1;
-                return Some(self.kinds[j]);
+                return Some(s.other_kind[j]);
             }
         }
-        self.counters.collision_checks += self.n_obstacles as u32;
+        self.counters.collision_checks += no as u32;
+        let nc = s.n_circ;
+        if nc == 0 {
+            return None;
+        }
+        let w = k / WINDOW;
+        if self.scratch.list_len[w] == NOT_BUILT {
+            self.build_list(w);
+        }
+        let list = &self.scratch.lists[w * nc..w * nc + self.scratch.list_len[w] as usize];
+        let row = &s.circles[k * nc..(k + 1) * nc];
+        if swept {
+            let row_prev = &s.circles[(k - 1) * nc..k * nc];
+            for (i, &j) in list.iter().enumerate() {
+                let c = row[j as usize];
+                // Relative motion from a to b against a circle at the origin.
+                let b = p - c.center;
+                let a = prev - row_prev[j as usize].center;
+                let d = b - a;
+                let dd = d.length_squared();
+                let u = if dd > 0.0 {
+                    (-a.dot(d) / dd).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                if (a + d * u).length_squared() < c.r2 {
+                    self.counters.collision_checks += i as u32 + 1;
+                    return Some(s.circle_kind[j as usize]);
+                }
+            }
+        } else {
+            for (i, &j) in list.iter().enumerate() {
+                let c = row[j as usize];
+                if (p - c.center).length_squared() < c.r2 {
+                    self.counters.collision_checks += i as u32 + 1;
+                    return Some(s.circle_kind[j as usize]);
+                }
+            }
+        }
+        self.counters.collision_checks += list.len() as u32;
         None
     }
 
+    /// The circles whose box over window `w` (and the step before it) meets the
+    /// candidate's positions there.
+    fn build_list(&mut self, w: usize) {
+        let s = self.sampled;
+        let nc = s.n_circ;
+        let k0 = (w * WINDOW).saturating_sub(1);
+        let k1 = ((w + 1) * WINDOW).min(self.scratch.positions.len());
+        let mut bb = Aabb::EMPTY;
+        for p in &self.scratch.positions[k0..k1] {
+            bb.add_point(*p);
+        }
+        let mut n = 0usize;
+        for j in 0..nc {
+            if s.circle_box[w * nc + j].overlaps(&bb) {
+                self.scratch.lists[w * nc + n] = j as u16;
+                n += 1;
+            }
+        }
+        self.scratch.list_len[w] = n as u32;
+    }
+
+    /// Collision flag of step `k`, from the caches where valid.
+    #[inline]
+    fn hit_cached(&mut self, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+        if k == 0 {
+            if let Some(f) = self.scratch.step0 {
+                return f;
+            }
+            let f = self.hit(0);
+            self.scratch.step0 = Some(f);
+            return f;
+        }
+        if k < prefix_steps {
+            if let Some(f) = self.scratch.prefix[k] {
+                return f;
+            }
+            let f = self.hit(k);
+            self.scratch.prefix[k] = Some(f);
+            return f;
+        }
+        self.hit(k)
+    }
+
     /// Rates one candidate by eq. (1) to (6), stepping every `collision_step` up to the
-    /// lookahead (or the end). Stops once every term is known unless `full`.
-    fn rate(&mut self, traj: &Composed2d, full: bool) -> (Penalty, CollisionInfo) {
+    /// lookahead or its end; stops at the first intermediate collision (all terms known).
+    /// Steps `k < prefix_steps` lie on the current first trajectory (cached flags).
+    fn rate(&mut self, traj: &Composed2d, prefix_steps: usize) -> (Penalty, CollisionInfo) {
         let p = self.params;
         let dt = p.collision_step;
         let t_cl = p.collision_lookahead;
         let total = traj.total_time();
         let t_end = total.min(t_cl);
-        let last = ((t_end / dt + 1e-9).floor() as usize).min(self.n_steps - 1);
-        let ends_inside_lookahead = total <= t_cl;
+        let last = ((t_end / dt + 1e-9).floor() as usize).min(self.sampled.n_steps - 1);
+        self.scratch.positions.clear();
+        for k in 0..=last {
+            self.scratch.positions.push(traj.position(k as f64 * dt));
+        }
+        for l in self.scratch.list_len.iter_mut() {
+            *l = NOT_BUILT;
+        }
         let mut info = CollisionInfo::default();
 
-        // Back collision: the run of colliding steps that reaches the end (only when the
-        // trajectory ends within the lookahead).
+        // Back collision: the run of colliding steps reaching the end (ends in the lookahead).
         let mut back_start = last + 1;
-        if ends_inside_lookahead {
-            let mut k = last as isize;
-            while k >= 0 {
-                self.counters.steps += 1;
-                let pos = traj.position(k as f64 * dt);
-                if self.colliding_at(k as usize, pos).is_none() {
+        if total <= t_cl {
+            let mut k = last;
+            loop {
+                if self.hit_cached(k, prefix_steps).is_none() {
                     break;
                 }
-                back_start = k as usize;
+                back_start = k;
+                if k == 0 {
+                    break;
+                }
                 k -= 1;
             }
         }
-        // Front collision.
+        // Front collision: the run of colliding steps from the start.
         let mut first_free = 0usize;
         let mut front_kind = None;
         while first_free < back_start {
-            self.counters.steps += 1;
-            let pos = traj.position(first_free as f64 * dt);
-            match self.colliding_at(first_free, pos) {
+            match self.hit_cached(first_free, prefix_steps) {
                 Some(kind) => {
                     front_kind.get_or_insert(kind);
                     first_free += 1;
@@ -136,24 +364,21 @@ impl Ctx<'_> {
                 None => break,
             }
         }
-        let always = back_start == 0 || first_free >= back_start.min(last + 1);
-        // Intermediate collision.
+        let always = first_free >= back_start;
+        // The first intermediate collision.
         let mut first_collision = None;
         let mut k = first_free + 1;
         while k < back_start {
-            self.counters.steps += 1;
-            let pos = traj.position(k as f64 * dt);
-            if let Some(kind) = self.colliding_at(k, pos) {
+            if let Some(kind) = self.hit_cached(k, prefix_steps) {
                 first_collision = Some((k, kind));
                 break;
             }
             k += 1;
         }
-        let _ = full;
         info.always_colliding = always;
-        info.fully_stepped = true;
+        info.fully_stepped = first_collision.is_none();
         info.front_collision_duration = if always { 0.0 } else { first_free as f64 * dt };
-        info.back_collision_duration = if back_start <= last {
+        info.back_collision_duration = if back_start <= last && !always {
             (last + 1 - back_start) as f64 * dt
         } else {
             0.0
@@ -161,35 +386,140 @@ impl Ctx<'_> {
         if let Some((kc, kind)) = first_collision {
             info.first_collision_time = Some(kc as f64 * dt);
             info.first_collision_kind = Some(kind);
-        } else if let Some(kind) = front_kind {
-            info.first_collision_kind = Some(kind);
+        } else if always || first_free > 0 {
+            info.first_collision_kind = front_kind;
         }
-        let collision_present = always || first_free > 0 || first_collision.is_some();
-        let mut pen = Penalty {
-            total_time: total, // eq. (1)
-            ..Penalty::default()
+        let pos_at_lookahead = if total >= t_cl {
+            traj.position(t_cl)
+        } else {
+            traj.target()
         };
-        if collision_present {
-            pen.collision = p.collision_penalty; // eq. (2)
-        }
-        if total >= t_cl {
-            pen.far_collision = (traj.position(t_cl) - self.dest).length().max(0.0);
-            // eq. (3)
-        }
-        if let Some((kc, _)) = first_collision {
-            let t_fc = (kc - first_free) as f64 * dt;
-            pen.first_collision = (t_cl - t_fc).max(0.0); // eq. (4)
-        }
-        if !always {
-            pen.front_collision = p.front_collision_factor * info.front_collision_duration;
-            // eq. (5)
-        }
-        pen.total = pen.total_time
-            + pen.collision
-            + pen.far_collision
-            + pen.first_collision
-            + pen.front_collision; // eq. (6)
+        let pen = penalty_from(
+            p,
+            total,
+            pos_at_lookahead,
+            self.dest,
+            &info,
+            first_free as f64 * dt,
+        );
         (pen, info)
+    }
+
+    fn record(&mut self, r: &Rated) {
+        if let Some(d) = self.debug.as_deref_mut() {
+            d.push(DebugCandidate {
+                kind: r.kind,
+                intermediate_destination: r.intermediate.unwrap_or(self.dest),
+                t_switch: r.trajectory.t_switch(),
+                penalty: r.penalty,
+                collision: r.collision,
+            });
+        }
+    }
+
+    /// Generates and rates the combination switching from `first` at `t_s`.
+    fn rate_switch(
+        &mut self,
+        first: &Traj2d,
+        t_s: f64,
+        p: DVec2,
+        kind: CandidateKind,
+    ) -> Result<Rated, PlanError> {
+        let traj = Composed2d::new(*first, t_s, self.dest, self.limits)?;
+        self.counters.trajectories_generated += 1;
+        self.counters.candidates += 1;
+        let dt = self.params.collision_step;
+        // Steps strictly before the switch lie on the first trajectory.
+        let mut prefix_steps = (traj.t_switch() / dt).ceil() as usize;
+        while prefix_steps > 0 && (prefix_steps - 1) as f64 * dt >= traj.t_switch() {
+            prefix_steps -= 1;
+        }
+        while (prefix_steps as f64) * dt < traj.t_switch() {
+            prefix_steps += 1;
+        }
+        let prefix_steps = prefix_steps.min(self.scratch.prefix.len());
+        let (penalty, collision) = self.rate(&traj, prefix_steps);
+        let r = Rated {
+            trajectory: traj,
+            kind,
+            intermediate: Some(p),
+            penalty,
+            collision,
+        };
+        self.record(&r);
+        Ok(r)
+    }
+
+    /// Section 2.4: steps the switch time along the trajectory to `p` every `switch_step`
+    /// and rates each combination, stopping at the first collision-free one. Candidates that
+    /// cannot get below `threshold(best)` are pruned. Updates `best` when one is better.
+    fn along_intermediate(
+        &mut self,
+        p: DVec2,
+        switch_step: f64,
+        anchor: Option<f64>,
+        kind: CandidateKind,
+        best: &mut Option<Rated>,
+        threshold: &dyn Fn(&Option<Rated>) -> f64,
+    ) -> Result<(), PlanError> {
+        let first = Traj2d::new(self.start_pos, self.start_vel, p, self.limits)?;
+        self.counters.trajectories_generated += 1;
+        let t1 = first.total_time();
+        for f in self.scratch.prefix.iter_mut() {
+            *f = None;
+        }
+        self.scratch.pending.clear();
+        // Switch times j * step, or on the grid through the anchor when there is one.
+        let offset = match anchor {
+            Some(a) if a.is_finite() && a > 0.0 => {
+                let o = a - (a / switch_step).floor() * switch_step;
+                if o < 1e-6 {
+                    switch_step
+                } else {
+                    o
+                }
+            }
+            _ => switch_step,
+        };
+        let mut j = 0usize;
+        loop {
+            let t_s = offset + j as f64 * switch_step;
+            j += 1;
+            if t_s > t1 + 1e-9 {
+                break;
+            }
+            let th = threshold(best);
+            if self.prune && self.bound_valid {
+                let s = first.state(t_s);
+                let lb = t_s
+                    + lower_bound_2d(s.pos, s.vel, self.dest, self.limits.vmax, self.limits.amax);
+                if lb - PRUNE_EPS >= th {
+                    self.counters.candidates_pruned += 1;
+                    self.scratch.pending.push(t_s);
+                    continue;
+                }
+            }
+            // A skipped earlier switch time that is collision-free ends this destination.
+            let mut i = 0;
+            while i < self.scratch.pending.len() {
+                let t_p = self.scratch.pending[i];
+                i += 1;
+                let r = self.rate_switch(&first, t_p, p, kind)?;
+                if r.collision_free() {
+                    self.scratch.pending.clear();
+                    return Ok(());
+                }
+            }
+            self.scratch.pending.clear();
+            let r = self.rate_switch(&first, t_s, p, kind)?;
+            if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
+                *best = Some(r);
+            }
+            if r.collision_free() {
+                break;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -221,6 +551,121 @@ fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> 
     }
 }
 
+/// Samples the obstacles that count for this robot (priority map) at every step.
+fn sample_obstacles(
+    params: &PlannerParams,
+    s: &mut Sampled,
+    scratch: &mut Scratch,
+    req: &PlanRequest,
+    obstacles: &ObstacleSet,
+) {
+    let n_steps = (params.collision_lookahead / params.collision_step + 1e-9).floor() as usize + 1;
+    let n_windows = n_steps.div_ceil(WINDOW);
+    s.n_steps = n_steps;
+    s.n_windows = n_windows;
+    s.circles.clear();
+    s.circle_kind.clear();
+    s.circle_box.clear();
+    s.others.clear();
+    s.other_kind.clear();
+    let counts = |e: &ObstacleEntry| {
+        if let Some(tag) = e.as_obstacle().robot_tag() {
+            if tag.id == req.id || tag.priority.is_some_and(|p| p < req.priority) {
+                return false;
+            }
+        }
+        true
+    };
+    let is_circle = |e: &ObstacleEntry| {
+        matches!(
+            e,
+            ObstacleEntry::Circle(_)
+                | ObstacleEntry::BallRestriction(_)
+                | ObstacleEntry::OwnRobot(_)
+                | ObstacleEntry::Opponent(_)
+                | ObstacleEntry::Ball(_)
+        )
+    };
+    for e in obstacles.entries().iter().filter(|e| counts(e)) {
+        if is_circle(e) {
+            s.circle_kind.push(e.as_obstacle().kind());
+        } else {
+            s.other_kind.push(e.as_obstacle().kind());
+        }
+    }
+    s.n_circ = s.circle_kind.len().min(u16::MAX as usize);
+    s.circle_kind.truncate(s.n_circ);
+    s.n_other = s.other_kind.len();
+    s.circles.resize(n_steps * s.n_circ, Circle::default());
+    s.circle_box.resize(n_windows * s.n_circ, Aabb::EMPTY);
+    s.others.resize(n_steps * s.n_other, Shape::Empty);
+    let (mut jc, mut jo) = (0usize, 0usize);
+    for e in obstacles.entries().iter().filter(|e| counts(e)) {
+        if is_circle(e) {
+            if jc >= s.n_circ {
+                continue;
+            }
+            for k in 0..n_steps {
+                let t = k as f64 * params.collision_step;
+                let (center, radius) = match e.shape_at(t) {
+                    Shape::Circle { center, radius } => (center, radius),
+                    _ => (DVec2::ZERO, 0.0),
+                };
+                s.circles[k * s.n_circ + jc] = Circle {
+                    center,
+                    r2: radius * radius,
+                };
+                let b = &mut s.circle_box[(k / WINDOW) * s.n_circ + jc];
+                b.add_point(center - DVec2::splat(radius));
+                b.add_point(center + DVec2::splat(radius));
+                // The swept check of a window's first step reaches back one step.
+                if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < n_windows {
+                    let b = &mut s.circle_box[((k + 1) / WINDOW) * s.n_circ + jc];
+                    b.add_point(center - DVec2::splat(radius));
+                    b.add_point(center + DVec2::splat(radius));
+                }
+            }
+            jc += 1;
+        } else {
+            for k in 0..n_steps {
+                let t = k as f64 * params.collision_step;
+                s.others[k * s.n_other + jo] = e.shape_at(t);
+            }
+            jo += 1;
+        }
+    }
+    scratch.positions.clear();
+    scratch.positions.reserve(n_steps);
+    scratch.lists.resize(n_windows * s.n_circ, 0);
+    scratch.list_len.resize(n_windows, NOT_BUILT);
+    scratch.list_len.truncate(n_windows);
+    scratch.prefix.resize(n_steps, None);
+    scratch.prefix.truncate(n_steps);
+    scratch.step0 = None;
+    scratch.pending.clear();
+    if scratch.pending.capacity() < 256 {
+        scratch.pending.reserve(256);
+    }
+}
+
+/// The systematic intermediate destination number `i` (figure 2): rings of distances times
+/// angles `0, +step, -step, +2 step, ...` relative to the direction to the destination.
+pub(crate) fn systematic_destination(
+    p: &PlannerParams,
+    i: usize,
+    start: DVec2,
+    dir: DVec2,
+) -> DVec2 {
+    let na = p.num_angles.max(1) as usize;
+    let ia = i % na;
+    let id = i / na;
+    let m = ia.div_ceil(2) as f64;
+    let sign = if ia % 2 == 1 { 1.0 } else { -1.0 };
+    let angle = sign * m * p.angle_step;
+    let dist = p.distance_offset + id as f64 * p.distance_step;
+    start + DVec2::from_angle(angle).rotate(dir) * dist
+}
+
 pub(crate) fn plan(
     params: &PlannerParams,
     state: &mut State,
@@ -249,10 +694,10 @@ pub(crate) fn plan(
             let dt = now - then;
             if dt >= 0.0 && dt.is_finite() {
                 let s = prev.trajectory.state(dt);
-                if (s.pos - req.pos).length() <= params.reset_position_threshold
-                    && (s.vel - req.vel).length() <= params.reset_velocity_threshold
-                    && s.pos.is_finite()
+                if s.pos.is_finite()
                     && s.vel.is_finite()
+                    && (s.pos - req.pos).length() <= params.reset_position_threshold
+                    && (s.vel - req.vel).length() <= params.reset_velocity_threshold
                 {
                     start_pos = s.pos;
                     start_vel = s.vel;
@@ -263,82 +708,86 @@ pub(crate) fn plan(
     }
 
     let dest = project_destination(req.dest, obstacles, params.destination_clearance);
+    sample_obstacles(
+        params,
+        &mut state.sampled,
+        &mut state.scratch,
+        req,
+        obstacles,
+    );
 
-    // Obstacle shapes per step, with the priority map applied.
-    let n_steps = (params.collision_lookahead / params.collision_step + 1e-9).floor() as usize + 1;
-    state.shapes.clear();
-    state.kinds.clear();
-    let mut active = 0usize;
-    for e in obstacles.entries() {
-        if let Some(tag) = e.as_obstacle().robot_tag() {
-            if tag.id == req.id {
-                continue;
-            }
-            if let Some(p) = tag.priority {
-                if p < req.priority {
-                    continue;
-                }
-            }
-        }
-        active += 1;
-        state.kinds.push(e.as_obstacle().kind());
-    }
-    for k in 0..n_steps {
-        let t = k as f64 * params.collision_step;
-        for e in obstacles.entries() {
-            if let Some(tag) = e.as_obstacle().robot_tag() {
-                if tag.id == req.id || tag.priority.is_some_and(|p| p < req.priority) {
-                    continue;
-                }
-            }
-            state.shapes.push(e.shape_at(t));
-        }
-    }
-
+    let prune = !req.debug;
     let mut ctx = Ctx {
         params,
-        shapes: &state.shapes,
-        kinds: &state.kinds,
-        n_obstacles: active,
-        n_steps,
+        sampled: &state.sampled,
+        scratch: &mut state.scratch,
+        debug: if req.debug {
+            Some(&mut state.debug)
+        } else {
+            None
+        },
         dest,
         limits: req.limits,
+        start_pos,
+        start_vel,
+        prune,
+        bound_valid: start_vel.length() <= req.limits.vmax,
         counters: PlanCounters::default(),
-    };
-    let debug = req.debug;
-    let debug_rec = &mut state.debug;
-    let mut record = |r: &Rated| {
-        if debug {
-            debug_rec.push(DebugCandidate {
-                kind: r.kind,
-                intermediate_destination: r.intermediate.unwrap_or(dest),
-                t_switch: r.trajectory.t_switch(),
-                penalty: r.penalty,
-                collision: r.collision,
-            });
-        }
     };
 
     // Section 2.3: the direct trajectory first.
     let direct_traj = Traj2d::new(start_pos, start_vel, dest, req.limits)?;
+    // Traj2d::new scales a start speed slightly above vmax down; use what it used.
+    let start_vel = direct_traj.velocity(0.0);
+    ctx.start_vel = start_vel;
+    ctx.bound_valid = start_vel.length() <= req.limits.vmax + 1e-6;
     ctx.counters.trajectories_generated += 1;
     ctx.counters.candidates += 1;
     let direct = Composed2d::single(direct_traj);
-    let (pen, info) = ctx.rate(&direct, debug);
+    let (penalty, collision) = ctx.rate(&direct, 0);
     let direct = Rated {
         trajectory: direct,
         kind: CandidateKind::Direct,
         intermediate: None,
-        penalty: pen,
-        collision: info,
+        penalty,
+        collision,
     };
-    record(&direct);
+    ctx.record(&direct);
 
     let chosen = if direct.collision_free() {
         direct
     } else {
-        // Section 2.4: intermediate destinations.
-        let mut best = direct;
+        let bonus = params.hysteresis_bonus;
+        // Hysteresis first: the previous intermediate destination with the finer step. It is
+        // only chosen when not worse than the new best plus the bonus, and the new best is
+        // at most the direct penalty, so combinations above that need no stepping.
+        let mut previous: Option<Rated> = None;
+        // The finer switch grid runs through the previous switch time as seen from now, so
+        // the previous plan itself is one of the candidates.
+        let anchor = match (state.previous, req.time) {
+            (Some(prev), Some(now)) => prev
+                .time
+                .map(|then| prev.trajectory.t_switch() - (now - then)),
+            _ => None,
+        };
+        if let Some(p) = state.previous_intermediate {
+            let limit = direct.penalty.total + bonus;
+            ctx.along_intermediate(
+                p,
+                params.hysteresis_step,
+                anchor,
+                CandidateKind::Previous,
+                &mut previous,
+                &|b: &Option<Rated>| match b {
+                    Some(b) => b.penalty.total.min(limit + PRUNE_EPS * 2.0),
+                    None => limit + PRUNE_EPS * 2.0,
+                },
+            )?;
+        }
+        // Section 2.4: new intermediate destinations. A new candidate is only chosen when
+        // below both the best new one so far and the previous one minus the bonus.
+        let prev_limit = previous.map_or(f64::INFINITY, |r| r.penalty.total - bonus);
+        let mut best_new = Some(direct);
         let dir = {
             let d = dest - start_pos;
             let l = d.length();
@@ -348,65 +797,39 @@ pub(crate) fn plan(
                 DVec2::X
             }
         };
-        let n = params.num_intermediate_destinations();
         let mut rng =
             rand_chacha::ChaCha8Rng::seed_from_u64(params.random_seed.wrapping_add(state.calls));
+        let n = params.num_intermediate_destinations();
+        let threshold =
+            |b: &Option<Rated>| b.map_or(f64::INFINITY, |b| b.penalty.total).min(prev_limit);
         for i in 0..n {
             let p = match params.sampling {
-                Sampling::Systematic => {
-                    let ia = i % params.num_angles as usize;
-                    let id = i / params.num_angles as usize;
-                    // 0, +1, -1, +2, -2, ... angle steps
-                    let m = (ia as f64 / 2.0).ceil();
-                    let sign = if ia % 2 == 1 { 1.0 } else { -1.0 };
-                    let angle = sign * m * params.angle_step;
-                    let dist = params.distance_offset + id as f64 * params.distance_step;
-                    start_pos + DVec2::from_angle(angle).rotate(dir) * dist
-                }
+                Sampling::Systematic => systematic_destination(params, i, start_pos, dir),
                 Sampling::Random => {
                     let r_max = params.distance_offset
                         + (params.num_distances.max(1) - 1) as f64 * params.distance_step;
                     let angle: f64 = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-                    let dist: f64 = rng
-                        .random_range(params.distance_offset..=r_max.max(params.distance_offset));
+                    let dist: f64 = rng.random_range(params.distance_offset..=r_max);
                     start_pos + DVec2::from_angle(angle) * dist
                 }
             };
-            if let Some(r) = along_intermediate(
-                &mut ctx,
-                start_pos,
-                start_vel,
+            ctx.along_intermediate(
                 p,
                 params.switch_step,
+                None,
                 CandidateKind::Sampled,
-                best.penalty.total,
-                &mut record,
-            )? {
-                if r.penalty.total < best.penalty.total {
-                    best = r;
-                }
-            }
+                &mut best_new,
+                &threshold,
+            )?;
         }
-        // Hysteresis: the previous intermediate destination with a finer step.
-        if let Some(prev) = state.previous_intermediate {
-            if let Some(r) = along_intermediate(
-                &mut ctx,
-                start_pos,
-                start_vel,
-                prev,
-                params.hysteresis_step,
-                CandidateKind::Previous,
-                f64::INFINITY,
-                &mut record,
-            )? {
-                if best.penalty.total + params.hysteresis_bonus >= r.penalty.total {
-                    best = r;
-                }
-            }
+        let best_new = best_new.unwrap_or(direct);
+        match previous {
+            Some(prev) if best_new.penalty.total + bonus >= prev.penalty.total => prev,
+            _ => best_new,
         }
-        best
     };
 
+    let counters = ctx.counters;
     let safety = safety_verdict(params, &chosen, start_vel, req.limits);
     state.previous_intermediate = chosen.intermediate;
     state.previous = Some(Previous {
@@ -425,54 +848,8 @@ pub(crate) fn plan(
         penalty: chosen.penalty,
         collision: chosen.collision,
         safety,
-        counters: ctx.counters,
+        counters,
     })
-}
-
-/// Steps the switch time along the trajectory to `p` and returns the best combination,
-/// stopping at the first collision-free one (section 2.4).
-#[allow(clippy::too_many_arguments)]
-fn along_intermediate(
-    ctx: &mut Ctx<'_>,
-    start_pos: DVec2,
-    start_vel: DVec2,
-    p: DVec2,
-    switch_step: f64,
-    kind: CandidateKind,
-    _bound: f64,
-    record: &mut impl FnMut(&Rated),
-) -> Result<Option<Rated>, PlanError> {
-    let first = Traj2d::new(start_pos, start_vel, p, ctx.limits)?;
-    ctx.counters.trajectories_generated += 1;
-    let t1 = first.total_time();
-    let mut best: Option<Rated> = None;
-    let mut j = 1usize;
-    loop {
-        let t_s = j as f64 * switch_step;
-        if t_s > t1 + 1e-9 {
-            break;
-        }
-        let traj = Composed2d::new(first, t_s, ctx.dest, ctx.limits)?;
-        ctx.counters.trajectories_generated += 1;
-        ctx.counters.candidates += 1;
-        let (pen, info) = ctx.rate(&traj, false);
-        let r = Rated {
-            trajectory: traj,
-            kind,
-            intermediate: Some(p),
-            penalty: pen,
-            collision: info,
-        };
-        record(&r);
-        if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
-            best = Some(r);
-        }
-        if r.collision_free() {
-            break;
-        }
-        j += 1;
-    }
-    Ok(best)
 }
 
 /// Section 2.6: slow down or brake for a collision soon on the chosen trajectory.

@@ -1,0 +1,173 @@
+//! Replays planning frame by frame on the benchmark constellations, robot 0 following its
+//! plan exactly at 100 Hz, and prints per-call timing, trajectories per call, reach times
+//! and contacts.
+//!
+//! `cargo run --release -p sslplan-planner --example replay -- random 100 0`
+//! `cargo run --release -p sslplan-planner --example replay -- wall 1`
+
+use sslplan_planner::{
+    BallObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet, OpponentObstacle,
+    OwnRobotObstacle, PlanRequest, Planner, PlannerParams,
+};
+use sslplan_world::constellation::{random, wall, Constellation, Side};
+use sslplan_world::{BallModel, DVec2, Limits, ROBOT_RADIUS};
+use std::time::Instant;
+
+/// The obstacles of a constellation for robot 0.
+pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
+    set.clear();
+    set.push(FieldBorderObstacle::new(
+        c.field.playing_area(),
+        ROBOT_RADIUS,
+    ));
+    if let Some(d) = c.defense_area {
+        set.push(DefenseAreaObstacle::new(d));
+    }
+    for r in c.robots.iter().skip(1) {
+        match r.side {
+            Side::Own => set.push(OwnRobotObstacle::standing(r.id, r.pos)),
+            Side::Opponent => {
+                let mut o = OpponentObstacle::new(r.pos, DVec2::ZERO);
+                o.acc = env("OPP_ACC", o.acc);
+                o.horizon = env("OPP_HORIZON", o.horizon);
+                o.radius = env("OPP_RADIUS", o.radius);
+                set.push(o)
+            }
+        }
+    }
+    set.push(BallObstacle::new(
+        &BallModel::default(),
+        c.ball,
+        DVec2::ZERO,
+    ));
+}
+
+fn env(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let scenario = args.get(1).map(String::as_str).unwrap_or("random");
+    let runs: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
+    let seed0: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0);
+    let limits = Limits::new(3.0, 3.0).unwrap();
+    let dt = 0.01;
+    let time_limit = 30.0;
+    let mut set = ObstacleSet::with_capacity(40);
+    let (mut calls, mut sum_ms, mut sum_run_max, mut worst) = (0u64, 0.0, 0.0, 0.0f64);
+    let mut trajs = 0u64;
+    let mut max_trajs = 0u32;
+    let (mut cands, mut pruned, mut steps, mut checks, mut searches) =
+        (0u64, 0u64, 0u64, 0u64, 0u64);
+    let (mut reached, mut reach_sum, mut reach_min, mut reach_max) = (0u64, 0.0, f64::MAX, 0.0f64);
+    let mut contacts = 0u64;
+    let mut defense_entries = 0u64;
+    let mut slow = Vec::new();
+    for run in 0..runs {
+        let c = match scenario {
+            "wall" => wall(),
+            _ => random(seed0 + run),
+        };
+        obstacles(&c, &mut set);
+        let mut planner = Planner::new(PlannerParams::default());
+        let (mut pos, mut vel) = (c.start, DVec2::ZERO);
+        let mut t = 0.0;
+        let mut run_max = 0.0f64;
+        let mut in_contact = false;
+        let mut reached_at = None;
+        while t < time_limit {
+            let req = PlanRequest::new(0, pos, vel, c.dest, limits).at_time(t);
+            let t0 = Instant::now();
+            let res = planner.plan(&req, &set).expect("plan");
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            calls += 1;
+            sum_ms += ms;
+            run_max = run_max.max(ms);
+            trajs += res.counters.trajectories_generated as u64;
+            max_trajs = max_trajs.max(res.counters.trajectories_generated);
+            cands += res.counters.candidates as u64;
+            pruned += res.counters.candidates_pruned as u64;
+            steps += res.counters.steps as u64;
+            checks += res.counters.collision_checks as u64;
+            searches += (res.counters.candidates > 1) as u64;
+            if std::env::var("TRACE").is_ok() {
+                println!(
+                    "t {t:.2} pos ({:.2},{:.2}) v {:.2} kind {:?} pen {:.2} tt {:.2} col {:.2} fc {:.2} front {:.2} far {:.2} imd {:?} ts {:.2} cands {}",
+                    pos.x, pos.y, vel.length(), res.kind, res.penalty.total, res.penalty.total_time,
+                    res.penalty.collision, res.penalty.first_collision, res.penalty.front_collision,
+                    res.penalty.far_collision, res.intermediate_destination.map(|p| ((p.x * 100.0).round() / 100.0, (p.y * 100.0).round() / 100.0)),
+                    res.t_switch, res.counters.candidates
+                );
+            }
+            let s = res.trajectory.state(dt);
+            pos = s.pos;
+            vel = s.vel;
+            t += dt;
+            let touching = c.robots[1..]
+                .iter()
+                .any(|r| r.pos.distance(pos) < 2.0 * ROBOT_RADIUS);
+            if touching && !in_contact {
+                contacts += 1;
+            }
+            in_contact = touching;
+            if let Some(d) = c.defense_area {
+                if d.grown(ROBOT_RADIUS).contains(pos) {
+                    defense_entries += 1;
+                }
+            }
+            if pos.distance(c.dest) < 0.05 && vel.length() < 0.1 {
+                reached_at = Some(t);
+                break;
+            }
+        }
+        sum_run_max += run_max;
+        worst = worst.max(run_max);
+        if run_max > 2.0 {
+            slow.push(run);
+        }
+        match reached_at {
+            Some(rt) => {
+                if std::env::var("VERBOSE").is_ok() {
+                    println!("run {run}: {rt:.2} s");
+                }
+                reached += 1;
+                reach_sum += rt;
+                reach_min = reach_min.min(rt);
+                reach_max = reach_max.max(rt);
+                if rt > 7.0 {
+                    println!("run {run}: slow reach {rt:.2} s");
+                }
+            }
+            None => println!("run {run}: not reached, at {pos:?}"),
+        }
+    }
+    println!(
+        "{scenario}: {runs} runs, reached {reached}, reach min/avg/max {:.2}/{:.2}/{:.2} s, contacts {contacts}, defense entries {defense_entries}",
+        reach_min,
+        reach_sum / reached.max(1) as f64,
+        reach_max
+    );
+    println!(
+        "planning per call: avg {:.4} ms, avg of run max {:.3} ms, worst {:.3} ms over {calls} calls; trajectories/call avg {:.1} max {max_trajs}",
+        sum_ms / calls as f64,
+        sum_run_max / runs as f64,
+        worst,
+        trajs as f64 / calls as f64
+    );
+    let n = calls as f64;
+    println!(
+        "per call: candidates {:.1}, pruned {:.1}, steps {:.1}, checks {:.1}; searching calls {:.1} %",
+        cands as f64 / n,
+        pruned as f64 / n,
+        steps as f64 / n,
+        checks as f64 / n,
+        100.0 * searches as f64 / n
+    );
+    if !slow.is_empty() {
+        println!("runs with a call above 2 ms: {slow:?}");
+    }
+}
