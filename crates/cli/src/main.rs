@@ -5,6 +5,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod evaluate;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -22,6 +23,9 @@ enum Command {
     Traj(traj::Args),
     /// Benchmarks (`sslplan bench traj`).
     Bench(bench::Args),
+    /// The paper's evaluation on the built-in simulator: `random` (1000 crowded
+    /// constellations), `wall`, `rows` (16 vs 16) or a scenario file.
+    Evaluate(evaluate::Args),
 }
 
 fn main() -> Result<()> {
@@ -29,5 +33,6 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
     }
 }

@@ -13,3 +13,4 @@ pub mod sim;
 pub use sim::{RunResult, Sim, SimConfig};
 pub mod eval;
 pub use eval::{evaluate, Evaluation, Summary};
+pub mod figures;

@@ -12,9 +12,10 @@ use sslplan_planner::{
 use sslplan_trajectory::Composed2d;
 use sslplan_world::{BallTrajectory, Field, ROBOT_RADIUS};
 
-/// The field border obstacle keeps a robot's center this far inside the boundary walls (m):
-/// the robot's radius plus 5 cm.
-pub const BORDER_MARGIN: f64 = ROBOT_RADIUS + 0.05;
+/// The field border obstacle keeps a robot's center this far inside the field lines (m):
+/// the robot's radius, so the whole robot stays on the field (the benchmarks are posed on
+/// the field, and the run-off area is not for driving through).
+pub const BORDER_MARGIN: f64 = ROBOT_RADIUS;
 
 /// A team's view of the world at one tick.
 #[derive(Debug, Clone)]

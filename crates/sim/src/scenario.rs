@@ -3,6 +3,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use sslplan_trajectory::Limits;
+use sslplan_world::constellation::{self, Constellation};
 use sslplan_world::{Field, ROBOT_RADIUS};
 
 /// The two teams as the simulator sees them: `Own` is the team whose robot 0 the benchmarks
@@ -273,6 +274,59 @@ impl Scenario {
     }
 }
 
+/// A benchmark constellation as a scenario: robot 0 planner-controlled from `start` to
+/// `dest` with [`DEFAULT_LIMITS`], every other robot standing still, the ball at rest, the
+/// defense areas as obstacles when the constellation has one.
+pub fn from_constellation(c: &Constellation) -> Scenario {
+    let robots = c
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let side = match r.side {
+                constellation::Side::Own => Side::Own,
+                constellation::Side::Opponent => Side::Opponent,
+            };
+            let motion = if i == 0 {
+                Motion::Planned {
+                    dest: c.dest,
+                    limits: DEFAULT_LIMITS,
+                }
+            } else {
+                Motion::ConstantVelocity
+            };
+            RobotSetup {
+                id: r.id,
+                side,
+                start: r.pos,
+                start_vel: DVec2::ZERO,
+                motion,
+            }
+        })
+        .collect();
+    Scenario {
+        field: c.field,
+        defense_areas: c.defense_area.is_some(),
+        robots,
+        ball: Some(BallSetup {
+            pos: c.ball,
+            vel: DVec2::ZERO,
+        }),
+        time_limit_s: DEFAULT_TIME_LIMIT_S,
+    }
+}
+
+/// The paper's random crowded constellation number `seed` (section 2.7, figure 4; see
+/// [`sslplan_world::constellation::random`]).
+pub fn random(seed: u64) -> Scenario {
+    from_constellation(&constellation::random(seed))
+}
+
+/// The wall of figure 5 (see [`sslplan_world::constellation::wall`]).
+pub fn wall() -> Scenario {
+    from_constellation(&constellation::wall())
+}
+
 /// The `rows` scenario (the paper's 16 vs 16 video): two teams of `per_team` (at most 16)
 /// planner-controlled robots on a Division A field. Each team starts spread over its own
 /// half on a jittered 4 x 4 grid drawn from `seed`, and every robot is sent to a slot of a row on
@@ -344,6 +398,31 @@ mod tests {
         }
         assert_eq!(rows(7, 16), rows(7, 16));
         assert_ne!(rows(7, 16), rows(8, 16));
+    }
+
+    #[test]
+    fn benchmark_scenarios_are_valid_and_deterministic() {
+        for seed in 0..50 {
+            let s = random(seed);
+            s.validate().unwrap();
+            assert_eq!(s, random(seed));
+            assert_eq!(s.planned_indices().collect::<Vec<_>>(), vec![0]);
+            assert_eq!(s.robots[0].start, DVec2::new(-5.75, -4.25));
+            assert_eq!(s.robots[0].dest(), Some(DVec2::new(-0.25, 4.25)));
+            let own = s.robots.iter().filter(|r| r.side == Side::Own).count();
+            assert_eq!((own, s.robots.len()), (16, 32));
+            assert!(s.robots.iter().all(|r| r.start_vel == DVec2::ZERO));
+            assert!(s.defense_areas);
+        }
+        assert_ne!(random(1), random(2));
+        let w = wall();
+        w.validate().unwrap();
+        assert_eq!(w.robots.len(), 32);
+        for k in 0..31 {
+            let p = w.robots[k + 1].start;
+            assert!((p.x + 3.0).abs() < 1e-12);
+            assert!((p.y - (-4.41 + 0.25 * k as f64)).abs() < 1e-9);
+        }
     }
 
     #[test]
