@@ -30,7 +30,8 @@ use glam::DVec2;
 use sslplan_world::{Field, Rect, BALL_RADIUS, ROBOT_RADIUS};
 use std::path::Path;
 use tiny_skia::{
-    Color as SkColor, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Stroke, Transform,
+    Color as SkColor, FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, Stroke,
+    Transform,
 };
 
 /// Errors of the drawing crate.
@@ -196,6 +197,8 @@ pub struct Canvas {
     view_h_px: u32,
     band_px: u32,
     legend_cursor_y: u32,
+    /// Limits world drawing to the view (not the band).
+    clip: Mask,
 }
 
 impl std::fmt::Debug for Canvas {
@@ -240,6 +243,11 @@ impl Canvas {
         let mut pixmap = Pixmap::new(w, h + band_px)
             .ok_or_else(|| DrawError::InvalidCanvas(format!("{w} x {h} px")))?;
         pixmap.fill(colors::DARK.sk());
+        let mut data = vec![0u8; (w * (h + band_px)) as usize];
+        data[..(w * h) as usize].fill(255);
+        let clip = tiny_skia::IntSize::from_wh(w, h + band_px)
+            .and_then(|size| Mask::from_vec(data, size))
+            .ok_or_else(|| DrawError::InvalidCanvas(format!("{w} x {h} px mask")))?;
         Ok(Canvas {
             pixmap,
             view,
@@ -247,6 +255,7 @@ impl Canvas {
             view_h_px: h,
             band_px,
             legend_cursor_y: h + 6,
+            clip,
         })
     }
 
@@ -303,13 +312,18 @@ impl Canvas {
         }
     }
 
-    /// Fills the whole view area (not the band) with one colour.
+    /// Fills the whole view area (not the band) with one colour. World drawing (everything
+    /// but the title, band text, legend and colour bar) is clipped to the view.
     pub fn fill_view(&mut self, color: Color) {
         if let Some(r) =
             tiny_skia::Rect::from_xywh(0.0, 0.0, self.width() as f32, self.view_h_px as f32)
         {
-            self.pixmap
-                .fill_rect(r, &Self::paint(color), Transform::identity(), None);
+            self.pixmap.fill_rect(
+                r,
+                &Self::paint(color),
+                Transform::identity(),
+                Some(&self.clip),
+            );
         }
     }
 
@@ -318,8 +332,12 @@ impl Canvas {
         let (x0, y0) = self.to_px(DVec2::new(r.min.x, r.max.y));
         let (x1, y1) = self.to_px(DVec2::new(r.max.x, r.min.y));
         if let Some(rr) = tiny_skia::Rect::from_ltrb(x0, y0, x1, y1) {
-            self.pixmap
-                .fill_rect(rr, &Self::paint(color), Transform::identity(), None);
+            self.pixmap.fill_rect(
+                rr,
+                &Self::paint(color),
+                Transform::identity(),
+                Some(&self.clip),
+            );
         }
     }
 
@@ -360,7 +378,7 @@ impl Canvas {
                 &Self::paint(color),
                 &Self::stroke(width_px),
                 Transform::identity(),
-                None,
+                Some(&self.clip),
             );
         }
     }
@@ -382,8 +400,13 @@ impl Canvas {
             let mut s = Self::stroke(width_px);
             s.line_cap = LineCap::Butt;
             s.dash = tiny_skia::StrokeDash::new(vec![dash.max(1.0), dash.max(1.0)], 0.0);
-            self.pixmap
-                .stroke_path(&path, &Self::paint(color), &s, Transform::identity(), None);
+            self.pixmap.stroke_path(
+                &path,
+                &Self::paint(color),
+                &s,
+                Transform::identity(),
+                Some(&self.clip),
+            );
         }
     }
 
@@ -408,7 +431,7 @@ impl Canvas {
                 &Self::paint(color),
                 FillRule::Winding,
                 Transform::identity(),
-                None,
+                Some(&self.clip),
             );
         }
     }
@@ -421,7 +444,7 @@ impl Canvas {
                 &Self::paint(color),
                 &Self::stroke(width_px),
                 Transform::identity(),
-                None,
+                Some(&self.clip),
             );
         }
     }
@@ -434,7 +457,7 @@ impl Canvas {
                 &Self::paint(color),
                 FillRule::Winding,
                 Transform::identity(),
-                None,
+                Some(&self.clip),
             );
         }
     }
@@ -521,7 +544,7 @@ impl Canvas {
             let h = (GLYPH_PX * scale) as f32;
             let dark = team.r as u32 + team.g as u32 > 300;
             let color = if dark { colors::BLACK } else { colors::WHITE };
-            self.text_px(x - w / 2.0, y - h / 2.0, &s, color, scale);
+            self.glyphs(x - w / 2.0, y - h / 2.0, &s, color, scale, true);
         }
     }
 
@@ -535,7 +558,7 @@ impl Canvas {
                 &Self::paint(colors::BLACK),
                 &Self::stroke(1.0),
                 Transform::identity(),
-                None,
+                Some(&self.clip),
             );
         }
     }
@@ -543,6 +566,10 @@ impl Canvas {
     /// Bitmap text with its top-left corner at pixel `(x, y)`, glyphs scaled by `scale`
     /// (1 = 8 px). Characters outside basic ASCII are drawn as `?`.
     pub fn text_px(&mut self, x: f32, y: f32, text: &str, color: Color, scale: u32) {
+        self.glyphs(x, y, text, color, scale, false);
+    }
+
+    fn glyphs(&mut self, x: f32, y: f32, text: &str, color: Color, scale: u32, clipped: bool) {
         let scale = scale.max(1) as f32;
         let paint = Self::paint(color);
         let mut pen_x = x;
@@ -560,8 +587,9 @@ impl Canvas {
                             scale,
                             scale,
                         ) {
+                            let clip = clipped.then_some(&self.clip);
                             self.pixmap
-                                .fill_rect(r, &paint, Transform::identity(), None);
+                                .fill_rect(r, &paint, Transform::identity(), clip);
                         }
                     }
                 }
@@ -577,14 +605,22 @@ impl Canvas {
             return;
         }
         let (x, y) = self.to_px(p);
-        self.text_px(x + 1.0, y + 1.0, text, colors::BLACK, scale);
-        self.text_px(x, y, text, color, scale);
+        self.glyphs(x + 1.0, y + 1.0, text, colors::BLACK, scale, true);
+        self.glyphs(x, y, text, color, scale, true);
     }
 
-    /// A title line in the top-left corner of the view, on a dark box.
+    /// A title line in the top-left corner of the view, on a dark box; drawn at double size
+    /// when it fits the width.
     pub fn title(&mut self, text: &str) {
-        let w = (text.chars().count() as u32 * GLYPH_PX * 2 + 12) as f32;
-        if let Some(r) = tiny_skia::Rect::from_xywh(0.0, 0.0, w, 26.0) {
+        let chars = text.chars().count() as u32;
+        let scale = if chars * GLYPH_PX * 2 + 12 <= self.width() {
+            2
+        } else {
+            1
+        };
+        let w = (chars * GLYPH_PX * scale + 12) as f32;
+        let h = (GLYPH_PX * scale + 10) as f32;
+        if let Some(r) = tiny_skia::Rect::from_xywh(0.0, 0.0, w, h) {
             self.pixmap.fill_rect(
                 r,
                 &Self::paint(with_alpha(colors::DARK, 0.8)),
@@ -592,15 +628,18 @@ impl Canvas {
                 None,
             );
         }
-        self.text_px(6.0, 5.0, text, colors::WHITE, 2);
+        self.text_px(6.0, 5.0, text, colors::WHITE, scale);
     }
 
-    /// A line of text in the band below the view (written below what the band already
-    /// holds).
+    /// Text in the band below the view, below what the band already holds, wrapped at
+    /// spaces to the picture width.
     pub fn band_text(&mut self, text: &str) {
-        let y = self.legend_cursor_y as f32;
-        self.text_px(8.0, y, text, colors::WHITE, 1);
-        self.legend_cursor_y += GLYPH_PX + 6;
+        let max_chars = ((self.width().saturating_sub(16)) / GLYPH_PX).max(1) as usize;
+        for line in wrap(text, max_chars) {
+            let y = self.legend_cursor_y as f32;
+            self.text_px(8.0, y, &line, colors::WHITE, 1);
+            self.legend_cursor_y += GLYPH_PX + 5;
+        }
     }
 
     fn symbol_px(&mut self, x: f32, y: f32, s: Symbol) {
@@ -762,6 +801,41 @@ impl Canvas {
     }
 }
 
+/// Splits `text` into lines of at most `max_chars` characters, at spaces where possible.
+pub fn wrap(text: &str, max_chars: usize) -> Vec<String> {
+    let max_chars = max_chars.max(1);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let mut word = word.to_string();
+        loop {
+            let need = line.chars().count() + usize::from(!line.is_empty()) + word.chars().count();
+            if need <= max_chars {
+                if !line.is_empty() {
+                    line.push(' ');
+                }
+                line.push_str(&word);
+                break;
+            }
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+                continue;
+            }
+            // A word longer than a line: cut it.
+            let head: String = word.chars().take(max_chars).collect();
+            word = word.chars().skip(max_chars).collect();
+            lines.push(head);
+            if word.is_empty() {
+                break;
+            }
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -825,6 +899,19 @@ mod tests {
             .sum();
         assert_eq!(lit as u32, expected);
         assert!(expected > 0);
+    }
+
+    #[test]
+    fn wrap_keeps_words_and_width() {
+        let text = "the quick brown fox jumps over the lazy dog abcdefghijklmnop";
+        let lines = wrap(text, 10);
+        assert!(lines.iter().all(|l| l.chars().count() <= 10), "{lines:?}");
+        // No characters lost: joining gives back the text without spaces.
+        let joined: String = lines.concat().split(' ').collect();
+        let orig: String = text.split(' ').collect();
+        assert_eq!(joined, orig);
+        assert_eq!(lines[0], "the quick");
+        assert_eq!(wrap("", 5), Vec::<String>::new());
     }
 
     #[test]

@@ -1,15 +1,505 @@
-//! The paper's figures 2 to 5 drawn from our planner.
+//! The paper's figures 2 to 5, drawn from our planner on the built-in simulator:
+//!
+//! * `fig2_intermediate_destinations.png`: the systematic intermediate destinations around
+//!   robot 0 in a random constellation, each bordered green when a collision-free candidate
+//!   goes through it and red otherwise;
+//! * `fig3_planning_call.png`: one planning call up close: intermediate destinations, one
+//!   ring per switch time coloured by the candidate's penalty, the best eight trajectories,
+//!   the selected intermediate destination, the obstacle zones;
+//! * `fig4_random_constellation.png`: a crowded random constellation with the selected
+//!   trajectory, its collision-checked part (lookahead) and unchecked part, and the detected
+//!   collision marked;
+//! * `fig5_wall.png`: the wall with the path robot 0 drove.
+//!
+//! Everything is to scale; each picture has a title and a legend.
 
 use crate::eval::Evaluation;
-use crate::sim::RunResult;
+use crate::scenario::{self, Side};
+use crate::sim::{RunResult, Sim, SimConfig};
+use glam::DVec2;
+use sslplan_draw::{color_scale, colors, with_alpha, Canvas, Color, DrawError, Legend, Symbol};
+use sslplan_planner::{CandidateKind, DebugCandidate, ObstacleSet, PlanResult, Shape};
+use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+use sslplan_world::{Rect, ROBOT_RADIUS};
 use std::path::{Path, PathBuf};
 
-/// Writes the figures into `dir`; returns the files written.
+/// Pixels per metre of the field-half pictures.
+const PX_PER_M: f64 = 90.0;
+
+fn team_color(side: Side) -> Color {
+    match side {
+        Side::Own => colors::YELLOW,
+        Side::Opponent => colors::BLUE,
+    }
+}
+
+/// The half of the field the benchmarks use, with a little run-off around it.
+fn half_view() -> Rect {
+    Rect::from_corners(DVec2::new(-6.25, -4.75), DVec2::new(0.25, 4.75))
+}
+
+/// Points along a trajectory from `t0` to `t1` (s), every `step` s, both ends included.
+pub fn sample(traj: &Composed2d, t0: f64, t1: f64, step: f64) -> Vec<DVec2> {
+    let mut pts = Vec::new();
+    let valid = t1 >= t0 && step > 0.0 && t0.is_finite() && t1.is_finite();
+    if !valid {
+        return pts;
+    }
+    let n = ((t1 - t0) / step).ceil() as usize;
+    for i in 0..=n.min(100_000) {
+        pts.push(traj.position((t0 + i as f64 * step).min(t1)));
+    }
+    pts
+}
+
+/// The candidate's two-part trajectory, rebuilt from the debug record.
+fn candidate_trajectory(
+    res: &PlanResult,
+    c: &DebugCandidate,
+    limits: Limits,
+) -> Option<Composed2d> {
+    match c.kind {
+        CandidateKind::Direct => Traj2d::new(res.start_pos, res.start_vel, res.dest, limits)
+            .ok()
+            .map(Composed2d::single),
+        _ => {
+            let first = Traj2d::new(
+                res.start_pos,
+                res.start_vel,
+                c.intermediate_destination,
+                limits,
+            )
+            .ok()?;
+            Composed2d::new(first, c.t_switch, res.dest, limits).ok()
+        }
+    }
+}
+
+/// Obstacle zones at time `t` (s): circles and rectangles shaded, the outside of the border
+/// darkened.
+fn draw_obstacles(c: &mut Canvas, set: &ObstacleSet, t: f64) {
+    for e in set.entries() {
+        match e.shape_at(t) {
+            Shape::Circle { center, radius } => c.disc(center, radius, colors::OBSTACLE),
+            Shape::Rect { rect, margin } => {
+                c.fill_rect(rect, colors::OBSTACLE);
+                if margin > 0.0 {
+                    // The margin band (rounded corners drawn square).
+                    let g = rect.grown(margin);
+                    for r in [
+                        Rect::from_corners(g.min, DVec2::new(g.max.x, rect.min.y)),
+                        Rect::from_corners(DVec2::new(g.min.x, rect.max.y), g.max),
+                        Rect::from_corners(
+                            DVec2::new(g.min.x, rect.min.y),
+                            DVec2::new(rect.min.x, rect.max.y),
+                        ),
+                        Rect::from_corners(
+                            DVec2::new(rect.max.x, rect.min.y),
+                            DVec2::new(g.max.x, rect.max.y),
+                        ),
+                    ] {
+                        c.fill_rect(r, with_alpha(colors::OBSTACLE, 0.2));
+                    }
+                }
+            }
+            Shape::Outside { rect } => {
+                let big = rect.grown(50.0);
+                for r in [
+                    Rect::from_corners(big.min, DVec2::new(big.max.x, rect.min.y)),
+                    Rect::from_corners(DVec2::new(big.min.x, rect.max.y), big.max),
+                    Rect::from_corners(
+                        DVec2::new(big.min.x, rect.min.y),
+                        DVec2::new(rect.min.x, rect.max.y),
+                    ),
+                    Rect::from_corners(
+                        DVec2::new(rect.max.x, rect.min.y),
+                        DVec2::new(big.max.x, rect.max.y),
+                    ),
+                ] {
+                    c.fill_rect(r, with_alpha(colors::BLACK, 0.25));
+                }
+            }
+            Shape::Empty => {}
+        }
+    }
+}
+
+fn draw_world(c: &mut Canvas, sim: &Sim) {
+    c.field(&sim.scenario().field);
+    for b in sim.bodies() {
+        c.robot(b.pos, Some(b.id), team_color(b.side));
+    }
+    if let Some(p) = sim.ball_pos() {
+        c.ball(p);
+    }
+}
+
+fn destination_marker(c: &mut Canvas, p: DVec2) {
+    c.ring(p, ROBOT_RADIUS, colors::YELLOW, 3.0);
+    c.cross(p, 5.0, colors::YELLOW, 2.0);
+}
+
+/// What [`find_call`] finds: the simulation at the tick, the debug plan of robot 0, its
+/// candidates and the obstacles.
+type Call = (Sim, PlanResult, Vec<DebugCandidate>, ObstacleSet);
+
+/// Steps a simulation of `scenario` until robot 0's plan searches intermediate destinations
+/// and `wanted` holds for the simulation and the plan; returns the simulation at that tick
+/// and the debug plan. Falls back to the first searching call (or the last call) when none
+/// qualifies within `max_ticks`.
+fn find_call(
+    scenario: &crate::Scenario,
+    config: SimConfig,
+    max_ticks: usize,
+    wanted: impl Fn(&Sim, &PlanResult) -> bool,
+) -> Option<Call> {
+    let mut sim = Sim::new(scenario, config, 0);
+    let mut fallback: Option<Call> = None;
+    for _ in 0..max_ticks {
+        if let Some((res, cands, set)) = sim.debug_plan(0) {
+            let searched = res.kind != CandidateKind::Direct;
+            if searched && wanted(&sim, &res) {
+                return Some((sim, res, cands, set));
+            }
+            let keep = match &fallback {
+                None => true,
+                Some((_, r, _, _)) => r.kind == CandidateKind::Direct,
+            };
+            if keep {
+                fallback = Some((clone_sim(&sim), res, cands, set));
+            }
+        }
+        if sim.finished() {
+            break;
+        }
+        sim.step();
+    }
+    fallback
+}
+
+fn clone_sim(sim: &Sim) -> Sim {
+    sim.clone()
+}
+
+/// Intermediate destinations of the record with their best candidate's penalty and whether
+/// a collision-free candidate goes through them.
+fn destinations(cands: &[DebugCandidate]) -> Vec<(DVec2, f64, bool)> {
+    let mut out: Vec<(DVec2, f64, bool)> = Vec::new();
+    for c in cands.iter().filter(|c| c.kind == CandidateKind::Sampled) {
+        let free = c.penalty.collision == 0.0;
+        match out
+            .iter_mut()
+            .find(|(p, _, _)| (*p - c.intermediate_destination).length() < 1e-9)
+        {
+            Some(e) => {
+                e.1 = e.1.min(c.penalty.total);
+                e.2 |= free;
+            }
+            None => out.push((c.intermediate_destination, c.penalty.total, free)),
+        }
+    }
+    out
+}
+
+fn figure2(
+    path: &Path,
+    sim: &Sim,
+    res: &PlanResult,
+    cands: &[DebugCandidate],
+) -> Result<(), DrawError> {
+    let mut c = Canvas::new(half_view(), PX_PER_M, 150)?;
+    draw_world(&mut c, sim);
+    let start = res.start_pos;
+    c.line(start, res.dest, with_alpha(colors::WHITE, 0.6), 1.5);
+    destination_marker(&mut c, res.dest);
+    let dests = destinations(cands);
+    for (p, _, free) in &dests {
+        c.dot(*p, 7.0, if *free { colors::GREEN } else { colors::RED });
+        c.dot(*p, 4.5, colors::LIGHT_BLUE);
+    }
+    c.robot(start, Some(0), colors::YELLOW);
+    c.ring(start, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
+    c.title("Fig. 2: systematic intermediate destinations");
+    let n_free = dests.iter().filter(|d| d.2).count();
+    c.band_text(&format!(
+        "{} intermediate destinations around robot 0 (yellow 0), oriented towards the destination:",
+        dests.len()
+    ));
+    c.band_text("angles 0, +-0.4, +-0.8 ... rad, distances 0.1, 1.1, 2.1, 3.1 m (to scale).");
+    c.band_text(&format!(
+        "{n_free} of them lead to a collision-free candidate (green border), the others do not (red)."
+    ));
+    let mut l = Legend::new();
+    l.add(Symbol::Dot(colors::LIGHT_BLUE), "intermediate destination")
+        .add(Symbol::Ring(colors::GREEN), "collision-free via it")
+        .add(Symbol::Ring(colors::RED), "only colliding via it")
+        .add(Symbol::Ring(colors::YELLOW), "destination")
+        .add(Symbol::Robot(colors::YELLOW), "own")
+        .add(Symbol::Robot(colors::BLUE), "opponent")
+        .add(Symbol::Dot(colors::BALL), "ball");
+    c.legend(&l);
+    c.save_png(path)
+}
+
+fn figure3(
+    path: &Path,
+    sim: &Sim,
+    res: &PlanResult,
+    cands: &[DebugCandidate],
+    set: &ObstacleSet,
+    limits: Limits,
+    params: &sslplan_planner::PlannerParams,
+) -> Result<(), DrawError> {
+    let start = res.start_pos;
+    let reach = params.distance_offset
+        + params.distance_step * (params.num_distances.max(1) - 1) as f64
+        + 0.6;
+    let view = Rect::from_corners(start - DVec2::splat(reach), start + DVec2::splat(reach));
+    let mut c = Canvas::new(view, 110.0, 150)?;
+    c.fill_view(colors::DARK);
+    draw_world(&mut c, sim);
+    draw_obstacles(&mut c, set, 0.0);
+    destination_marker(&mut c, res.dest);
+    let sampled: Vec<&DebugCandidate> = cands
+        .iter()
+        .filter(|c| c.kind != CandidateKind::Direct)
+        .collect();
+    let best = sampled
+        .iter()
+        .map(|c| c.penalty.total)
+        .fold(f64::INFINITY, f64::min);
+    let worst = sampled
+        .iter()
+        .map(|c| c.penalty.total)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let span = (worst - best).max(1e-6);
+    // Rings: one per switch time around the intermediate destination, radius growing with
+    // the switch time, coloured by penalty (green best, red worst of this call).
+    for cand in &sampled {
+        let r = 0.025 + 0.015 * (cand.t_switch / params.switch_step.max(1e-3));
+        let col = color_scale((cand.penalty.total - best) / span);
+        c.ring(cand.intermediate_destination, r.min(0.45), col, 1.5);
+    }
+    for (p, _, _) in destinations(cands) {
+        c.dot(p, 4.0, colors::LIGHT_BLUE);
+    }
+    // The best eight trajectories, best drawn last (on top).
+    let mut ranked: Vec<&DebugCandidate> = cands.iter().collect();
+    ranked.sort_by(|a, b| a.penalty.total.total_cmp(&b.penalty.total));
+    ranked.truncate(8);
+    for (i, cand) in ranked.iter().enumerate().rev() {
+        if let Some(traj) = candidate_trajectory(res, cand, limits) {
+            let pts = sample(&traj, 0.0, traj.total_time(), 0.02);
+            c.polyline(&pts, color_scale(i as f64 / 7.0), 2.5);
+        }
+    }
+    if let Some(p) = res.intermediate_destination {
+        c.ring(p, 0.12, colors::MAGENTA, 3.0);
+        c.dot(p, 5.0, colors::MAGENTA);
+    }
+    c.robot(start, Some(0), colors::YELLOW);
+    c.ring(start, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
+    c.title("Fig. 3: one planning call");
+    c.band_text(&format!(
+        "Robot 0 at ({:.2}, {:.2}) m, t = {:.2} s; {} candidates rated, {} trajectories generated.",
+        start.x,
+        start.y,
+        sim.time(),
+        cands.len(),
+        res.counters.trajectories_generated
+    ));
+    c.band_text(&format!(
+        "Rings: one per switch time ({} s steps) around each intermediate destination, larger = later;",
+        params.switch_step
+    ));
+    c.band_text("fewer rings where stepping stopped at the first collision-free candidate.");
+    c.color_bar(
+        &format!("{best:.2} s"),
+        &format!("{worst:.2} s"),
+        "candidate penalty (rings); best 8 trajectories likewise",
+    );
+    let mut l = Legend::new();
+    l.add(Symbol::Ring(colors::WHITE), "robot 0 now")
+        .add(Symbol::Ring(colors::MAGENTA), "selected intermediate dest.")
+        .add(Symbol::Dot(colors::LIGHT_BLUE), "intermediate destination")
+        .add(Symbol::Ring(colors::YELLOW), "destination")
+        .add(Symbol::Box(colors::OBSTACLE), "obstacle zones at t = 0");
+    c.legend(&l);
+    c.save_png(path)
+}
+
+fn figure4(
+    path: &Path,
+    sim: &Sim,
+    res: &PlanResult,
+    set: &ObstacleSet,
+    lookahead: f64,
+    executed: &[DVec2],
+) -> Result<(), DrawError> {
+    let mut c = Canvas::new(half_view(), PX_PER_M, 150)?;
+    draw_world(&mut c, sim);
+    draw_obstacles(&mut c, set, 0.0);
+    c.polyline(executed, with_alpha(colors::WHITE, 0.8), 1.5);
+    let traj = res.trajectory;
+    let t_end = traj.total_time();
+    let t_checked = lookahead.min(t_end);
+    c.polyline(&sample(&traj, 0.0, t_checked, 0.02), colors::GREEN, 3.5);
+    if t_end > t_checked {
+        c.polyline(&sample(&traj, t_checked, t_end, 0.02), colors::ORANGE, 3.5);
+    }
+    destination_marker(&mut c, res.dest);
+    if let Some(p) = res.intermediate_destination {
+        c.ring(p, 0.1, colors::MAGENTA, 3.0);
+        c.dot(p, 4.0, colors::MAGENTA);
+    }
+    let collision = res.collision.first_collision_time;
+    if let Some(tc) = collision {
+        let p = traj.position(tc);
+        c.cross(p, 9.0, colors::RED, 3.5);
+        c.ring(p, 0.2, colors::RED, 2.5);
+    }
+    c.ring(res.start_pos, ROBOT_RADIUS + 0.05, colors::WHITE, 2.0);
+    c.title("Fig. 4: random crowded constellation");
+    c.band_text(&format!(
+        "t = {:.2} s into the run; selected trajectory {:.2} s long, penalty {:.2} s; {}.",
+        sim.time(),
+        t_end,
+        res.penalty.total,
+        match collision {
+            Some(tc) => format!("collision detected {tc:.1} s ahead"),
+            None => "no collision within the lookahead".into(),
+        }
+    ));
+    c.band_text(&format!(
+        "Green: the first {lookahead} s, checked for collisions; orange: not checked (beyond the lookahead)."
+    ));
+    let mut l = Legend::new();
+    l.add(Symbol::Line(colors::GREEN), "checked part")
+        .add(Symbol::Line(colors::ORANGE), "unchecked part")
+        .add(Symbol::Cross(colors::RED), "detected collision")
+        .add(Symbol::Ring(colors::MAGENTA), "intermediate dest.")
+        .add(Symbol::Line(colors::WHITE), "driven so far")
+        .add(Symbol::Ring(colors::YELLOW), "destination")
+        .add(Symbol::Box(colors::OBSTACLE), "obstacle zones")
+        .add(Symbol::Robot(colors::YELLOW), "own")
+        .add(Symbol::Robot(colors::BLUE), "opponent");
+    c.legend(&l);
+    c.save_png(path)
+}
+
+fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result<(), DrawError> {
+    let s = scenario::wall();
+    let sim = Sim::new(&s, config, 0);
+    let mut c = Canvas::new(half_view(), PX_PER_M, 120)?;
+    draw_world(&mut c, &sim);
+    let path_pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
+    // Colour the path by time: green at the start to red at the end.
+    let n = path_pts.len();
+    let chunk = 25;
+    let mut i = 0;
+    while i + 1 < n {
+        let j = (i + chunk).min(n - 1);
+        c.polyline(
+            &path_pts[i..=j],
+            color_scale(i as f64 / (n.max(2) - 1) as f64),
+            2.0,
+        );
+        i = j;
+    }
+    if let Some(p) = path_pts.last() {
+        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
+    }
+    if let Some(d) = s.robots[0].dest() {
+        destination_marker(&mut c, d);
+    }
+    c.title("Fig. 5: a wall of robots");
+    let outcome = match run.reach_time() {
+        Some(t) => format!("reached the destination after {t:.2} s"),
+        None => format!(
+            "did not reach within {:.0} s ({:.2} m short at the end)",
+            s.time_limit_s,
+            run.final_distance.first().copied().unwrap_or(f64::NAN)
+        ),
+    };
+    c.band_text(&format!(
+        "Robot 0 from (-4.5, -2.0) to (-1.5, -2.0): {outcome}."
+    ));
+    c.band_text("31 robots at x = -3.0 m, 0.25 m apart; the only gap is at the top edge.");
+    let mut l = Legend::new();
+    l.add(Symbol::Line(colors::GREEN), "path, start")
+        .add(Symbol::Line(colors::RED), "path, end")
+        .add(Symbol::Ring(colors::WHITE), "final position")
+        .add(Symbol::Ring(colors::YELLOW), "destination");
+    c.legend(&l);
+    c.save_png(path)
+}
+
+/// The figure files, in order.
+pub const FIGURE_FILES: [&str; 4] = [
+    "fig2_intermediate_destinations.png",
+    "fig3_planning_call.png",
+    "fig4_random_constellation.png",
+    "fig5_wall.png",
+];
+
+/// Writes figures 2 to 5 into `dir`; returns the files written. Figures 2 to 4 come from
+/// the random constellation of the evaluation's seed (seed 0 for other scenarios); figure 5
+/// from the evaluated wall run, or a fresh wall run otherwise.
 pub fn write_figures(
-    _dir: &Path,
-    _name: &str,
-    _ev: &Evaluation<'_>,
-    _results: &[RunResult],
-) -> Result<Vec<PathBuf>, sslplan_draw::DrawError> {
-    Ok(Vec::new())
+    dir: &Path,
+    name: &str,
+    ev: &Evaluation<'_>,
+    results: &[RunResult],
+) -> Result<Vec<PathBuf>, DrawError> {
+    let config = ev.config;
+    let seed = if name == "random" { ev.seed } else { 0 };
+    let s = scenario::random(seed);
+    let limits = s.robots[0]
+        .motion
+        .limits()
+        .unwrap_or(scenario::DEFAULT_LIMITS);
+    let mut files = Vec::new();
+    let out = |f: &str| dir.join(f);
+    // Figures 2 and 3: a call in open field, so the destinations around the robot show.
+    let open_field = |sim: &Sim, res: &PlanResult| {
+        let v = half_view().grown(-2.0);
+        let _ = sim;
+        v.contains(res.start_pos)
+    };
+    if let Some((sim, res, cands, set)) = find_call(&s, config, 1500, open_field) {
+        figure2(&out(FIGURE_FILES[0]), &sim, &res, &cands)?;
+        files.push(out(FIGURE_FILES[0]));
+        figure3(
+            &out(FIGURE_FILES[1]),
+            &sim,
+            &res,
+            &cands,
+            &set,
+            limits,
+            &config.planner,
+        )?;
+        files.push(out(FIGURE_FILES[1]));
+    }
+    // Figure 4: a call whose chosen trajectory has a detected collision.
+    let collides = |_: &Sim, res: &PlanResult| res.collision.first_collision_time.is_some();
+    if let Some((sim, res, _, set)) = find_call(&s, config, 1500, collides) {
+        let executed = sim.result().paths.first().cloned().unwrap_or_default();
+        figure4(
+            &out(FIGURE_FILES[2]),
+            &sim,
+            &res,
+            &set,
+            config.planner.collision_lookahead,
+            &executed,
+        )?;
+        files.push(out(FIGURE_FILES[2]));
+    }
+    let wall_run = if name == "wall" && !results.is_empty() {
+        results[0].clone()
+    } else {
+        Sim::new(&scenario::wall(), config, 0).run(|_| {})
+    };
+    figure5(&out(FIGURE_FILES[3]), &wall_run, config)?;
+    files.push(out(FIGURE_FILES[3]));
+    Ok(files)
 }

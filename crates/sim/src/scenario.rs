@@ -51,6 +51,16 @@ pub enum Motion {
     ConstantVelocity,
 }
 
+impl Motion {
+    /// The limits of a planner-controlled robot.
+    pub fn limits(&self) -> Option<Limits> {
+        match self {
+            Motion::Planned { limits, .. } => Some(*limits),
+            Motion::ConstantVelocity => None,
+        }
+    }
+}
+
 /// One robot of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotSetup {

@@ -163,6 +163,7 @@ impl RunResult {
 }
 
 /// A running simulation.
+#[derive(Debug)]
 pub struct Sim {
     scenario: Scenario,
     config: SimConfig,
@@ -178,6 +179,28 @@ pub struct Sim {
     events: Events,
     paths: Vec<Vec<DVec2>>,
     obstacles: ObstacleSet,
+}
+
+impl Clone for Sim {
+    fn clone(&self) -> Self {
+        Sim {
+            scenario: self.scenario.clone(),
+            config: self.config,
+            rng: self.rng.clone(),
+            bodies: self.bodies.clone(),
+            controllers: self.controllers.clone(),
+            ball: self.ball,
+            t: self.t,
+            tick: self.tick,
+            contact: self.contact.clone(),
+            in_defense: self.in_defense.clone(),
+            calls: self.calls.clone(),
+            events: self.events,
+            paths: self.paths.clone(),
+            // A scratch buffer, rebuilt every tick.
+            obstacles: ObstacleSet::with_capacity(self.bodies.len() + 4),
+        }
+    }
 }
 
 fn stationary(p: DVec2) -> Composed2d {
