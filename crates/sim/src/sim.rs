@@ -1,8 +1,10 @@
 //! The simulator: 100 Hz ticks; planner-controlled robots follow the trajectory planned in
-//! their tick (exactly, or with measurement noise and a one-tick execution delay);
-//! other robots rest or move with constant velocity, bouncing off the field lines; the ball
-//! moves on the two-phase model. Contacts, bot crashes, defense area entries and reaching
-//! are detected every tick; planning time is measured around each planning call alone.
+//! their tick (exactly, as the paper assumes; with measurement noise the planner may start
+//! from a wrong state, and the robot then drives the same plan from where it really is, see
+//! [`executable`]; optionally one tick late); other robots rest or move with constant
+//! velocity, bouncing off the field lines; the ball moves on the two-phase model. Contacts,
+//! bot crashes, defense area entries and reaching are detected every tick; planning time is
+//! measured around each planning call alone, with a monotonic clock.
 
 use crate::obstacles::{build_obstacles, TeamView};
 use crate::scenario::{Motion, Scenario, Side};
@@ -429,21 +431,24 @@ impl Sim {
                     if r.state_reset {
                         self.calls.state_resets += 1;
                     }
-                    let s = if self.config.execution_delay && c.has_plan {
-                        // The command reaches the robot a tick late: this tick it still
-                        // follows the previous one; the new one from the next tick on.
-                        let s = c.exec.state(c.exec_t + dt);
-                        c.exec = r.trajectory;
-                        s
-                    } else {
-                        c.exec = r.trajectory;
-                        c.exec.state(dt)
-                    };
-                    c.exec_t = dt;
-                    c.has_plan = true;
                     let b = &mut self.bodies[c.body];
-                    b.pos = s.pos;
-                    b.vel = s.vel;
+                    if self.config.execution_delay && c.has_plan {
+                        // The command reaches the robot a tick late: this tick it still
+                        // follows the previous one; the new one from the next tick on,
+                        // from where the robot then really is.
+                        let s = c.exec.state(c.exec_t + dt);
+                        b.pos = s.pos;
+                        b.vel = s.vel;
+                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        c.exec_t = 0.0;
+                    } else {
+                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        let s = c.exec.state(dt);
+                        b.pos = s.pos;
+                        b.vel = s.vel;
+                        c.exec_t = dt;
+                    }
+                    c.has_plan = true;
                 }
                 Err(_) => {
                     self.calls.trajectories.push(0);
@@ -573,6 +578,25 @@ impl Sim {
             events: self.events,
         }
     }
+}
+
+/// The trajectory a robot at `pos` (m) with `vel` (m/s) executes for a plan: the planned
+/// trajectory itself when it starts there (the noise-free case, executed exactly as the
+/// paper assumes); otherwise, when the planner started from a measured or assumed state that
+/// differs from the true one, the same plan (intermediate destination, switch time,
+/// destination) generated from the true state, as the robot's own trajectory generation
+/// would do. The robot's motion thus never jumps.
+pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Composed2d {
+    const SAME: f64 = 1e-6;
+    if (plan.start_pos - pos).length() < SAME && (plan.start_vel - vel).length() < SAME {
+        return plan.trajectory;
+    }
+    let rebuilt = match plan.intermediate_destination {
+        None => Traj2d::new(pos, vel, plan.dest, limits).map(Composed2d::single),
+        Some(idest) => Traj2d::new(pos, vel, idest, limits)
+            .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits)),
+    };
+    rebuilt.unwrap_or(plan.trajectory)
 }
 
 /// A standard normal sample (Box-Muller).
