@@ -5,6 +5,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod rate;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -22,6 +23,8 @@ enum Command {
     Traj(traj::Args),
     /// Benchmarks (`sslplan bench traj`).
     Bench(bench::Args),
+    /// Rate pass targets of a situation (JSON), write ratings (JSON) and heatmaps (PNG).
+    Rate(rate::Args),
 }
 
 fn main() -> Result<()> {
@@ -29,5 +32,6 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Rate(a) => rate::run(a),
     }
 }

@@ -22,6 +22,7 @@
 mod corridor;
 pub mod error;
 pub mod grid;
+pub mod heatmap;
 pub mod params;
 pub mod rating;
 pub mod rel;
@@ -36,4 +37,5 @@ pub use rating::{select_best, Rater, Rating, Strategy, BLOCK_RADIUS};
 pub use rel::rel;
 pub use score_chance::{free_goal_angle, p_goal, GoalLine};
 pub use situation::{Opponent, OurRobot, Situation, MAX_OPPONENTS};
+pub use sslplan_world::RobotId;
 pub use targets::{best_pass_target, pass_targets, PassTarget};
