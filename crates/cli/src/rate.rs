@@ -78,7 +78,8 @@ pub fn run(args: Args) -> Result<()> {
         None => None,
     };
     let field = situation.field_geometry();
-    let grid = Grid::over(&field, args.grid).context("--grid")?;
+    let grid =
+        Grid::over(&field, args.grid).map_err(|e| anyhow::anyhow!("--grid {}: {e}", args.grid))?;
     let rater = Rater::new(&situation)
         .map_err(|e| anyhow::anyhow!("{}: invalid situation: {e}", args.situation.display()))?;
 
