@@ -72,6 +72,26 @@ pub(crate) fn corridor_width(
     (best / s2).sqrt() - radius
 }
 
+/// The kick speed (m/s) with which a ball covers `distance` (m) and still has `end_speed`
+/// (m/s) there, on the two-phase model in closed form (the same answer as
+/// [`BallModel::kick_speed_for`], which bisects). Sliding decelerates at `a_s` down to
+/// `k v0`, rolling at `a_r` after that:
+/// - still sliding at the end (`end_speed >= k v0`): `v0^2 = end_speed^2 + 2 a_s distance`;
+/// - else `v0^2 (1 - k^2) / (2 a_s) + (k^2 v0^2 - end_speed^2) / (2 a_r) = distance`.
+pub(crate) fn kick_speed(ball: &BallModel, distance: f64, end_speed: f64) -> f64 {
+    let a_s = ball.acc_slide.abs().max(1e-9);
+    let a_r = ball.acc_roll.abs().max(1e-9);
+    let k = ball.k_switch.clamp(0.0, 1.0);
+    let d = distance.max(0.0);
+    let ve = end_speed.max(0.0);
+    let sliding = (ve * ve + 2.0 * a_s * d).sqrt();
+    if ve >= k * sliding {
+        return sliding;
+    }
+    let per_v0_sq = (1.0 - k * k) / (2.0 * a_s) + k * k / (2.0 * a_r);
+    ((d + ve * ve / (2.0 * a_r)) / per_v0_sq).sqrt()
+}
+
 /// The models of the reach-time mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ReachModel {
@@ -107,7 +127,7 @@ pub(crate) fn reach_margin(
     let s = target - origin;
     let len = s.length();
     let dir = if len > 1e-12 { s / len } else { DVec2::X };
-    let kick = ball.kick_speed_for(len, receive_speed);
+    let kick = kick_speed(&ball, len, receive_speed);
     let traj = ball.trajectory(origin, dir * kick);
     let a = opponent_acc.max(1e-9);
     let n = samples.max(1);
@@ -132,4 +152,26 @@ pub(crate) fn reach_margin(
 #[inline]
 pub(crate) fn p_pass_corridor(w: f64, w_min: f64, w_max: f64) -> f64 {
     rel(w, w_min, w_max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn closed_form_kick_speed_matches_the_bisection(d in 0.0..12.0f64, ve in 0.0..6.0f64,
+                                                        a_s in 0.5..8.0f64, a_r in 0.1..1.0f64,
+                                                        k in 0.0..1.0f64) {
+            let ball = BallModel { acc_slide: a_s, acc_roll: a_r, k_switch: k };
+            let want = ball.kick_speed_for(d, ve);
+            let got = kick_speed(&ball, d, ve);
+            prop_assert!((got - want).abs() < 1e-6 * want.max(1.0), "got {got} want {want}");
+            // and the ball really arrives with that speed
+            let traj = ball.trajectory(DVec2::ZERO, DVec2::new(got, 0.0));
+            let t = traj.time_for_distance(d * (1.0 - 1e-12)).unwrap();
+            prop_assert!((traj.speed(t) - ve).abs() < 1e-4, "speed {} want {ve}", traj.speed(t));
+        }
+    }
 }

@@ -9,11 +9,12 @@
 //! ```
 //! use sslplan_passing::{Rater, Situation};
 //! let situation: Situation = serde_json::from_str(
-//!     r#"{"field":"division_a","origin":[0,0],"ours":[{"id":1,"pos":[3,1]}],
+//!     r#"{"field":"division_a","origin":[0,0],"ours":[{"id":1,"pos":[5,3]}],
 //!         "opponents":[{"pos":[2,-1],"vel":[0,0]}]}"#,
 //! ).unwrap();
 //! let rater = Rater::new(&situation).unwrap();
-//! let r = rater.rate(sslplan_world::DVec2::new(3.0, 1.0));
+//! // 77 deg redirect angle at (5, 3), 9 m pass plus shot, a free corridor
+//! let r = rater.rate(sslplan_world::DVec2::new(5.0, 3.0));
 //! assert!(r.s_rgoal > 0.0 && r.s_pass > 0.0);
 //! ```
 

@@ -46,7 +46,7 @@ pub struct RatingParams {
     pub pass_floor: f64,
     /// How `p_pass` is computed. Default `corridor` (the paper's).
     pub pass_mode: PassMode,
-    /// Reach-time mode: speed the ball should still have at the target (m/s). Default 2.
+    /// Reach-time mode: speed the ball should still have at the target (m/s). Default 3.5.
     pub receive_speed: f64,
     /// Reach-time mode: opponent acceleration of the motion model (m/s^2). Default 3.
     pub opponent_acc: f64,
@@ -72,7 +72,7 @@ impl Default for RatingParams {
             goal_floor: 0.75,
             pass_floor: 0.75,
             pass_mode: PassMode::Corridor,
-            receive_speed: 2.0,
+            receive_speed: 3.5,
             opponent_acc: 3.0,
             margin_min: 0.0,
             margin_max: 0.5,

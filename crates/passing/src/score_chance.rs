@@ -56,42 +56,47 @@ fn widest_gap(
     // the rays to the posts, for culling blockers outside the goal's cone
     let to_lo = DVec2::new(dx, goal.y_lo - target.y);
     let to_hi = DVec2::new(dx, goal.y_hi - target.y);
-    let r_lo = r * to_lo.length();
-    let r_hi = r * to_hi.length();
+    // a center is beyond a post ray by more than r when its cross product with the ray
+    // exceeds r |ray|; compared squared, without a square root
+    let r2_lo = r2 * to_lo.length_squared();
+    let r2_hi = r2 * to_hi.length_squared();
     let mut shadows = [(0.0f64, 0.0f64); MAX_OPPONENTS];
     let mut n = 0usize;
     for &c in blockers.iter().take(MAX_OPPONENTS) {
         let v = c - target;
         // entirely behind the goal line, behind the target, above or below the cone
-        if c.x - r >= goal.x
-            || v.x + r <= 0.0
-            || to_hi.perp_dot(v) >= r_hi
-            || to_lo.perp_dot(v) <= -r_lo
-        {
+        if c.x - r >= goal.x || v.x + r <= 0.0 {
+            continue;
+        }
+        let above = to_hi.perp_dot(v);
+        let below = to_lo.perp_dot(v);
+        if (above >= 0.0 && above * above >= r2_hi) || (below <= 0.0 && below * below >= r2_lo) {
             continue;
         }
         let d2 = v.length_squared();
         if d2 <= r2 {
             return None; // the target lies inside an opponent
         }
-        // tangent vectors from the target to the tangent points: (L v +- r perp(v)) L / d^2
+        // tangent vectors from the target to the tangent points: (L v +- r perp(v)) L / d^2;
+        // kept without the positive factor L / d^2, which cancels in the slopes, so the tangent
+        // point lies behind the goal line when t.x L / d^2 > dx, i.e. t.x L > dx d^2
         let l = (d2 - r2).sqrt();
-        let k = l / d2;
         let pv = v.perp();
-        let t_up = (v * l + pv * r) * k;
-        let t_dn = (v * l - pv * r) * k;
+        let t_up = v * l + pv * r;
+        let t_dn = v * l - pv * r;
+        let behind = dx * d2;
         // half chord of the disc on the goal line, used when a tangent point lies behind it
         let chord = || (r2 - (goal.x - c.x) * (goal.x - c.x)).max(0.0).sqrt();
         let upper = if t_up.x <= 0.0 {
             f64::INFINITY
-        } else if t_up.x > dx {
+        } else if t_up.x * l > behind {
             c.y + chord()
         } else {
             target.y + dx * t_up.y / t_up.x
         };
         let lower = if t_dn.x <= 0.0 {
             f64::NEG_INFINITY
-        } else if t_dn.x > dx {
+        } else if t_dn.x * l > behind {
             c.y - chord()
         } else {
             target.y + dx * t_dn.y / t_dn.x
