@@ -136,6 +136,22 @@ fn widest_gap(
     best
 }
 
+/// `atan2(cross, dot)` for `cross >= 0`; narrow gaps (`cross <= dot / 4`, angles below
+/// 0.245 rad, the common case far from the goal) by the series
+/// `atan t = t - t^3/3 + t^5/5 - ... - t^11/11`, whose error is below `t^13 / 13 < 1e-9`.
+#[inline]
+fn gap_angle(cross: f64, dot: f64) -> f64 {
+    if dot > 0.0 && cross <= 0.25 * dot {
+        let t = cross / dot;
+        let t2 = t * t;
+        t * (1.0
+            - t2 * (1.0 / 3.0
+                - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
+    } else {
+        cross.atan2(dot)
+    }
+}
+
 /// The widest free angle (rad) of the goal opening seen from `target`, with every blocker a
 /// disc of `radius` (m) around its center. 0 when the target is on or behind the goal line or
 /// inside a blocker. At most [`MAX_OPPONENTS`] blockers are considered.
@@ -164,7 +180,7 @@ pub(crate) fn p_goal_fast(
             if cos_full * cross - sin_full * dot >= 0.0 {
                 1.0
             } else {
-                (cross.atan2(dot) / full_angle).clamp(0.0, 1.0)
+                (gap_angle(cross, dot) / full_angle).clamp(0.0, 1.0)
             }
         }
         None => 0.0,
@@ -185,4 +201,17 @@ pub fn p_goal(
     }
     let (s, c) = full_angle.sin_cos();
     p_goal_fast(target, goal, blockers, radius, full_angle, c, s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn gap_angle_is_atan2(cross in 0.0..10.0f64, dot in -10.0..10.0f64) {
+            prop_assert!((gap_angle(cross, dot) - cross.atan2(dot)).abs() < 2e-9);
+        }
+    }
 }

@@ -51,7 +51,7 @@ fn no_opponents_sees_the_whole_goal() {
     // far away the whole goal is narrower than 0.2 rad
     let t = DVec2::new(-5.0, 0.0);
     let want = 2.0 * (0.9f64 / 11.0).atan() / 0.2;
-    assert!((p_goal(t, &goal(), &[], BLOCK_RADIUS, 0.2) - want).abs() < 1e-12);
+    assert!((p_goal(t, &goal(), &[], BLOCK_RADIUS, 0.2) - want).abs() < 1e-9);
 }
 
 #[test]
