@@ -22,6 +22,7 @@
 use sslplan_world::{BallModel, DVec2};
 
 use crate::rel::rel;
+use crate::situation::MAX_OPPONENTS;
 
 /// An opponent as `p_pass` needs it, precomputed once per situation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,12 +109,18 @@ pub(crate) struct ReachModel {
 /// The reach-time margin (s) of the pass `origin -> target`: the smallest (opponent reach
 /// time - ball time) over `samples` points of the ball's path and all opponents; `+inf`
 /// without opponents, `-inf` if the ball cannot get there.
+///
+/// Only margins below `cutoff` matter to the caller (`p_pass` is 1 above `margin_max`):
+/// an opponent whose reach time to the nearest point of the whole path, minus the ball's
+/// time to the target, is at least `cutoff` cannot bring the margin below it and is skipped,
+/// so the result is exact below `cutoff` and some value `>= cutoff` otherwise.
 pub(crate) fn reach_margin(
     origin: DVec2,
     target: DVec2,
     opponents: &[PassOpponent],
     radius: f64,
     model: &ReachModel,
+    cutoff: f64,
 ) -> f64 {
     let ReachModel {
         ball,
@@ -125,24 +132,62 @@ pub(crate) fn reach_margin(
         return f64::INFINITY;
     }
     let s = target - origin;
-    let len = s.length();
+    let s2 = s.length_squared();
+    let len = s2.sqrt();
     let dir = if len > 1e-12 { s / len } else { DVec2::X };
     let kick = kick_speed(&ball, len, receive_speed);
     let traj = ball.trajectory(origin, dir * kick);
+    // (a ball kicked to arrive at zero speed stops at the target up to rounding)
+    let stop = traj.stop_time();
+    let stop_dist = traj.distance(stop);
+    let time_at = |d: f64| {
+        traj.time_for_distance(d)
+            .or_else(|| (d <= stop_dist + 1e-9 * (1.0 + d)).then_some(stop))
+    };
+    let Some(t_total) = time_at(len) else {
+        return f64::NEG_INFINITY;
+    };
     let a = opponent_acc.max(1e-9);
-    let n = samples.max(1);
+    // |v| t + a t^2 / 2 = gap
+    let reach = |speed: f64, gap: f64| ((speed * speed + 2.0 * a * gap).sqrt() - speed) / a;
+    let mut near = [0usize; MAX_OPPONENTS];
+    let mut n_near = 0;
+    for (i, o) in opponents.iter().enumerate().take(MAX_OPPONENTS) {
+        let qs = o.q.dot(s);
+        let d2 = if s2 <= 1e-18 || qs <= 0.0 {
+            o.q2
+        } else if qs >= s2 {
+            (o.pos - target).length_squared()
+        } else {
+            let c = o.q.perp_dot(s);
+            c * c / s2
+        };
+        let gap = (d2.sqrt() - radius).max(0.0);
+        if reach(o.speed, gap) - t_total < cutoff {
+            near[n_near] = i;
+            n_near += 1;
+        }
+    }
     let mut margin = f64::INFINITY;
+    if n_near == 0 {
+        return margin;
+    }
+    let n = samples.max(1);
     for k in 1..=n {
         let dist = len * f64::from(k) / f64::from(n);
-        let Some(t_ball) = traj.time_for_distance(dist) else {
-            return f64::NEG_INFINITY;
+        let t_ball = if k == n {
+            t_total
+        } else {
+            match time_at(dist) {
+                Some(t) => t,
+                None => return f64::NEG_INFINITY,
+            }
         };
         let p = origin + dir * dist;
-        for o in opponents {
+        for &i in &near[..n_near] {
+            let o = &opponents[i];
             let gap = ((p - o.pos).length() - radius).max(0.0);
-            // |v| t + a t^2 / 2 = gap
-            let t_opp = ((o.speed * o.speed + 2.0 * a * gap).sqrt() - o.speed) / a;
-            margin = margin.min(t_opp - t_ball);
+            margin = margin.min(reach(o.speed, gap) - t_ball);
         }
     }
     margin
@@ -159,7 +204,45 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    fn v(p: (f64, f64)) -> DVec2 {
+        DVec2::new(p.0, p.1)
+    }
+
     proptest! {
+        #[test]
+        fn pruned_margin_is_exact_below_the_cutoff(o in (-5.0..5.0f64, -4.0..4.0f64),
+                                                    t in (-5.0..5.0f64, -4.0..4.0f64),
+                                                    opps in prop::collection::vec(
+                                                        ((-6.0..6.0f64, -4.5..4.5f64), 0.0..3.0f64), 1..11),
+                                                    cutoff in 0.0..1.5f64) {
+            let (origin, target) = (v(o), v(t));
+            let opponents: Vec<PassOpponent> = opps.iter().map(|&(p, speed)| {
+                let q = v(p) - origin;
+                PassOpponent { pos: v(p), q, q2: q.length_squared(), speed }
+            }).collect();
+            let model = ReachModel { ball: BallModel::default(), receive_speed: 3.0, opponent_acc: 3.0, samples: 12 };
+            // every opponent at every sample, written out here
+            let len = (target - origin).length();
+            let dir = if len > 1e-12 { (target - origin) / len } else { DVec2::X };
+            let traj = model.ball.trajectory(origin, dir * model.ball.kick_speed_for(len, 3.0));
+            let mut full = f64::INFINITY;
+            for k in 1..=12 {
+                let d = len * f64::from(k) / 12.0;
+                let tb = traj.time_for_distance(d * (1.0 - 1e-12)).unwrap();
+                for op in &opponents {
+                    let gap = ((origin + dir * d - op.pos).length() - 0.1115).max(0.0);
+                    let t_opp = ((op.speed * op.speed + 6.0 * gap).sqrt() - op.speed) / 3.0;
+                    full = full.min(t_opp - tb);
+                }
+            }
+            let got = reach_margin(origin, target, &opponents, 0.1115, &model, cutoff);
+            if full < cutoff - 1e-6 {
+                prop_assert!((got - full).abs() < 1e-6, "got {got} full {full}");
+            } else {
+                prop_assert!(got >= cutoff - 1e-6, "got {got} full {full}");
+            }
+        }
+
         #[test]
         fn closed_form_kick_speed_matches_the_bisection(d in 0.0..12.0f64, ve in 0.0..6.0f64,
                                                         a_s in 0.5..8.0f64, a_r in 0.1..1.0f64,

@@ -247,6 +247,7 @@ impl Rater {
                     &self.interceptors,
                     BLOCK_RADIUS,
                     &self.reach,
+                    p.margin_max,
                 );
                 rel(m, p.margin_min, p.margin_max)
             }

@@ -207,6 +207,30 @@ fn non_finite_targets_rate_zero() {
 }
 
 #[test]
+fn reach_time_mode_with_a_ball_stopping_at_the_target() {
+    // receive_speed 0: the ball just reaches the target, no rounding turns that into
+    // "never arrives"; p_pass is continuous in receive_speed
+    let mode = |receive_speed| RatingParams {
+        pass_mode: PassMode::ReachTime,
+        receive_speed,
+        ..RatingParams::default()
+    };
+    let far = [v(-5.8, -4.3)];
+    for t in [v(0.5, 0.0), v(0.4, -0.6), v(1.0, 0.3)] {
+        let at_zero = rater(v(0.0, 0.0), &far, mode(0.0)).rate(t).p_pass;
+        let slow = rater(v(0.0, 0.0), &far, mode(0.01)).rate(t).p_pass;
+        assert!((at_zero - slow).abs() < 0.05, "{t}: {at_zero} vs {slow}");
+    }
+    assert_eq!(
+        rater(v(0.0, 0.0), &far, mode(0.0)).rate(v(0.5, 0.0)).p_pass,
+        1.0
+    );
+    // an opponent standing on the target always wins
+    let t = v(2.0, 1.0);
+    assert_eq!(rater(v(0.0, 0.0), &[t], mode(0.0)).rate(t).p_pass, 0.0);
+}
+
+#[test]
 fn reach_time_mode_sees_a_fast_opponent_the_corridor_misses() {
     // an opponent 1.5 m beside the middle of a long pass: the corridor says free,
     // but it has several seconds to get there while the slow ball rolls past
