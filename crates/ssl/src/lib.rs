@@ -1,1 +1,3 @@
-//! sslplan-ssl: see the crate description. Work in progress.
+//! sslplan-ssl: the league's wire formats, networking, the vision filter and the control loop.
+
+pub mod proto;
