@@ -1,3 +1,4 @@
 //! sslplan-ssl: the league's wire formats, networking, the vision filter and the control loop.
 
 pub mod proto;
+pub mod wire;
