@@ -1,4 +1,5 @@
 //! sslplan-ssl: the league's wire formats, networking, the vision filter and the control loop.
 
+pub mod net;
 pub mod proto;
 pub mod wire;
