@@ -2,5 +2,6 @@
 
 pub mod filter;
 pub mod net;
+pub mod peer_sim;
 pub mod proto;
 pub mod wire;
