@@ -380,10 +380,10 @@ impl PeerSim {
         // Walls reflect.
         let wall = self.field.boundary().grown(-BALL_RADIUS);
         if self.ball_pos.x < wall.min.x || self.ball_pos.x > wall.max.x {
-            self.ball_vel.x = -0.5 * self.ball_vel.x;
+            self.ball_vel.x *= -0.5;
         }
         if self.ball_pos.y < wall.min.y || self.ball_pos.y > wall.max.y {
-            self.ball_vel.y = -0.5 * self.ball_vel.y;
+            self.ball_vel.y *= -0.5;
         }
         self.ball_pos = wall.clamp(self.ball_pos);
         if (self.ball_pos, self.ball_vel) != free {
