@@ -1,5 +1,6 @@
 //! sslplan-ssl: the league's wire formats, networking, the vision filter and the control loop.
 
+pub mod control;
 pub mod filter;
 pub mod net;
 pub mod peer_sim;

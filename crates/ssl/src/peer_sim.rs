@@ -96,6 +96,20 @@ pub struct SimRobot {
     pub present: bool,
 }
 
+/// One robot-robot contact as it began.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ContactEvent {
+    /// Simulated time (s).
+    pub time: f64,
+    /// The two robots.
+    pub robots: [(Team, RobotId); 2],
+    /// Relative normal speed at the start of the contact (m/s).
+    pub closing_speed: f64,
+}
+
+/// Most contact events kept in [`PeerSim::contact_log`].
+pub const MAX_CONTACT_LOG: usize = 256;
+
 /// Contact counters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct ContactStats {
@@ -125,6 +139,8 @@ pub struct PeerSim {
     pub speed: f64,
     in_contact: Vec<(usize, usize)>,
     stats: ContactStats,
+    /// The first [`MAX_CONTACT_LOG`] contacts.
+    pub contact_log: Vec<ContactEvent>,
     rng: ChaCha8Rng,
     frame_number: u32,
 }
@@ -182,6 +198,7 @@ impl PeerSim {
             speed: 1.0,
             in_contact: Vec::new(),
             stats: ContactStats::default(),
+            contact_log: Vec::new(),
             rng: ChaCha8Rng::seed_from_u64(cfg.seed),
             frame_number: 0,
         }
@@ -331,6 +348,13 @@ impl PeerSim {
                 let closing = (a.vel - b.vel).dot(normal);
                 if !self.in_contact.contains(&(i, j)) {
                     self.stats.contacts += 1;
+                    if self.contact_log.len() < MAX_CONTACT_LOG {
+                        self.contact_log.push(ContactEvent {
+                            time: self.time,
+                            robots: [(a.team, a.id), (b.team, b.id)],
+                            closing_speed: closing,
+                        });
+                    }
                     if closing > CRASH_SPEED {
                         self.stats.crashes += 1;
                     }

@@ -1,0 +1,252 @@
+//! `sim serve`: the peer simulator on the network. Publishes SSL-Vision wrapper packets
+//! (multicast by default, through loopback) and accepts simulation-protocol robot control
+//! (blue and yellow ports), simulator control, and grSim's legacy command packets.
+
+use crate::net::{self, NetError};
+use crate::peer_sim::{ContactStats, PeerSim, PeerSimConfig};
+use crate::proto;
+use crate::wire::{decode_grsim_commands, decode_robot_control, decode_simulator_command};
+use prost::Message;
+use sslplan_world::Team;
+use std::io::ErrorKind;
+use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Network and timing settings of `sim serve`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServeConfig {
+    /// The simulated world.
+    pub sim: PeerSimConfig,
+    /// Where vision goes (default 224.5.23.2:10020).
+    pub vision_addr: SocketAddrV4,
+    /// Interface multicast leaves through (default 127.0.0.1).
+    pub vision_iface: Ipv4Addr,
+    /// Multicast TTL (default 1).
+    pub ttl: u32,
+    /// Address the command ports listen on (default 127.0.0.1).
+    pub bind: Ipv4Addr,
+    /// Simulator control port (default 10300).
+    pub control_port: u16,
+    /// Blue robot control port (default 10301).
+    pub blue_port: u16,
+    /// Yellow robot control port (default 10302).
+    pub yellow_port: u16,
+    /// grSim legacy command port (default 20011), `None` to not listen.
+    pub grsim_port: Option<u16>,
+    /// Vision frames per second (default 100).
+    pub vision_rate: f64,
+    /// Physics steps per vision frame (default 5).
+    pub substeps: u32,
+    /// Geometry is published every this many seconds (default 1).
+    pub geometry_period: f64,
+    /// Stop after this long (s), `None` to run until stopped.
+    pub duration: Option<f64>,
+}
+
+impl ServeConfig {
+    /// Defaults: the league's simulator endpoints on loopback.
+    pub fn new(sim: PeerSimConfig) -> Self {
+        ServeConfig {
+            sim,
+            vision_addr: net::SIM_VISION_ADDR,
+            vision_iface: Ipv4Addr::LOCALHOST,
+            ttl: 1,
+            bind: Ipv4Addr::LOCALHOST,
+            control_port: net::SIM_CONTROL_PORT,
+            blue_port: net::SIM_BLUE_PORT,
+            yellow_port: net::SIM_YELLOW_PORT,
+            grsim_port: Some(net::GRSIM_COMMAND_PORT),
+            vision_rate: 100.0,
+            substeps: 5,
+            geometry_period: 1.0,
+            duration: None,
+        }
+    }
+}
+
+/// What `sim serve` did.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct ServeSummary {
+    /// Vision frames published (each one packet per camera).
+    pub frames: u64,
+    /// Frames that started late by more than one period (skipped ahead).
+    pub late_frames: u64,
+    /// Command and control packets received.
+    pub packets_received: u64,
+    /// Packets that did not decode (counted, ignored).
+    pub packets_rejected: u64,
+    /// Robot commands applied.
+    pub commands_applied: u64,
+    /// Simulated time at the end (s).
+    pub sim_time: f64,
+    /// Robot-robot contacts and crashes.
+    pub contacts: ContactStats,
+}
+
+/// The bound sockets of a server (bind first, so a caller can start clients right after).
+pub struct Server {
+    cfg: ServeConfig,
+    vision: UdpSocket,
+    control: UdpSocket,
+    blue: UdpSocket,
+    yellow: UdpSocket,
+    grsim: Option<UdpSocket>,
+    /// The simulation; public so tests and callers can inspect or set it up before running.
+    pub sim: PeerSim,
+}
+
+fn bind(ip: Ipv4Addr, port: u16) -> Result<UdpSocket, NetError> {
+    let addr = SocketAddrV4::new(ip, port);
+    let s = UdpSocket::bind(addr).map_err(|source| NetError::Io {
+        what: "bind (is another simulator running?)",
+        addr: addr.to_string(),
+        source,
+    })?;
+    s.set_nonblocking(true).map_err(|source| NetError::Io {
+        what: "set non-blocking",
+        addr: addr.to_string(),
+        source,
+    })?;
+    Ok(s)
+}
+
+impl Server {
+    /// Binds every socket of `cfg`.
+    pub fn bind(cfg: ServeConfig) -> Result<Self, NetError> {
+        Ok(Server {
+            vision: net::sender(cfg.vision_iface, cfg.ttl)?,
+            control: bind(cfg.bind, cfg.control_port)?,
+            blue: bind(cfg.bind, cfg.blue_port)?,
+            yellow: bind(cfg.bind, cfg.yellow_port)?,
+            grsim: cfg.grsim_port.map(|p| bind(cfg.bind, p)).transpose()?,
+            sim: PeerSim::new(cfg.sim),
+            cfg,
+        })
+    }
+
+    fn drain(&mut self, buf: &mut [u8], out: &mut ServeSummary) {
+        let mut reply = Vec::new();
+        for which in 0..4 {
+            loop {
+                let sock = match which {
+                    0 => &self.control,
+                    1 => &self.blue,
+                    2 => &self.yellow,
+                    _ => match &self.grsim {
+                        Some(s) => s,
+                        None => break,
+                    },
+                };
+                let (n, from) = match sock.recv_from(buf) {
+                    Ok(x) => x,
+                    Err(e) if e.kind() == ErrorKind::WouldBlock => break,
+                    Err(e) if e.kind() == ErrorKind::Interrupted => continue,
+                    // ICMP errors of earlier replies and the like: skip.
+                    Err(_) => break,
+                };
+                out.packets_received += 1;
+                let bytes = &buf[..n];
+                match which {
+                    0 => match decode_simulator_command(bytes) {
+                        Ok(c) => {
+                            self.sim.apply_control(&c);
+                            reply.clear();
+                            let _ = proto::SimulatorResponse { errors: vec![] }.encode(&mut reply);
+                            let _ = sock.send_to(&reply, from);
+                        }
+                        Err(_) => out.packets_rejected += 1,
+                    },
+                    1 | 2 => {
+                        let team = if which == 1 { Team::Blue } else { Team::Yellow };
+                        match decode_robot_control(bytes) {
+                            Ok(cmds) => {
+                                out.commands_applied += self.sim.apply_commands(team, &cmds) as u64;
+                                let resp = proto::RobotControlResponse {
+                                    errors: vec![],
+                                    feedback: cmds
+                                        .iter()
+                                        .map(|c| proto::RobotFeedback {
+                                            id: c.id,
+                                            dribbler_ball_contact: Some(false),
+                                            custom: None,
+                                        })
+                                        .collect(),
+                                };
+                                reply.clear();
+                                let _ = resp.encode(&mut reply);
+                                let _ = sock.send_to(&reply, from);
+                            }
+                            Err(_) => out.packets_rejected += 1,
+                        }
+                    }
+                    _ => match decode_grsim_commands(bytes) {
+                        Ok((team, cmds)) => {
+                            out.commands_applied += self.sim.apply_commands(team, &cmds) as u64;
+                        }
+                        Err(_) => out.packets_rejected += 1,
+                    },
+                }
+            }
+        }
+    }
+
+    /// Runs until `stop` is set or the configured duration has passed.
+    pub fn run(mut self, stop: &AtomicBool) -> ServeSummary {
+        let mut out = ServeSummary::default();
+        let rate = if self.cfg.vision_rate.is_finite() && self.cfg.vision_rate > 0.0 {
+            self.cfg.vision_rate.min(1000.0)
+        } else {
+            100.0
+        };
+        let period = Duration::from_secs_f64(1.0 / rate);
+        let substeps = self.cfg.substeps.clamp(1, 100);
+        let start = Instant::now();
+        let mut next = start;
+        let mut last_geometry: Option<f64> = None;
+        let mut buf = vec![0u8; 65_536];
+        let mut bytes = Vec::with_capacity(4096);
+        let dest = self.cfg.vision_addr;
+        loop {
+            let now = Instant::now();
+            let elapsed = now.duration_since(start).as_secs_f64();
+            if stop.load(Ordering::Relaxed) || self.cfg.duration.is_some_and(|d| elapsed >= d) {
+                break;
+            }
+            if now < next {
+                std::thread::sleep(next - now);
+                continue;
+            }
+            next += period;
+            if Instant::now() > next {
+                // More than a period late (machine busy): do not try to catch up in a burst.
+                out.late_frames += 1;
+                next = Instant::now() + period;
+            }
+            self.drain(&mut buf, &mut out);
+            let dt = self.sim.speed / rate / f64::from(substeps);
+            for _ in 0..substeps {
+                self.sim.step(dt);
+            }
+            let wall = start.elapsed().as_secs_f64();
+            if last_geometry.is_none_or(|t| wall - t >= self.cfg.geometry_period) {
+                last_geometry = Some(wall);
+                bytes.clear();
+                let _ = self.sim.geometry_packet().encode(&mut bytes);
+                let _ = self.vision.send_to(&bytes, dest);
+            }
+            for mut p in self.sim.detection_packets() {
+                if let Some(d) = p.detection.as_mut() {
+                    d.t_sent = self.sim.time;
+                }
+                bytes.clear();
+                let _ = p.encode(&mut bytes);
+                let _ = self.vision.send_to(&bytes, dest);
+            }
+            out.frames += 1;
+        }
+        out.sim_time = self.sim.time;
+        out.contacts = self.sim.contact_stats();
+        out
+    }
+}
