@@ -1,1 +1,8 @@
-//! sslplan-ssl: see the crate description. Work in progress.
+//! sslplan-ssl: the league's wire formats, networking, the vision filter and the control loop.
+
+pub mod control;
+pub mod filter;
+pub mod net;
+pub mod peer_sim;
+pub mod proto;
+pub mod wire;
