@@ -74,6 +74,8 @@ fn main() {
         };
         obstacles(&c, &mut set);
         let mut planner = Planner::new(PlannerParams::default());
+        let mut checker = Planner::new(PlannerParams::default());
+        let check = std::env::var("CHECK").is_ok();
         let (mut pos, mut vel) = (c.start, DVec2::ZERO);
         let mut t = 0.0;
         let mut run_max = 0.0f64;
@@ -102,6 +104,15 @@ fn main() {
                     res.penalty.far_collision, res.intermediate_destination.map(|p| ((p.x * 100.0).round() / 100.0, (p.y * 100.0).round() / 100.0)),
                     res.t_switch, res.counters.candidates
                 );
+            }
+            if check {
+                let full = checker.plan(&req.with_debug(true), &set).expect("plan");
+                if full.trajectory != res.trajectory {
+                    println!(
+                        "MISMATCH run {run} t {t:.2}: pruned {:?} {:.4} / full {:?} {:.4}",
+                        res.kind, res.penalty.total, full.kind, full.penalty.total
+                    );
+                }
             }
             let s = res.trajectory.state(dt);
             pos = s.pos;

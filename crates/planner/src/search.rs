@@ -79,15 +79,56 @@ struct Sampled {
     other_kind: Vec<ObstacleKind>,
 }
 
-/// Per-candidate scratch space.
+/// Positions of one trajectory at the collision steps, with its culled obstacle lists.
 #[derive(Debug, Clone, Default)]
-struct Scratch {
+struct Track {
     positions: Vec<DVec2>,
     /// Culled circle indices per window: `lists[w * n_circ ..][.. list_len[w]]`.
     lists: Vec<u16>,
     list_len: Vec<u32>,
+}
+
+impl Track {
+    fn prepare(&mut self, n_windows: usize, n_circ: usize, n_steps: usize) {
+        self.positions.clear();
+        self.positions.reserve(n_steps);
+        self.lists.resize(n_windows * n_circ, 0);
+        self.list_len.resize(n_windows, NOT_BUILT);
+        self.list_len.truncate(n_windows);
+    }
+
+    fn fill(&mut self, n: usize, dt: f64, position: impl Fn(f64) -> DVec2) {
+        self.positions.clear();
+        for k in 0..n {
+            self.positions.push(position(k as f64 * dt));
+        }
+        for l in self.list_len.iter_mut() {
+            *l = NOT_BUILT;
+        }
+    }
+}
+
+/// What stepping the current first trajectory found so far (shared by its switch times).
+#[derive(Debug, Clone, Copy, Default)]
+struct PrefixScan {
+    /// Steps `0..scanned` have flags.
+    scanned: usize,
+    /// The first non-colliding step, once found.
+    first_free: Option<usize>,
+    /// The first colliding step after `first_free`.
+    collision: Option<usize>,
+}
+
+/// Per-call scratch space.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    /// The candidate being rated.
+    cand: Track,
+    /// The current first trajectory.
+    first: Track,
     /// Collision flags of the current first trajectory's steps: `None` unknown.
     prefix: Vec<Option<Option<ObstacleKind>>>,
+    scan: PrefixScan,
     /// The start step's flag, shared by all candidates of a call.
     step0: Option<Option<ObstacleKind>>,
     /// Switch times skipped by pruning, not yet known to be collision-free or not.
@@ -168,6 +209,9 @@ struct Ctx<'a> {
     prune: bool,
     /// The lower bound is valid (start speed within the limit).
     bound_valid: bool,
+    /// No obstacle comes near the destination at any step, so no candidate has a back
+    /// collision.
+    dest_clear: bool,
     counters: PlanCounters,
 }
 
@@ -211,111 +255,68 @@ fn penalty_from(
 }
 
 impl Ctx<'_> {
-    /// Whether the candidate collides at step `k` (uncached), the kind of the obstacle hit.
-    /// With the swept check (default) step `k > 0` tests the motion since step `k - 1`
-    /// relative to each circle (exact for motion linear within a step), else only the point.
+    /// Collision flag of step `k` of the candidate; steps before `prefix_steps` lie on the
+    /// current first trajectory and use its cached flags.
     #[inline]
-    fn hit(&mut self, k: usize) -> Option<ObstacleKind> {
-        let s = self.sampled;
-        self.counters.steps += 1;
-        let p = self.scratch.positions[k];
-        let swept = self.params.swept_collision_check && k > 0;
-        let prev = if swept {
-            self.scratch.positions[k - 1]
-        } else {
-            p
-        };
-        let no = s.n_other;
-        for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
-            if shape.contains(p) || (swept && shape.contains(0.5 * (p + prev))) {
-                self.counters.collision_checks += j as u32 + 1;
-                return Some(s.other_kind[j]);
-            }
+    fn flag(&mut self, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+        if k < prefix_steps || k == 0 {
+            return self.prefix_flag(k);
         }
-        self.counters.collision_checks += no as u32;
-        let nc = s.n_circ;
-        if nc == 0 {
-            return None;
-        }
-        let w = k / WINDOW;
-        if self.scratch.list_len[w] == NOT_BUILT {
-            self.build_list(w);
-        }
-        let list = &self.scratch.lists[w * nc..w * nc + self.scratch.list_len[w] as usize];
-        let row = &s.circles[k * nc..(k + 1) * nc];
-        if swept {
-            let row_prev = &s.circles[(k - 1) * nc..k * nc];
-            for (i, &j) in list.iter().enumerate() {
-                let c = row[j as usize];
-                // Relative motion from a to b against a circle at the origin.
-                let b = p - c.center;
-                let a = prev - row_prev[j as usize].center;
-                let d = b - a;
-                let dd = d.length_squared();
-                let u = if dd > 0.0 {
-                    (-a.dot(d) / dd).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                if (a + d * u).length_squared() < c.r2 {
-                    self.counters.collision_checks += i as u32 + 1;
-                    return Some(s.circle_kind[j as usize]);
-                }
-            }
-        } else {
-            for (i, &j) in list.iter().enumerate() {
-                let c = row[j as usize];
-                if (p - c.center).length_squared() < c.r2 {
-                    self.counters.collision_checks += i as u32 + 1;
-                    return Some(s.circle_kind[j as usize]);
-                }
-            }
-        }
-        self.counters.collision_checks += list.len() as u32;
-        None
+        hit(
+            self.params,
+            self.sampled,
+            &mut self.scratch.cand,
+            &mut self.counters,
+            k,
+        )
     }
 
-    /// The circles whose box over window `w` (and the step before it) meets the
-    /// candidate's positions there.
-    fn build_list(&mut self, w: usize) {
-        let s = self.sampled;
-        let nc = s.n_circ;
-        let k0 = (w * WINDOW).saturating_sub(1);
-        let k1 = ((w + 1) * WINDOW).min(self.scratch.positions.len());
-        let mut bb = Aabb::EMPTY;
-        for p in &self.scratch.positions[k0..k1] {
-            bb.add_point(*p);
-        }
-        let mut n = 0usize;
-        for j in 0..nc {
-            if s.circle_box[w * nc + j].overlaps(&bb) {
-                self.scratch.lists[w * nc + n] = j as u16;
-                n += 1;
-            }
-        }
-        self.scratch.list_len[w] = n as u32;
-    }
-
-    /// Collision flag of step `k`, from the caches where valid.
+    /// Collision flag of step `k` of the current first trajectory (cached).
     #[inline]
-    fn hit_cached(&mut self, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+    fn prefix_flag(&mut self, k: usize) -> Option<ObstacleKind> {
         if k == 0 {
             if let Some(f) = self.scratch.step0 {
                 return f;
             }
-            let f = self.hit(0);
+            let f = hit(
+                self.params,
+                self.sampled,
+                &mut self.scratch.cand,
+                &mut self.counters,
+                0,
+            );
             self.scratch.step0 = Some(f);
             return f;
         }
-        if k < prefix_steps {
-            if let Some(f) = self.scratch.prefix[k] {
-                return f;
-            }
-            let f = self.hit(k);
-            self.scratch.prefix[k] = Some(f);
+        if let Some(f) = self.scratch.prefix[k] {
             return f;
         }
-        self.hit(k)
+        let f = hit(
+            self.params,
+            self.sampled,
+            &mut self.scratch.first,
+            &mut self.counters,
+            k,
+        );
+        self.scratch.prefix[k] = Some(f);
+        f
+    }
+
+    /// Extends the scan of the first trajectory to the steps `0..steps` (until its first
+    /// intermediate collision).
+    fn scan_prefix(&mut self, steps: usize) {
+        let steps = steps.min(self.scratch.first.positions.len());
+        while self.scratch.scan.scanned < steps && self.scratch.scan.collision.is_none() {
+            let k = self.scratch.scan.scanned;
+            let f = self.prefix_flag(k);
+            let scan = &mut self.scratch.scan;
+            match (f, scan.first_free) {
+                (None, None) => scan.first_free = Some(k),
+                (Some(_), Some(_)) => scan.collision = Some(k),
+                _ => {}
+            }
+            scan.scanned = k + 1;
+        }
     }
 
     /// Rates one candidate by eq. (1) to (6), stepping every `collision_step` up to the
@@ -328,13 +329,7 @@ impl Ctx<'_> {
         let total = traj.total_time();
         let t_end = total.min(t_cl);
         let last = ((t_end / dt + 1e-9).floor() as usize).min(self.sampled.n_steps - 1);
-        self.scratch.positions.clear();
-        for k in 0..=last {
-            self.scratch.positions.push(traj.position(k as f64 * dt));
-        }
-        for l in self.scratch.list_len.iter_mut() {
-            *l = NOT_BUILT;
-        }
+        self.scratch.cand.fill(last + 1, dt, |t| traj.position(t));
         let mut info = CollisionInfo::default();
 
         // Back collision: the run of colliding steps reaching the end (ends in the lookahead).
@@ -342,7 +337,7 @@ impl Ctx<'_> {
         if total <= t_cl {
             let mut k = last;
             loop {
-                if self.hit_cached(k, prefix_steps).is_none() {
+                if self.flag(k, prefix_steps).is_none() {
                     break;
                 }
                 back_start = k;
@@ -356,7 +351,7 @@ impl Ctx<'_> {
         let mut first_free = 0usize;
         let mut front_kind = None;
         while first_free < back_start {
-            match self.hit_cached(first_free, prefix_steps) {
+            match self.flag(first_free, prefix_steps) {
                 Some(kind) => {
                     front_kind.get_or_insert(kind);
                     first_free += 1;
@@ -369,7 +364,7 @@ impl Ctx<'_> {
         let mut first_collision = None;
         let mut k = first_free + 1;
         while k < back_start {
-            if let Some(kind) = self.hit_cached(k, prefix_steps) {
+            if let Some(kind) = self.flag(k, prefix_steps) {
                 first_collision = Some((k, kind));
                 break;
             }
@@ -417,6 +412,21 @@ impl Ctx<'_> {
         }
     }
 
+    /// Number of collision steps strictly before the switch time `t_s` (they lie on the
+    /// first trajectory).
+    #[inline]
+    fn prefix_steps(&self, t_s: f64) -> usize {
+        let dt = self.params.collision_step;
+        let mut n = (t_s / dt).ceil().max(0.0) as usize;
+        while n > 0 && (n - 1) as f64 * dt >= t_s {
+            n -= 1;
+        }
+        while (n as f64) * dt < t_s {
+            n += 1;
+        }
+        n.min(self.scratch.prefix.len())
+    }
+
     /// Generates and rates the combination switching from `first` at `t_s`.
     fn rate_switch(
         &mut self,
@@ -428,16 +438,7 @@ impl Ctx<'_> {
         let traj = Composed2d::new(*first, t_s, self.dest, self.limits)?;
         self.counters.trajectories_generated += 1;
         self.counters.candidates += 1;
-        let dt = self.params.collision_step;
-        // Steps strictly before the switch lie on the first trajectory.
-        let mut prefix_steps = (traj.t_switch() / dt).ceil() as usize;
-        while prefix_steps > 0 && (prefix_steps - 1) as f64 * dt >= traj.t_switch() {
-            prefix_steps -= 1;
-        }
-        while (prefix_steps as f64) * dt < traj.t_switch() {
-            prefix_steps += 1;
-        }
-        let prefix_steps = prefix_steps.min(self.scratch.prefix.len());
+        let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
         let r = Rated {
             trajectory: traj,
@@ -448,6 +449,36 @@ impl Ctx<'_> {
         };
         self.record(&r);
         Ok(r)
+    }
+
+    /// A lower bound on the penalty of the combination switching at `t_s`, and whether it
+    /// is known to collide, from the switch state and the first trajectory's stepping.
+    fn penalty_bound(&mut self, first: &Traj2d, t_s: f64) -> (f64, bool) {
+        let p = self.params;
+        let s = first.state(t_s);
+        let mut lb = if self.bound_valid {
+            t_s + lower_bound_2d(s.pos, s.vel, self.dest, self.limits.vmax, self.limits.amax)
+        } else {
+            t_s
+        };
+        let ps = self.prefix_steps(t_s);
+        self.scan_prefix(ps);
+        let scan = self.scratch.scan;
+        let dt = p.collision_step;
+        let start_colliding = matches!(self.scratch.step0, Some(Some(_)));
+        match (scan.first_free, scan.collision) {
+            // An intermediate collision before the switch: eq. (2), (4), (5) are known
+            // (no back collision can contain it when the destination is clear).
+            (Some(kf), Some(kc)) if kc < ps && self.dest_clear => {
+                lb += p.collision_penalty
+                    + (p.collision_lookahead - (kc - kf) as f64 * dt).max(0.0)
+                    + p.front_collision_factor * kf as f64 * dt;
+                (lb, true)
+            }
+            // Starting inside an obstacle: a collision is present, eq. (2).
+            _ if start_colliding => (lb + p.collision_penalty, true),
+            _ => (lb, false),
+        }
     }
 
     /// Section 2.4: steps the switch time along the trajectory to `p` every `switch_step`
@@ -465,9 +496,13 @@ impl Ctx<'_> {
         let first = Traj2d::new(self.start_pos, self.start_vel, p, self.limits)?;
         self.counters.trajectories_generated += 1;
         let t1 = first.total_time();
+        let dt = self.params.collision_step;
+        let n_steps = self.sampled.n_steps;
+        self.scratch.first.fill(n_steps, dt, |t| first.position(t));
         for f in self.scratch.prefix.iter_mut() {
             *f = None;
         }
+        self.scratch.scan = PrefixScan::default();
         self.scratch.pending.clear();
         // Switch times j * step, or on the grid through the anchor when there is one.
         let offset = match anchor {
@@ -489,13 +524,13 @@ impl Ctx<'_> {
                 break;
             }
             let th = threshold(best);
-            if self.prune && self.bound_valid {
-                let s = first.state(t_s);
-                let lb = t_s
-                    + lower_bound_2d(s.pos, s.vel, self.dest, self.limits.vmax, self.limits.amax);
+            if self.prune {
+                let (lb, known_colliding) = self.penalty_bound(&first, t_s);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;
-                    self.scratch.pending.push(t_s);
+                    if !known_colliding {
+                        self.scratch.pending.push(t_s);
+                    }
                     continue;
                 }
             }
@@ -521,6 +556,120 @@ impl Ctx<'_> {
         }
         Ok(())
     }
+}
+
+/// Whether `track` collides at step `k`, the kind of the obstacle hit. With the swept check
+/// (default) step `k > 0` tests the motion since step `k - 1` relative to each circle
+/// (exact for motion linear within a step), else only the point.
+#[inline]
+fn hit(
+    params: &PlannerParams,
+    s: &Sampled,
+    track: &mut Track,
+    counters: &mut PlanCounters,
+    k: usize,
+) -> Option<ObstacleKind> {
+    counters.steps += 1;
+    let p = track.positions[k];
+    let swept = params.swept_collision_check && k > 0;
+    let prev = if swept { track.positions[k - 1] } else { p };
+    let no = s.n_other;
+    for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
+        if shape.contains(p) || (swept && shape.contains(0.5 * (p + prev))) {
+            counters.collision_checks += j as u32 + 1;
+            return Some(s.other_kind[j]);
+        }
+    }
+    counters.collision_checks += no as u32;
+    let nc = s.n_circ;
+    if nc == 0 {
+        return None;
+    }
+    let w = k / WINDOW;
+    if track.list_len[w] == NOT_BUILT {
+        build_list(s, track, w);
+    }
+    let list = &track.lists[w * nc..w * nc + track.list_len[w] as usize];
+    let row = &s.circles[k * nc..(k + 1) * nc];
+    if swept {
+        let row_prev = &s.circles[(k - 1) * nc..k * nc];
+        for (i, &j) in list.iter().enumerate() {
+            let c = row[j as usize];
+            // Relative motion from a to b against a circle at the origin.
+            let b = p - c.center;
+            let a = prev - row_prev[j as usize].center;
+            let d = b - a;
+            let dd = d.length_squared();
+            let u = if dd > 0.0 {
+                (-a.dot(d) / dd).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            if (a + d * u).length_squared() < c.r2 {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
+            }
+        }
+    } else {
+        for (i, &j) in list.iter().enumerate() {
+            let c = row[j as usize];
+            if (p - c.center).length_squared() < c.r2 {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
+            }
+        }
+    }
+    counters.collision_checks += list.len() as u32;
+    None
+}
+
+/// The circles whose box over window `w` (and the step before it) meets the track's
+/// positions there.
+fn build_list(s: &Sampled, track: &mut Track, w: usize) {
+    let nc = s.n_circ;
+    let k0 = (w * WINDOW).saturating_sub(1);
+    let k1 = ((w + 1) * WINDOW).min(track.positions.len());
+    let mut bb = Aabb::EMPTY;
+    for p in &track.positions[k0..k1.max(k0)] {
+        bb.add_point(*p);
+    }
+    let mut n = 0usize;
+    for j in 0..nc {
+        if s.circle_box[w * nc + j].overlaps(&bb) {
+            track.lists[w * nc + n] = j as u16;
+            n += 1;
+        }
+    }
+    track.list_len[w] = n as u32;
+}
+
+/// Whether every step's obstacles stay clear of the destination by more than a trajectory
+/// can be away from it in its last two collision steps (it ends at rest with acceleration at
+/// most `amax`, so within `amax (2 dt)^2 / 2`), plus the obstacle's own motion in a step.
+/// Then no candidate's last step collides, hence none has a back collision.
+fn destination_clear(params: &PlannerParams, s: &Sampled, dest: DVec2, limits: Limits) -> bool {
+    let dt = params.collision_step;
+    let reach = 0.5 * limits.amax * (2.0 * dt) * (2.0 * dt) + 1e-6;
+    for k in 0..s.n_steps {
+        for shape in &s.others[k * s.n_other..(k + 1) * s.n_other] {
+            if shape.signed_distance(dest) <= reach {
+                return false;
+            }
+        }
+        for j in 0..s.n_circ {
+            let c = s.circles[k * s.n_circ + j];
+            let moved = if k > 0 {
+                (c.center - s.circles[(k - 1) * s.n_circ + j].center).length()
+            } else {
+                0.0
+            };
+            let r = c.r2.sqrt() + reach + moved;
+            if (dest - c.center).length_squared() <= r * r {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Projects the destination out of defense areas and into the field border obstacle.
@@ -634,11 +783,8 @@ fn sample_obstacles(
             jo += 1;
         }
     }
-    scratch.positions.clear();
-    scratch.positions.reserve(n_steps);
-    scratch.lists.resize(n_windows * s.n_circ, 0);
-    scratch.list_len.resize(n_windows, NOT_BUILT);
-    scratch.list_len.truncate(n_windows);
+    scratch.cand.prepare(n_windows, s.n_circ, n_steps);
+    scratch.first.prepare(n_windows, s.n_circ, n_steps);
     scratch.prefix.resize(n_steps, None);
     scratch.prefix.truncate(n_steps);
     scratch.step0 = None;
@@ -732,6 +878,7 @@ pub(crate) fn plan(
         start_vel,
         prune,
         bound_valid: start_vel.length() <= req.limits.vmax,
+        dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
         counters: PlanCounters::default(),
     };
 
