@@ -5,6 +5,8 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod evaluate;
+mod rate;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -22,6 +24,11 @@ enum Command {
     Traj(traj::Args),
     /// Benchmarks (`sslplan bench traj`).
     Bench(bench::Args),
+    /// The paper's evaluation on the built-in simulator: `random` (1000 crowded
+    /// constellations), `wall`, `rows` (16 vs 16) or a scenario file.
+    Evaluate(evaluate::Args),
+    /// Rate pass targets of a situation (JSON), write ratings (JSON) and heatmaps (PNG).
+    Rate(rate::Args),
 }
 
 fn main() -> Result<()> {
@@ -29,5 +36,7 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
+        Command::Rate(a) => rate::run(a),
     }
 }
