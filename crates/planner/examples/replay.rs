@@ -25,7 +25,11 @@ pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
     }
     for r in c.robots.iter().skip(1) {
         match r.side {
-            Side::Own => set.push(OwnRobotObstacle::standing(r.id, r.pos)),
+            Side::Own => {
+                let mut o = OwnRobotObstacle::standing(r.id, r.pos);
+                o.margin_base = env("OWN_MARGIN", o.margin_base);
+                set.push(o)
+            }
             Side::Opponent => {
                 let mut o = OpponentObstacle::new(r.pos, DVec2::ZERO);
                 o.acc = env("OPP_ACC", o.acc);
@@ -40,6 +44,17 @@ pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
         c.ball,
         DVec2::ZERO,
     ));
+}
+
+/// CPU time of this thread (s): not inflated when other processes preempt us.
+fn thread_cpu_time() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the valid timespec we pass.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
 fn env(name: &str, default: f64) -> f64 {
@@ -58,6 +73,8 @@ fn main() {
     let dt = 0.01;
     let time_limit = 30.0;
     let mut set = ObstacleSet::with_capacity(40);
+    // Thread CPU time by default (the machine is shared); WALL=1 for the monotonic clock.
+    let use_wall = std::env::var("WALL").is_ok();
     let (mut calls, mut sum_ms, mut sum_run_max, mut worst) = (0u64, 0.0, 0.0, 0.0f64);
     let mut trajs = 0u64;
     let mut max_trajs = 0u32;
@@ -73,7 +90,11 @@ fn main() {
             _ => random(seed0 + run),
         };
         obstacles(&c, &mut set);
-        let mut planner = Planner::new(PlannerParams::default());
+        let mut params = PlannerParams::default();
+        params.collision_lookahead = env("LOOKAHEAD", params.collision_lookahead);
+        params.hysteresis_bonus = env("BONUS", params.hysteresis_bonus);
+        params.collision_penalty = env("COLLISION_PENALTY", params.collision_penalty);
+        let mut planner = Planner::new(params);
         let mut checker = Planner::new(PlannerParams::default());
         let check = std::env::var("CHECK").is_ok();
         let (mut pos, mut vel) = (c.start, DVec2::ZERO);
@@ -81,11 +102,16 @@ fn main() {
         let mut run_max = 0.0f64;
         let mut in_contact = false;
         let mut reached_at = None;
+        let mut path: Vec<(DVec2, bool)> = Vec::new();
         while t < time_limit {
             let req = PlanRequest::new(0, pos, vel, c.dest, limits).at_time(t);
+            let planner_before = Before(planner.clone());
             let t0 = Instant::now();
+            let c0 = thread_cpu_time();
             let res = planner.plan(&req, &set).expect("plan");
-            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let cpu_ms = (thread_cpu_time() - c0) * 1e3;
+            let wall_ms = t0.elapsed().as_secs_f64() * 1e3;
+            let ms = if use_wall { wall_ms } else { cpu_ms };
             calls += 1;
             sum_ms += ms;
             run_max = run_max.max(ms);
@@ -112,8 +138,34 @@ fn main() {
                         "MISMATCH run {run} t {t:.2}: pruned {:?} {:.4} / full {:?} {:.4}",
                         res.kind, res.penalty.total, full.kind, full.penalty.total
                     );
+                    println!("  {:?}\n  {:?}", res.trajectory, full.trajectory);
+                    println!(
+                        "  start {:?} {:?} / {:?} {:?} reset {} {}",
+                        res.start_pos,
+                        res.start_vel,
+                        full.start_pos,
+                        full.start_vel,
+                        res.state_reset,
+                        full.state_reset
+                    );
                 }
             }
+            if let Some(at) = std::env::var("DEBUG_AT")
+                .ok()
+                .and_then(|s| s.parse::<f64>().ok())
+            {
+                if (t - at).abs() < 0.005 {
+                    let mut copy = planner.clone();
+                    // Re-plan the same frame from the state before this call.
+                    let _ = &mut copy;
+                    for c in planner_before.debug_candidates_of(&req, &set) {
+                        println!("  {:?} imd ({:.2},{:.2}) ts {:.3} pen {:.3} tt {:.3} col {} fc {:?} front {:.2}",
+                            c.kind, c.intermediate_destination.x, c.intermediate_destination.y, c.t_switch,
+                            c.penalty.total, c.penalty.total_time, c.penalty.collision, c.collision.first_collision_time, c.collision.front_collision_duration);
+                    }
+                }
+            }
+            path.push((pos, res.kind != sslplan_planner::CandidateKind::Direct));
             let s = res.trajectory.state(dt);
             pos = s.pos;
             vel = s.vel;
@@ -134,6 +186,9 @@ fn main() {
                 reached_at = Some(t);
                 break;
             }
+        }
+        if let Ok(file) = std::env::var("PNG") {
+            write_png(&file, &c, &path);
         }
         sum_run_max += run_max;
         worst = worst.max(run_max);
@@ -163,7 +218,8 @@ fn main() {
         reach_max
     );
     println!(
-        "planning per call: avg {:.4} ms, avg of run max {:.3} ms, worst {:.3} ms over {calls} calls; trajectories/call avg {:.1} max {max_trajs}",
+        "planning per call ({}): avg {:.4} ms, avg of run max {:.3} ms, worst {:.3} ms over {calls} calls; trajectories/call avg {:.1} max {max_trajs}",
+        if use_wall { "wall clock" } else { "thread CPU time" },
         sum_ms / calls as f64,
         sum_run_max / runs as f64,
         worst,
@@ -181,4 +237,100 @@ fn main() {
     if !slow.is_empty() {
         println!("runs with a call above 2 ms: {slow:?}");
     }
+}
+
+/// The planner as it was before a call, to replay that call with the debug record.
+struct Before(Planner);
+
+impl Before {
+    fn debug_candidates_of(
+        &self,
+        req: &PlanRequest,
+        set: &ObstacleSet,
+    ) -> Vec<sslplan_planner::DebugCandidate> {
+        let mut p = self.0.clone();
+        p.plan(&req.with_debug(true), set).expect("plan");
+        p.debug_candidates().to_vec()
+    }
+}
+
+/// Draws the constellation and the executed path as PNG (1 m = 80 px): own robots yellow,
+/// opponents blue, obstacle radius grey, path green where direct and red while searching.
+fn write_png(file: &str, c: &Constellation, path: &[(DVec2, bool)]) {
+    use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
+    let scale = 80.0f32;
+    let (w, h) = (6.4f32 * scale, 9.4f32 * scale);
+    let Some(mut pm) = Pixmap::new(w as u32, h as u32) else {
+        return;
+    };
+    pm.fill(Color::WHITE);
+    let tx = |p: DVec2| (((p.x + 6.2) as f32) * scale, ((4.7 - p.y) as f32) * scale);
+    let mut paint = Paint::default();
+    let mut circle = |pm: &mut Pixmap, p: DVec2, r: f32, rgb: (u8, u8, u8), fill: bool| {
+        let (x, y) = tx(p);
+        if let Some(path) = PathBuilder::from_circle(x, y, r * scale) {
+            paint.set_color_rgba8(rgb.0, rgb.1, rgb.2, 255);
+            if fill {
+                pm.fill_path(
+                    &path,
+                    &paint,
+                    FillRule::Winding,
+                    Transform::identity(),
+                    None,
+                );
+            } else {
+                pm.stroke_path(
+                    &path,
+                    &paint,
+                    &Stroke::default(),
+                    Transform::identity(),
+                    None,
+                );
+            }
+        }
+    };
+    if let Some(d) = c.defense_area {
+        let (x0, y0) = tx(DVec2::new(d.min.x, d.max.y));
+        if let Some(r) = tiny_skia::Rect::from_xywh(
+            x0,
+            y0,
+            (d.max.x - d.min.x) as f32 * scale,
+            (d.max.y - d.min.y) as f32 * scale,
+        ) {
+            let mut p = Paint::default();
+            p.set_color_rgba8(220, 220, 220, 255);
+            pm.fill_rect(r, &p, Transform::identity(), None);
+        }
+    }
+    for r in &c.robots[1..] {
+        let col = if r.side == Side::Own {
+            (230, 200, 0)
+        } else {
+            (40, 60, 230)
+        };
+        circle(&mut pm, r.pos, 0.09, col, true);
+        circle(&mut pm, r.pos, 0.2, (150, 150, 150), false);
+    }
+    circle(&mut pm, c.ball, 0.0215, (255, 140, 0), true);
+    circle(&mut pm, c.dest, 0.06, (0, 0, 0), false);
+    for seg in path.windows(2) {
+        let (a, b) = (tx(seg[0].0), tx(seg[1].0));
+        let mut pb = PathBuilder::new();
+        pb.move_to(a.0, a.1);
+        pb.line_to(b.0, b.1);
+        if let Some(line) = pb.finish() {
+            let mut p = Paint::default();
+            if seg[1].1 {
+                p.set_color_rgba8(220, 0, 0, 255);
+            } else {
+                p.set_color_rgba8(0, 160, 0, 255);
+            }
+            let st = Stroke {
+                width: 2.0,
+                ..Stroke::default()
+            };
+            pm.stroke_path(&line, &p, &st, Transform::identity(), None);
+        }
+    }
+    let _ = pm.save_png(file);
 }

@@ -47,46 +47,19 @@ pub(crate) fn time_1d(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> f64 {
     }
 }
 
-/// Bisection steps of [`lower_bound_2d`]; each halves the bracket of the split angle.
-const BOUND_ITERATIONS: u32 = 8;
-
 /// A lower bound (s) on the total time of the synchronized 2D trajectory from `s0` with
-/// velocity `v0` to rest at `s1` under `vmax`, `amax`.
+/// velocity `v0` to rest at `s1` under `vmax`, `amax`, for `|v0| <= vmax`.
 ///
-/// The 2D trajectory splits the limits by an angle alpha (`vmax cos alpha, amax cos alpha`
-/// on x, `sin` on y) where both axes take the same time; the x time `Tx(alpha)` grows and
-/// the y time `Ty(alpha)` falls with alpha, so the common time at the crossing alpha* is
-/// the minimum over alpha of `max(Tx, Ty)`. A few bisection steps bracket alpha* in
-/// `[lo, hi]`, and then `Tx(alpha*) >= Tx(lo)` and `Ty(alpha*) >= Ty(hi)`. A second bound
-/// projects the motion on the line to the target: the acceleration magnitude never exceeds
-/// `amax` and the speed never exceeds `sqrt(vmax^2 + |v0|^2)`. Only for `|v0| <= vmax`.
+/// Physical, so it holds whatever split of the limits the generator picks: each axis moves
+/// with `|a| <= amax` and, as `|v0| <= vmax`, `|v| <= vmax`, so it is no faster than the
+/// 1D optimum on the full limits; and the 2D motion has `|a| <= amax` and
+/// `|v| <= sqrt(vmax^2 + |v0|^2)`, so its projection on the line to the target is no faster
+/// than the 1D optimum there with these limits.
 #[inline]
 pub(crate) fn lower_bound_2d(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
-    let tx = |alpha: f64| {
-        let c = libm::cos(alpha).max(1e-12);
-        time_1d(s0.x, v0.x, s1.x, vmax * c, amax * c)
-    };
-    let ty = |alpha: f64| {
-        let c = libm::sin(alpha).max(1e-12);
-        time_1d(s0.y, v0.y, s1.y, vmax * c, amax * c)
-    };
-    let (mut lo, mut hi) = (0.0, core::f64::consts::FRAC_PI_2);
-    let (mut tx_lo, mut ty_hi) = (
-        time_1d(s0.x, v0.x, s1.x, vmax, amax),
-        time_1d(s0.y, v0.y, s1.y, vmax, amax),
-    );
-    for _ in 0..BOUND_ITERATIONS {
-        let mid = 0.5 * (lo + hi);
-        let (a, b) = (tx(mid), ty(mid));
-        if a > b {
-            hi = mid;
-            ty_hi = b;
-        } else {
-            lo = mid;
-            tx_lo = a;
-        }
-    }
-    let mut t = tx_lo.max(ty_hi);
+    let tx = time_1d(s0.x, v0.x, s1.x, vmax, amax);
+    let ty = time_1d(s0.y, v0.y, s1.y, vmax, amax);
+    let mut t = tx.max(ty);
     let d = s1 - s0;
     let len = d.length();
     if len > 1e-9 {

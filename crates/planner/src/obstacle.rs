@@ -320,7 +320,7 @@ pub struct OwnRobotObstacle {
     pub time_offset: f64,
     /// Radius (m), both robots' radii: default `2 * ROBOT_RADIUS = 0.18`.
     pub radius: f64,
-    /// Constant margin (m). Default 0.03.
+    /// Constant margin (m). Default 0.01.
     pub margin_base: f64,
     /// Margin per speed on the trajectory (s = m per m/s). Default 0.05.
     pub margin_per_speed: f64,
@@ -330,7 +330,7 @@ impl OwnRobotObstacle {
     /// Default radius (m): both robots' radii.
     pub const DEFAULT_RADIUS: f64 = 2.0 * ROBOT_RADIUS;
     /// Default constant margin (m).
-    pub const DEFAULT_MARGIN_BASE: f64 = 0.03;
+    pub const DEFAULT_MARGIN_BASE: f64 = 0.01;
     /// Default margin per speed (m per m/s).
     pub const DEFAULT_MARGIN_PER_SPEED: f64 = 0.05;
 
@@ -384,21 +384,24 @@ pub struct OpponentObstacle {
     pub pos: DVec2,
     /// Velocity (m/s).
     pub vel: DVec2,
-    /// Radius (m), both robots' radii plus a margin: default `2 * ROBOT_RADIUS + 0.02`.
+    /// Radius (m), both robots' radii plus a margin: default `2 * ROBOT_RADIUS + 0.005`.
     pub radius: f64,
-    /// Acceleration of the motion model (m/s^2). Default 2.0.
+    /// Acceleration of the motion model (m/s^2). Default 1.0.
     pub acc: f64,
-    /// Time after which the circle stops moving and growing (s). Default 0.5.
+    /// Time after which the circle stops moving and growing (s). Default 0.1: with the
+    /// default acceleration the circle grows by 5 mm, to `2 * ROBOT_RADIUS + 0.01`. Larger
+    /// reach circles close the gaps of crowded scenes for the whole lookahead, and the
+    /// planner then waits in front of them (see the crate's notes).
     pub horizon: f64,
 }
 
 impl OpponentObstacle {
     /// Default radius (m).
-    pub const DEFAULT_RADIUS: f64 = 2.0 * ROBOT_RADIUS + 0.02;
+    pub const DEFAULT_RADIUS: f64 = 2.0 * ROBOT_RADIUS + 0.005;
     /// Default motion-model acceleration (m/s^2).
-    pub const DEFAULT_ACC: f64 = 2.0;
+    pub const DEFAULT_ACC: f64 = 1.0;
     /// Default horizon (s).
-    pub const DEFAULT_HORIZON: f64 = 0.5;
+    pub const DEFAULT_HORIZON: f64 = 0.1;
 
     /// An opponent at `pos` (m) moving with `vel` (m/s), default model.
     pub fn new(pos: DVec2, vel: DVec2) -> Self {

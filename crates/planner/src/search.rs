@@ -482,13 +482,18 @@ impl Ctx<'_> {
     }
 
     /// Section 2.4: steps the switch time along the trajectory to `p` every `switch_step`
-    /// and rates each combination, stopping at the first collision-free one. Candidates that
-    /// cannot get below `threshold(best)` are pruned. Updates `best` when one is better.
+    /// and rates each combination, stopping at the first collision-free one when
+    /// `stop_at_free` (new destinations; the previous one is rated on its whole finer grid so
+    /// that the continuation of the previous plan is always among its candidates).
+    /// Candidates that cannot get below `threshold(best)` are pruned. Updates `best` when one
+    /// is better.
+    #[allow(clippy::too_many_arguments)]
     fn along_intermediate(
         &mut self,
         p: DVec2,
         switch_step: f64,
         anchor: Option<f64>,
+        stop_at_free: bool,
         kind: CandidateKind,
         best: &mut Option<Rated>,
         threshold: &dyn Fn(&Option<Rated>) -> f64,
@@ -528,7 +533,7 @@ impl Ctx<'_> {
                 let (lb, known_colliding) = self.penalty_bound(&first, t_s);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;
-                    if !known_colliding {
+                    if stop_at_free && !known_colliding {
                         self.scratch.pending.push(t_s);
                     }
                     continue;
@@ -550,7 +555,7 @@ impl Ctx<'_> {
             if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
                 *best = Some(r);
             }
-            if r.collision_free() {
+            if stop_at_free && r.collision_free() {
                 break;
             }
         }
@@ -600,6 +605,12 @@ fn hit(
             let a = prev - row_prev[j as usize].center;
             let d = b - a;
             let dd = d.length_squared();
+            // Cheap rejection: the segment lies within |d|/2 of its midpoint, and
+            // (r + h)^2 <= 2 (r^2 + h^2).
+            let mid = a + 0.5 * d;
+            if mid.length_squared() >= 2.0 * (c.r2 + 0.25 * dd) {
+                continue;
+            }
             let u = if dd > 0.0 {
                 (-a.dot(d) / dd).clamp(0.0, 1.0)
             } else {
@@ -923,6 +934,7 @@ pub(crate) fn plan(
                 p,
                 params.hysteresis_step,
                 anchor,
+                false,
                 CandidateKind::Previous,
                 &mut previous,
                 &|b: &Option<Rated>| match b {
@@ -964,6 +976,7 @@ pub(crate) fn plan(
                 p,
                 params.switch_step,
                 None,
+                true,
                 CandidateKind::Sampled,
                 &mut best_new,
                 &threshold,
