@@ -34,6 +34,7 @@
 
 #![warn(missing_docs)]
 
+pub mod benchmark;
 mod bound;
 pub mod obstacle;
 mod search;

@@ -736,3 +736,112 @@ impl ObstacleSet {
         self.items.iter().any(|e| e.shape_at(t).contains(point))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use sslplan_trajectory::{Limits, Traj2d};
+
+    fn rect() -> Rect {
+        Rect::from_corners(DVec2::new(-1.0, -0.5), DVec2::new(2.0, 1.5))
+    }
+
+    proptest! {
+        #[test]
+        fn contains_agrees_with_an_independent_distance(x in -4.0..4.0f64, y in -4.0..4.0f64,
+                                                        m in 0.0..1.0f64) {
+            let p = DVec2::new(x, y);
+            // Independent: distance to the rectangle by clamping.
+            let r = rect();
+            let q = DVec2::new(x.clamp(-1.0, 2.0), y.clamp(-0.5, 1.5));
+            let dist = (p - q).length();
+            let inside = (-1.0..=2.0).contains(&x) && (-0.5..=1.5).contains(&y);
+            let s = Shape::Rect { rect: r, margin: m };
+            prop_assert_eq!(s.contains(p), inside || dist < m);
+            let o = Shape::Outside { rect: r };
+            prop_assert_eq!(o.contains(p), !inside);
+            let c = Shape::Circle { center: DVec2::new(0.5, 0.2), radius: m };
+            prop_assert_eq!(c.contains(p), (p - DVec2::new(0.5, 0.2)).length() < m);
+            // The signed distance is negative exactly where it collides (off the border).
+            for shape in [s, o, c] {
+                let sd = shape.signed_distance(p);
+                if sd.abs() > 1e-9 {
+                    prop_assert_eq!(shape.contains(p), sd < 0.0);
+                }
+            }
+            // Projecting out leaves a non-colliding point.
+            for shape in [s, c] {
+                prop_assert!(!shape.contains(shape.project_out(p, 1e-6)));
+            }
+        }
+    }
+
+    #[test]
+    fn opponent_reach_circle_follows_the_fixed_acceleration_model() {
+        let mut o = OpponentObstacle::new(DVec2::new(1.0, 2.0), DVec2::new(-1.0, 0.5));
+        o.acc = 2.0;
+        o.horizon = 0.5;
+        for (t, tp) in [(0.0, 0.0), (0.2, 0.2), (0.5, 0.5), (2.0, 0.5)] {
+            let Shape::Circle { center, radius } = o.shape_at(t) else {
+                panic!("circle expected");
+            };
+            let c = DVec2::new(1.0 - tp, 2.0 + 0.5 * tp);
+            assert!((center - c).length() < 1e-12);
+            assert!((radius - (o.radius + tp * tp)).abs() < 1e-12);
+        }
+        assert_eq!(o.kind(), ObstacleKind::Opponent);
+    }
+
+    #[test]
+    fn own_robot_margin_grows_with_its_speed_and_it_rests_at_the_end() {
+        let l = Limits::new(2.0, 2.0).unwrap();
+        let traj = Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), l).unwrap();
+        let o = OwnRobotObstacle::new(4, Composed2d::single(traj), 0.5).with_priority(7);
+        for t in [0.0, 0.3, 1.0, 5.0] {
+            let Shape::Circle { center, radius } = o.shape_at(t) else {
+                panic!("circle expected");
+            };
+            let s = traj.state(t + 0.5);
+            assert!((center - s.pos).length() < 1e-12);
+            let want = 0.18 + 0.01 + 0.05 * s.vel.length();
+            assert!((radius - want).abs() < 1e-12);
+        }
+        assert_eq!(
+            o.robot_tag(),
+            Some(RobotTag {
+                id: 4,
+                priority: Some(7)
+            })
+        );
+        let standing = OwnRobotObstacle::standing(2, DVec2::new(f64::NAN, 1.0));
+        assert!(
+            matches!(standing.shape_at(1.0), Shape::Circle { center, .. } if center.is_finite())
+        );
+    }
+
+    #[test]
+    fn ball_obstacle_moves_along_the_two_phase_model() {
+        let m = BallModel::default();
+        let b = BallObstacle::new(&m, DVec2::ZERO, DVec2::new(4.0, 0.0));
+        let tr = m.trajectory(DVec2::ZERO, DVec2::new(4.0, 0.0));
+        for t in [0.0, 0.1, 0.5, 2.0] {
+            assert!(b.colliding(tr.position(t), t));
+            assert!(!b.colliding(tr.position(t) + DVec2::new(0.0, 0.2), t));
+        }
+    }
+
+    #[test]
+    fn the_set_is_sync_and_rebuilds_without_losing_capacity() {
+        fn assert_sync<T: Sync + Send>() {}
+        assert_sync::<ObstacleSet>();
+        let mut s = ObstacleSet::with_capacity(4);
+        s.push(CircleObstacle::new(DVec2::ZERO, 1.0));
+        s.push(RectObstacle::new(rect()));
+        assert_eq!(s.len(), 2);
+        assert!(s.colliding(DVec2::new(0.5, 0.0), 0.0));
+        s.clear();
+        assert!(s.is_empty());
+        assert!(!s.colliding(DVec2::new(0.5, 0.0), 0.0));
+    }
+}

@@ -683,25 +683,53 @@ fn destination_clear(params: &PlannerParams, s: &Sampled, dest: DVec2, limits: L
     true
 }
 
-/// Projects the destination out of defense areas and into the field border obstacle.
+/// Projects the destination out of defense areas and into the field border obstacle: first
+/// into the allowed area of every field border, then out of every defense area through the
+/// nearest side whose point is allowed by all of them (the nearest side when none is).
 fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
+    let is_limit = |e: &ObstacleEntry| {
+        matches!(
+            e,
+            ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
+        )
+    };
+    let allowed = |p: DVec2| {
+        !obstacles
+            .entries()
+            .iter()
+            .filter(|e| is_limit(e))
+            .any(|e| e.shape_at(0.0).contains(p))
+    };
     let mut d = dest;
-    for _ in 0..3 {
-        let mut moved = false;
-        for e in obstacles.entries() {
-            if matches!(
-                e,
-                ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-            ) {
-                let s = e.shape_at(0.0);
-                if s.contains(d) {
-                    d = s.project_out(d, clearance);
-                    moved = true;
+    for e in obstacles.entries() {
+        if let ObstacleEntry::FieldBorder(_) = e {
+            d = e.shape_at(0.0).project_out(d, clearance);
+        }
+    }
+    for e in obstacles.entries() {
+        if let (ObstacleEntry::DefenseArea(_), Shape::Rect { rect, margin }) = (e, e.shape_at(0.0))
+        {
+            if !e.shape_at(0.0).contains(d) {
+                continue;
+            }
+            let r = rect.grown(margin + clearance);
+            let sides = [
+                DVec2::new(r.min.x, d.y),
+                DVec2::new(r.max.x, d.y),
+                DVec2::new(d.x, r.min.y),
+                DVec2::new(d.x, r.max.y),
+            ];
+            let mut best: Option<DVec2> = None;
+            let mut nearest = sides[0];
+            for c in sides {
+                if c.distance(d) < nearest.distance(d) {
+                    nearest = c;
+                }
+                if allowed(c) && best.is_none_or(|b| c.distance(d) < b.distance(d)) {
+                    best = Some(c);
                 }
             }
-        }
-        if !moved {
-            break;
+            d = best.unwrap_or(nearest);
         }
     }
     if d.is_finite() {

@@ -1,0 +1,92 @@
+//! No heap allocation per planning call in steady state, proven with a counting allocator.
+
+use sslplan_planner::benchmark::constellation_obstacles;
+use sslplan_planner::{ObstacleSet, PlanRequest, Planner};
+use sslplan_trajectory::Limits;
+use sslplan_world::constellation::{random, wall};
+use sslplan_world::DVec2;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    if COUNTING.with(|c| c.get()) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+// SAFETY: forwards every call unchanged to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Drives robot 0 through `frames` frames of `c`, rebuilding the obstacle set every frame
+/// as a caller would; returns the allocations counted while `count` is set.
+fn drive(
+    planner: &mut Planner,
+    set: &mut ObstacleSet,
+    c: &sslplan_world::constellation::Constellation,
+    state: &mut (DVec2, DVec2, f64),
+    frames: usize,
+    count: bool,
+) -> usize {
+    let limits = Limits::new(3.0, 3.0).unwrap();
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    COUNTING.with(|f| f.set(count));
+    for _ in 0..frames {
+        constellation_obstacles(c, set);
+        let (pos, vel, t) = *state;
+        let req = PlanRequest::new(0, pos, vel, c.dest, limits).at_time(t);
+        let r = planner.plan(&req, set).expect("plan");
+        let s = r.trajectory.state(0.01);
+        *state = (s.pos, s.vel, t + 0.01);
+    }
+    COUNTING.with(|f| f.set(false));
+    ALLOCATIONS.load(Ordering::Relaxed)
+}
+
+#[test]
+fn planning_allocates_nothing_in_steady_state() {
+    let mut set = ObstacleSet::with_capacity(64);
+    let mut planner = Planner::default();
+    for c in [random(11), random(12), wall()] {
+        planner.reset();
+        let mut state = (c.start, DVec2::ZERO, 0.0);
+        // Warm up: buffers grow to their working size.
+        drive(&mut planner, &mut set, &c, &mut state, 30, false);
+        let n = drive(&mut planner, &mut set, &c, &mut state, 300, true);
+        assert_eq!(n, 0, "allocations in 300 frames of a constellation");
+    }
+    // The counter works: a Vec allocates.
+    COUNTING.with(|f| f.set(true));
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    let v: Vec<u64> = Vec::with_capacity(8);
+    COUNTING.with(|f| f.set(false));
+    assert!(ALLOCATIONS.load(Ordering::Relaxed) >= 1);
+    drop(v);
+}

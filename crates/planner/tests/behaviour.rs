@@ -1,0 +1,319 @@
+//! Hand-built situations of the planner issue, checked by independent computations (dense
+//! sampling of the returned trajectory against the obstacles' own geometry).
+
+use sslplan_planner::benchmark::constellation_obstacles;
+use sslplan_planner::{
+    CandidateKind, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet, OpponentObstacle,
+    OwnRobotObstacle, PlanError, PlanRequest, Planner, PlannerParams,
+};
+use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+use sslplan_world::constellation::random;
+use sslplan_world::{DVec2, Field, ROBOT_RADIUS};
+
+fn lim() -> Limits {
+    Limits::new(3.0, 3.0).unwrap()
+}
+
+fn field_only() -> ObstacleSet {
+    let mut s = ObstacleSet::new();
+    s.push(FieldBorderObstacle::new(
+        Field::DIVISION_A.playing_area(),
+        ROBOT_RADIUS,
+    ));
+    s
+}
+
+/// Smallest distance (m) between the trajectory and `other(t)` over `[0, t_end]`, sampled
+/// every millisecond.
+fn min_distance(traj: &Composed2d, other: impl Fn(f64) -> DVec2, t_end: f64) -> f64 {
+    let mut d = f64::INFINITY;
+    let mut t = 0.0;
+    while t <= t_end {
+        d = d.min((traj.position(t) - other(t)).length());
+        t += 1e-3;
+    }
+    d
+}
+
+#[test]
+fn free_field_gives_the_direct_trajectory() {
+    let mut planner = Planner::default();
+    let req = PlanRequest::new(
+        0,
+        DVec2::new(-2.0, -1.0),
+        DVec2::new(0.5, 0.0),
+        DVec2::new(2.5, 1.5),
+        lim(),
+    );
+    let r = planner.plan(&req, &field_only()).unwrap();
+    let direct = Traj2d::new(req.pos, req.vel, req.dest, lim()).unwrap();
+    assert_eq!(r.kind, CandidateKind::Direct);
+    assert_eq!(r.intermediate_destination, None);
+    assert_eq!(r.counters.trajectories_generated, 1);
+    assert!((r.trajectory.total_time() - direct.total_time()).abs() < 1e-12);
+    assert_eq!(r.penalty.total, r.penalty.total_time);
+    assert_eq!(r.safety, sslplan_planner::Safety::Free);
+}
+
+#[test]
+fn a_robot_in_the_way_gives_a_detour_around_it() {
+    let mut set = field_only();
+    let opp = DVec2::new(0.0, 0.0);
+    set.push(OpponentObstacle::new(opp, DVec2::ZERO));
+    let mut planner = Planner::default();
+    let req = PlanRequest::new(
+        0,
+        DVec2::new(-2.0, 0.0),
+        DVec2::ZERO,
+        DVec2::new(2.0, 0.0),
+        lim(),
+    );
+    let r = planner.plan(&req, &set).unwrap();
+    assert_ne!(r.kind, CandidateKind::Direct);
+    assert!(r.intermediate_destination.is_some());
+    assert!(r.collision.first_collision_time.is_none());
+    assert!((r.trajectory.target() - req.dest).length() < 1e-9);
+    // Independent: the robot bodies never touch.
+    let d = min_distance(&r.trajectory, |_| opp, r.trajectory.total_time());
+    assert!(d >= 2.0 * ROBOT_RADIUS, "closest approach {d}");
+}
+
+#[test]
+fn start_inside_an_obstacle_leaves_it_as_fast_as_the_candidates_allow() {
+    let mut set = field_only();
+    let opp = DVec2::new(0.08, 0.0);
+    set.push(OpponentObstacle::new(opp, DVec2::ZERO));
+    let mut planner = Planner::default();
+    let req =
+        PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), lim()).with_debug(true);
+    let r = planner.plan(&req, &set).unwrap();
+    assert!(r.collision.front_collision_duration > 0.0);
+    assert!((r.penalty.front_collision - 3.0 * r.collision.front_collision_duration).abs() < 1e-12);
+    let fastest_exit = planner
+        .debug_candidates()
+        .iter()
+        .filter(|c| !c.collision.always_colliding)
+        .map(|c| c.collision.front_collision_duration)
+        .fold(f64::INFINITY, f64::min);
+    assert!(r.collision.front_collision_duration <= fastest_exit + 0.1 + 1e-9);
+    // Independent: within one second the robot is out of the opponent's circle.
+    let out = (0..=100).any(|k| {
+        let t = k as f64 * 0.01;
+        (r.trajectory.position(t) - opp).length() > OpponentObstacle::DEFAULT_RADIUS
+    });
+    assert!(out);
+}
+
+#[test]
+fn destination_inside_a_robot_is_reached_with_a_back_collision_reported() {
+    let mut set = field_only();
+    let dest = DVec2::new(2.0, 0.0);
+    set.push(OwnRobotObstacle::standing(3, dest + DVec2::new(0.05, 0.0)));
+    let mut planner = Planner::default();
+    let req = PlanRequest::new(0, DVec2::new(0.5, 0.0), DVec2::ZERO, dest, lim());
+    let r = planner.plan(&req, &set).unwrap();
+    assert!((r.trajectory.target() - dest).length() < 1e-9);
+    assert!(r.collision.back_collision_duration > 0.0);
+    assert!(r.collision.first_collision_time.is_none());
+    assert!(r.trajectory.position(0.3).is_finite());
+}
+
+#[test]
+fn destination_in_the_defense_area_or_off_the_field_is_projected() {
+    let f = Field::DIVISION_A;
+    let mut set = field_only();
+    set.push(DefenseAreaObstacle::new(f.own_defense_area()));
+    let mut planner = Planner::default();
+    let inside = DVec2::new(-5.5, 0.3);
+    let r = planner
+        .plan(
+            &PlanRequest::new(0, DVec2::new(-3.0, 0.0), DVec2::ZERO, inside, lim()),
+            &set,
+        )
+        .unwrap();
+    let grown = f
+        .own_defense_area()
+        .grown(DefenseAreaObstacle::DEFAULT_MARGIN);
+    assert!(!grown.contains(r.dest), "{:?}", r.dest);
+    assert!((r.trajectory.target() - r.dest).length() < 1e-9);
+    // Nearest side: the front edge at x = -4.2 + margin.
+    assert!((r.dest.x - (-4.2 + DefenseAreaObstacle::DEFAULT_MARGIN)).abs() < 0.02);
+    let off = DVec2::new(1.0, 7.0);
+    let r = planner
+        .plan(
+            &PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, off, lim()),
+            &set,
+        )
+        .unwrap();
+    assert!(r.dest.y <= 4.5 - ROBOT_RADIUS + 1e-9 && (r.dest.x - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn an_opponent_crossing_the_path_is_avoided_in_time() {
+    let mut set = field_only();
+    let (p0, v) = (DVec2::new(0.0, 1.75), DVec2::new(0.0, -1.5));
+    let mut opp = OpponentObstacle::new(p0, v);
+    opp.horizon = 3.0; // keep moving along its velocity over the lookahead
+    opp.acc = 0.0;
+    set.push(opp);
+    let mut planner = Planner::default();
+    let req = PlanRequest::new(
+        0,
+        DVec2::new(-2.0, 0.0),
+        DVec2::ZERO,
+        DVec2::new(2.0, 0.0),
+        lim(),
+    );
+    let direct = Composed2d::single(Traj2d::new(req.pos, req.vel, req.dest, lim()).unwrap());
+    assert!(min_distance(&direct, |t| p0 + v * t, 3.0) < 2.0 * ROBOT_RADIUS);
+    let r = planner.plan(&req, &set).unwrap();
+    assert!(r.collision.first_collision_time.is_none());
+    let d = min_distance(&r.trajectory, |t| p0 + v * t, 3.0);
+    assert!(d >= 2.0 * ROBOT_RADIUS, "closest approach {d}");
+}
+
+/// Two of our robots swap places, each planning against the other's trajectory, robot 1
+/// with the higher priority (it neglects robot 0, which yields).
+#[test]
+fn two_own_robots_swap_places_without_contact() {
+    let dt = 0.01;
+    let starts = [DVec2::new(-1.5, 0.0), DVec2::new(1.5, 0.02)];
+    let dests = [starts[1], starts[0]];
+    let mut planners = [Planner::default(), Planner::default()];
+    let mut trajs = [
+        Composed2d::single(Traj2d::new(starts[0], DVec2::ZERO, starts[0], lim()).unwrap()),
+        Composed2d::single(Traj2d::new(starts[1], DVec2::ZERO, starts[1], lim()).unwrap()),
+    ];
+    let mut planned_at = [0.0f64; 2];
+    let mut pos = starts;
+    let mut vel = [DVec2::ZERO; 2];
+    let mut reached = [None; 2];
+    let mut closest = f64::INFINITY;
+    let mut t = 0.0;
+    while t < 10.0 && reached.iter().any(|r| r.is_none()) {
+        let mut new = trajs;
+        for i in 0..2 {
+            let o = 1 - i;
+            let mut set = field_only();
+            set.push(
+                OwnRobotObstacle::new(o as u32, trajs[o], t - planned_at[o])
+                    .with_priority(o as u32),
+            );
+            let req = PlanRequest::new(i as u32, pos[i], vel[i], dests[i], lim())
+                .with_priority(i as u32)
+                .at_time(t);
+            new[i] = planners[i].plan(&req, &set).unwrap().trajectory;
+        }
+        trajs = new;
+        planned_at = [t; 2];
+        for i in 0..2 {
+            let s = trajs[i].state(dt);
+            pos[i] = s.pos;
+            vel[i] = s.vel;
+            if reached[i].is_none() && pos[i].distance(dests[i]) < 0.05 && vel[i].length() < 0.1 {
+                reached[i] = Some(t);
+            }
+        }
+        closest = closest.min(pos[0].distance(pos[1]));
+        t += dt;
+    }
+    assert!(reached.iter().all(|r| r.is_some()), "{reached:?}");
+    assert!(closest >= 2.0 * ROBOT_RADIUS, "closest {closest}");
+}
+
+#[test]
+fn the_intermediate_destination_stays_stable_in_a_static_scene() {
+    let c = random(3);
+    let mut set = ObstacleSet::new();
+    constellation_obstacles(&c, &mut set);
+    let mut planner = Planner::default();
+    let (mut pos, mut vel) = (c.start, DVec2::ZERO);
+    let (mut kept, mut searched) = (0, 0);
+    let mut last = None;
+    for k in 0..300 {
+        let t = k as f64 * 0.01;
+        let req = PlanRequest::new(0, pos, vel, c.dest, lim()).at_time(t);
+        let r = planner.plan(&req, &set).unwrap();
+        if let (Some(a), Some(b)) = (last, r.intermediate_destination) {
+            searched += 1;
+            if a == b {
+                kept += 1;
+            }
+        }
+        last = r.intermediate_destination;
+        let s = r.trajectory.state(0.01);
+        pos = s.pos;
+        vel = s.vel;
+    }
+    assert!(searched > 20, "the scene should make the planner search");
+    assert!(kept * 10 >= searched * 7, "kept {kept} of {searched}");
+}
+
+#[test]
+fn bad_input_gives_errors_not_panics() {
+    let mut planner = Planner::default();
+    let set = field_only();
+    let ok = PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::X, lim());
+    let mut r = ok;
+    r.pos.x = f64::NAN;
+    assert!(matches!(
+        planner.plan(&r, &set),
+        Err(PlanError::NonFinite { name: "pos.x", .. })
+    ));
+    let mut r = ok;
+    r.vel.y = f64::INFINITY;
+    assert!(planner.plan(&r, &set).is_err());
+    let mut r = ok;
+    r.dest.x = f64::NEG_INFINITY;
+    assert!(planner.plan(&r, &set).is_err());
+    let mut r = ok;
+    r.limits = Limits {
+        vmax: 0.0,
+        amax: 3.0,
+    };
+    assert!(matches!(
+        planner.plan(&r, &set),
+        Err(PlanError::Trajectory(_))
+    ));
+    let mut r = ok;
+    r.limits = Limits {
+        vmax: 3.0,
+        amax: -1.0,
+    };
+    assert!(planner.plan(&r, &set).is_err());
+    assert!(planner.plan(&ok.at_time(f64::NAN), &set).is_err());
+    let mut p = PlannerParams::default();
+    p.collision_step = 0.0;
+    assert!(matches!(
+        Planner::new(p).plan(&ok, &set),
+        Err(PlanError::InvalidParam { .. })
+    ));
+    // Errors have messages that name the value.
+    let mut r = ok;
+    r.pos.x = f64::NAN;
+    let msg = planner.plan(&r, &set).unwrap_err().to_string();
+    assert!(msg.contains("pos.x"), "{msg}");
+    // After errors the planner still works.
+    assert!(planner.plan(&ok, &set).is_ok());
+}
+
+#[test]
+fn a_measurement_far_off_the_previous_plan_resets_the_state() {
+    let set = field_only();
+    let mut planner = Planner::default();
+    let req = PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), lim());
+    let r0 = planner.plan(&req.at_time(0.0), &set).unwrap();
+    assert!(r0.state_reset);
+    // Exactly on the plan 0.1 s later: the plan's state is used.
+    let s = r0.trajectory.state(0.1);
+    let on = PlanRequest::new(0, s.pos + DVec2::new(0.05, 0.0), s.vel, req.dest, lim());
+    let r1 = planner.plan(&on.at_time(0.1), &set).unwrap();
+    assert!(!r1.state_reset);
+    assert!((r1.start_pos - s.pos).length() < 1e-12);
+    // 0.2 m off: reset to the measurement.
+    let s = r1.trajectory.state(0.1);
+    let off = PlanRequest::new(0, s.pos + DVec2::new(0.0, 0.2), s.vel, req.dest, lim());
+    let r2 = planner.plan(&off.at_time(0.2), &set).unwrap();
+    assert!(r2.state_reset);
+    assert_eq!(r2.start_pos, off.pos);
+}
