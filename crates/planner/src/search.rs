@@ -53,13 +53,6 @@ impl Aabb {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
-    #[inline]
-    fn overlaps(&self, o: &Aabb) -> bool {
-        self.min.x <= o.max.x
-            && o.min.x <= self.max.x
-            && self.min.y <= o.max.y
-            && o.min.y <= self.max.y
-    }
 }
 
 /// Obstacles sampled at the collision steps of one call (read-only while rating).
@@ -74,6 +67,11 @@ struct Sampled {
     circle_kind: Vec<ObstacleKind>,
     /// `circle_box[w * n_circ + j]`: its bounding box over the steps of window w.
     circle_box: Vec<Aabb>,
+    /// The same boxes as separate coordinate arrays (for a branch-free culling loop).
+    box_min_x: Vec<f64>,
+    box_min_y: Vec<f64>,
+    box_max_x: Vec<f64>,
+    box_max_y: Vec<f64>,
     /// `others[k * n_other + j]`: any other obstacle j at step k.
     others: Vec<Shape>,
     other_kind: Vec<ObstacleKind>,
@@ -82,7 +80,10 @@ struct Sampled {
 /// Positions of one trajectory at the collision steps, with its culled obstacle lists.
 #[derive(Debug, Clone, Default)]
 struct Track {
+    /// Positions at the steps; `positions[..filled]` are valid, `n` steps in all.
     positions: Vec<DVec2>,
+    filled: usize,
+    n: usize,
     /// Culled circle indices per window: `lists[w * n_circ ..][.. list_len[w]]`.
     lists: Vec<u16>,
     list_len: Vec<u32>,
@@ -90,20 +91,30 @@ struct Track {
 
 impl Track {
     fn prepare(&mut self, n_windows: usize, n_circ: usize, n_steps: usize) {
-        self.positions.clear();
-        self.positions.reserve(n_steps);
+        self.positions.resize(n_steps, DVec2::ZERO);
+        self.positions.truncate(n_steps);
         self.lists.resize(n_windows * n_circ, 0);
         self.list_len.resize(n_windows, NOT_BUILT);
         self.list_len.truncate(n_windows);
     }
 
-    fn fill(&mut self, n: usize, dt: f64, position: impl Fn(f64) -> DVec2) {
-        self.positions.clear();
-        for k in 0..n {
-            self.positions.push(position(k as f64 * dt));
-        }
+    /// Starts a new trajectory of `n` steps; positions are computed when first needed.
+    #[inline]
+    fn start(&mut self, n: usize) {
+        self.n = n.min(self.positions.len());
+        self.filled = 0;
         for l in self.list_len.iter_mut() {
             *l = NOT_BUILT;
+        }
+    }
+
+    /// Positions of the steps `0..upto` are known after this.
+    #[inline]
+    fn ensure(&mut self, upto: usize, dt: f64, position: &impl Fn(f64) -> DVec2) {
+        let upto = upto.min(self.n);
+        while self.filled < upto {
+            self.positions[self.filled] = position(self.filled as f64 * dt);
+            self.filled += 1;
         }
     }
 }
@@ -178,10 +189,11 @@ fn check(name: &'static str, value: f64) -> Result<(), PlanError> {
     }
 }
 
-/// A rated candidate.
+/// A rated candidate (its trajectory is rebuilt from these for the chosen one only, which
+/// saves copying trajectories around).
 #[derive(Debug, Clone, Copy)]
 struct Rated {
-    trajectory: Composed2d,
+    t_switch: f64,
     kind: CandidateKind,
     intermediate: Option<DVec2>,
     penalty: Penalty,
@@ -205,6 +217,8 @@ struct Ctx<'a> {
     limits: Limits,
     start_pos: DVec2,
     start_vel: DVec2,
+    /// The current first trajectory (of the intermediate destination being stepped).
+    first: Traj2d,
     /// Pruning allowed (off while the debug record is on).
     prune: bool,
     /// The lower bound is valid (start speed within the limit).
@@ -255,10 +269,10 @@ fn penalty_from(
 }
 
 impl Ctx<'_> {
-    /// Collision flag of step `k` of the candidate; steps before `prefix_steps` lie on the
-    /// current first trajectory and use its cached flags.
+    /// Collision flag of step `k` of the candidate `traj`; steps before `prefix_steps` lie
+    /// on the current first trajectory and use its cached flags.
     #[inline]
-    fn flag(&mut self, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+    fn flag(&mut self, traj: &Composed2d, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
         if k < prefix_steps || k == 0 {
             return self.prefix_flag(k);
         }
@@ -266,35 +280,45 @@ impl Ctx<'_> {
             self.params,
             self.sampled,
             &mut self.scratch.cand,
+            &|t| traj.position(t),
             &mut self.counters,
             k,
         )
     }
 
-    /// Collision flag of step `k` of the current first trajectory (cached).
+    /// Collision flag of step `k` of the current first trajectory (cached); step 0 is the
+    /// start, the same for every candidate.
     #[inline]
     fn prefix_flag(&mut self, k: usize) -> Option<ObstacleKind> {
         if k == 0 {
             if let Some(f) = self.scratch.step0 {
                 return f;
             }
+            let start = self.start_pos;
+            let n = self.scratch.first.n;
+            self.scratch.first.start(self.sampled.n_steps);
             let f = hit(
                 self.params,
                 self.sampled,
-                &mut self.scratch.cand,
+                &mut self.scratch.first,
+                &|_| start,
                 &mut self.counters,
                 0,
             );
+            // The track held the start only for this; let it refill.
+            self.scratch.first.start(n);
             self.scratch.step0 = Some(f);
             return f;
         }
         if let Some(f) = self.scratch.prefix[k] {
             return f;
         }
+        let first = self.first;
         let f = hit(
             self.params,
             self.sampled,
             &mut self.scratch.first,
+            &|t| first.position(t),
             &mut self.counters,
             k,
         );
@@ -305,7 +329,7 @@ impl Ctx<'_> {
     /// Extends the scan of the first trajectory to the steps `0..steps` (until its first
     /// intermediate collision).
     fn scan_prefix(&mut self, steps: usize) {
-        let steps = steps.min(self.scratch.first.positions.len());
+        let steps = steps.min(self.scratch.first.n);
         while self.scratch.scan.scanned < steps && self.scratch.scan.collision.is_none() {
             let k = self.scratch.scan.scanned;
             let f = self.prefix_flag(k);
@@ -329,15 +353,25 @@ impl Ctx<'_> {
         let total = traj.total_time();
         let t_end = total.min(t_cl);
         let last = ((t_end / dt + 1e-9).floor() as usize).min(self.sampled.n_steps - 1);
-        self.scratch.cand.fill(last + 1, dt, |t| traj.position(t));
+        self.scratch.cand.start(last + 1);
+        // The steps before the switch lie on the first trajectory: reuse its positions.
+        let shared = prefix_steps
+            .min(self.scratch.first.filled)
+            .min(self.scratch.cand.n);
+        if shared > 0 {
+            let (cand, first) = (&mut self.scratch.cand, &self.scratch.first);
+            cand.positions[..shared].copy_from_slice(&first.positions[..shared]);
+            cand.filled = shared;
+        }
         let mut info = CollisionInfo::default();
 
         // Back collision: the run of colliding steps reaching the end (ends in the lookahead).
         let mut back_start = last + 1;
-        if total <= t_cl {
+        // With the destination clear the last step is free: no back collision.
+        if total <= t_cl && !self.dest_clear {
             let mut k = last;
             loop {
-                if self.flag(k, prefix_steps).is_none() {
+                if self.flag(traj, k, prefix_steps).is_none() {
                     break;
                 }
                 back_start = k;
@@ -351,7 +385,7 @@ impl Ctx<'_> {
         let mut first_free = 0usize;
         let mut front_kind = None;
         while first_free < back_start {
-            match self.flag(first_free, prefix_steps) {
+            match self.flag(traj, first_free, prefix_steps) {
                 Some(kind) => {
                     front_kind.get_or_insert(kind);
                     first_free += 1;
@@ -364,7 +398,7 @@ impl Ctx<'_> {
         let mut first_collision = None;
         let mut k = first_free + 1;
         while k < back_start {
-            if let Some(kind) = self.flag(k, prefix_steps) {
+            if let Some(kind) = self.flag(traj, k, prefix_steps) {
                 first_collision = Some((k, kind));
                 break;
             }
@@ -405,7 +439,7 @@ impl Ctx<'_> {
             d.push(DebugCandidate {
                 kind: r.kind,
                 intermediate_destination: r.intermediate.unwrap_or(self.dest),
-                t_switch: r.trajectory.t_switch(),
+                t_switch: r.t_switch,
                 penalty: r.penalty,
                 collision: r.collision,
             });
@@ -441,7 +475,7 @@ impl Ctx<'_> {
         let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
         let r = Rated {
-            trajectory: traj,
+            t_switch: traj.t_switch(),
             kind,
             intermediate: Some(p),
             penalty,
@@ -501,9 +535,9 @@ impl Ctx<'_> {
         let first = Traj2d::new(self.start_pos, self.start_vel, p, self.limits)?;
         self.counters.trajectories_generated += 1;
         let t1 = first.total_time();
-        let dt = self.params.collision_step;
         let n_steps = self.sampled.n_steps;
-        self.scratch.first.fill(n_steps, dt, |t| first.position(t));
+        self.first = first;
+        self.scratch.first.start(n_steps);
         for f in self.scratch.prefix.iter_mut() {
             *f = None;
         }
@@ -571,10 +605,18 @@ fn hit(
     params: &PlannerParams,
     s: &Sampled,
     track: &mut Track,
+    position: &impl Fn(f64) -> DVec2,
     counters: &mut PlanCounters,
     k: usize,
 ) -> Option<ObstacleKind> {
     counters.steps += 1;
+    let w = k / WINDOW;
+    // The window's positions (for its box) and this step's.
+    track.ensure(
+        ((w + 1) * WINDOW).max(k + 1),
+        params.collision_step,
+        position,
+    );
     let p = track.positions[k];
     let swept = params.swept_collision_check && k > 0;
     let prev = if swept { track.positions[k - 1] } else { p };
@@ -590,7 +632,6 @@ fn hit(
     if nc == 0 {
         return None;
     }
-    let w = k / WINDOW;
     if track.list_len[w] == NOT_BUILT {
         build_list(s, track, w);
     }
@@ -639,17 +680,21 @@ fn hit(
 fn build_list(s: &Sampled, track: &mut Track, w: usize) {
     let nc = s.n_circ;
     let k0 = (w * WINDOW).saturating_sub(1);
-    let k1 = ((w + 1) * WINDOW).min(track.positions.len());
+    let k1 = ((w + 1) * WINDOW).min(track.filled);
     let mut bb = Aabb::EMPTY;
     for p in &track.positions[k0..k1.max(k0)] {
         bb.add_point(*p);
     }
+    let base = w * nc;
+    let (ax, ay) = (&s.box_min_x[base..base + nc], &s.box_min_y[base..base + nc]);
+    let (bx, by) = (&s.box_max_x[base..base + nc], &s.box_max_y[base..base + nc]);
+    let out = &mut track.lists[base..base + nc];
     let mut n = 0usize;
     for j in 0..nc {
-        if s.circle_box[w * nc + j].overlaps(&bb) {
-            track.lists[w * nc + n] = j as u16;
-            n += 1;
-        }
+        let overlaps =
+            (ax[j] <= bb.max.x) & (bb.min.x <= bx[j]) & (ay[j] <= bb.max.y) & (bb.min.y <= by[j]);
+        out[n] = j as u16;
+        n += overlaps as usize;
     }
     track.list_len[w] = n as u32;
 }
@@ -822,6 +867,16 @@ fn sample_obstacles(
             jo += 1;
         }
     }
+    s.box_min_x.clear();
+    s.box_min_y.clear();
+    s.box_max_x.clear();
+    s.box_max_y.clear();
+    for b in &s.circle_box {
+        s.box_min_x.push(b.min.x);
+        s.box_min_y.push(b.min.y);
+        s.box_max_x.push(b.max.x);
+        s.box_max_y.push(b.max.y);
+    }
     scratch.cand.prepare(n_windows, s.n_circ, n_steps);
     scratch.first.prepare(n_windows, s.n_circ, n_steps);
     scratch.prefix.resize(n_steps, None);
@@ -902,6 +957,8 @@ pub(crate) fn plan(
     );
 
     let prune = !req.debug;
+    // Section 2.3: the direct trajectory first.
+    let direct_traj = Traj2d::new(start_pos, start_vel, dest, req.limits)?;
     let mut ctx = Ctx {
         params,
         sampled: &state.sampled,
@@ -915,14 +972,13 @@ pub(crate) fn plan(
         limits: req.limits,
         start_pos,
         start_vel,
+        first: direct_traj,
         prune,
         bound_valid: start_vel.length() <= req.limits.vmax,
         dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
         counters: PlanCounters::default(),
     };
 
-    // Section 2.3: the direct trajectory first.
-    let direct_traj = Traj2d::new(start_pos, start_vel, dest, req.limits)?;
     // Traj2d::new scales a start speed slightly above vmax down; use what it used.
     let start_vel = direct_traj.velocity(0.0);
     ctx.start_vel = start_vel;
@@ -932,7 +988,7 @@ pub(crate) fn plan(
     let direct = Composed2d::single(direct_traj);
     let (penalty, collision) = ctx.rate(&direct, 0);
     let direct = Rated {
-        trajectory: direct,
+        t_switch: direct.t_switch(),
         kind: CandidateKind::Direct,
         intermediate: None,
         penalty,
@@ -1018,17 +1074,25 @@ pub(crate) fn plan(
     };
 
     let counters = ctx.counters;
+    // The chosen trajectory, generated again from the same inputs (deterministic).
+    let trajectory = match chosen.intermediate {
+        None => Composed2d::single(direct_traj),
+        Some(p) => {
+            let first = Traj2d::new(start_pos, start_vel, p, req.limits)?;
+            Composed2d::new(first, chosen.t_switch, dest, req.limits)?
+        }
+    };
     let safety = safety_verdict(params, &chosen, start_vel, req.limits);
     state.previous_intermediate = chosen.intermediate;
     state.previous = Some(Previous {
-        trajectory: chosen.trajectory,
+        trajectory,
         time: req.time,
     });
     Ok(PlanResult {
-        trajectory: chosen.trajectory,
+        trajectory,
         kind: chosen.kind,
         intermediate_destination: chosen.intermediate,
-        t_switch: chosen.trajectory.t_switch(),
+        t_switch: trajectory.t_switch(),
         dest,
         start_pos,
         start_vel,
