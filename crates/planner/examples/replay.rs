@@ -93,6 +93,7 @@ fn main() {
         let mut params = PlannerParams::default();
         params.collision_lookahead = env("LOOKAHEAD", params.collision_lookahead);
         params.hysteresis_bonus = env("BONUS", params.hysteresis_bonus);
+        params.previous_collision_grace = env("GRACE", params.previous_collision_grace);
         params.collision_penalty = env("COLLISION_PENALTY", params.collision_penalty);
         let mut planner = Planner::new(params);
         let mut checker = Planner::new(PlannerParams::default());

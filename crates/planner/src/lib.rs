@@ -31,6 +31,60 @@
 //! assert!(result.collision.first_collision_time.is_none());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! # How the paper's text is read here
+//!
+//! * Collision stepping (section 2.3): steps at `t = 0, 0.1, ...` up to the lookahead or the
+//!   candidate's end, whichever comes first. The planning robot is a point; every obstacle
+//!   includes its radius.
+//! * Front and back collisions (section 2.6): the run of colliding steps from the start is
+//!   the front collision (eq. (5)); the run reaching the end of a trajectory that ends
+//!   within the lookahead is the back collision (destination inside an obstacle). The first
+//!   collision of eq. (4) is the first colliding step after the front run that is not part
+//!   of the back run, counted from the first free step. A collision is "present" (eq. (2))
+//!   with a front collision, an intermediate one, or when every step collides; a back
+//!   collision alone is reported ([`CollisionInfo::back_collision_duration`]) but not
+//!   penalized, since every path to that destination ends in it.
+//! * Intermediate destinations (section 2.4): switch times `0.2, 0.4, ...` while below the
+//!   first trajectory's duration; stepping along one destination stops at its first
+//!   collision-free combination.
+//! * Hysteresis (section 2.3): the previous intermediate destination (kept as a field point)
+//!   is rated on the finer switch grid (0.0625 s) laid through the previous switch time as
+//!   seen from now, so that the continuation of the previous plan is one of its candidates,
+//!   and on its whole grid (no stop at the first collision-free one). It is kept unless the
+//!   best new candidate's penalty is lower by more than the bonus (0.15 s). A collision of
+//!   the previous destination's candidate in the last 0.2 s of the lookahead does not
+//!   count in that comparison ([`PlannerParams::previous_collision_grace`], ours).
+//! * State (section 2.6): with [`PlanRequest::time`] set, the start state is the previous
+//!   trajectory's state at the elapsed time, unless the measurement is more than 0.1 m or
+//!   0.3 m/s off.
+//! * Priority map (section 2.6): an own-robot obstacle marked planner-controlled with a
+//!   priority ([`OwnRobotObstacle::with_priority`]) is neglected by planners of a higher
+//!   priority ([`PlanRequest::priority`], by default the id). Own robots without a priority
+//!   (standing, or driven by something else) are never neglected.
+//! * Safety (section 2.6 gives no numbers): a collision on the chosen trajectory within
+//!   0.6 s (robots, ball; 0.3 s for static obstacles) reduces the velocity limit to half;
+//!   within 0.2 s at more than 1 m/s it asks for the emergency brake ([`Safety`]).
+//! * Destinations inside a defense area or outside a field border obstacle are moved to the
+//!   nearest allowed point ([`PlanResult::dest`]).
+//!
+//! One addition, on by default: [`PlannerParams::swept_collision_check`] tests at each step
+//! the motion since the previous step (relative to each moving circle) instead of the point
+//! alone, so that nothing slips between two steps that lie 0.3 m apart at 3 m/s; `false`
+//! gives the paper's point check.
+//!
+//! # Speed, without changing the result
+//!
+//! Obstacles are sampled once per call at the collision steps into buffers of the planner;
+//! circles are culled per window of eight steps by bounding boxes and tested with squared
+//! distances. A candidate is neither generated nor stepped when a lower bound of its
+//! penalty (its switch time plus a physical lower bound of the second trajectory's time,
+//! plus eq. (2), (4), (5) when the shared first trajectory already collides before the
+//! switch) reaches the best penalty it would have to beat; the hysteresis rule tightens that
+//! bound. Whether a skipped candidate was collision-free is checked only if a later switch
+//! time of the same destination could still win. Stepping stops at the first intermediate
+//! collision. With the debug record on nothing is skipped, and the tests check that both
+//! give the same trajectory. Nothing allocates per call once the buffers have grown.
 
 #![warn(missing_docs)]
 
@@ -83,6 +137,15 @@ pub struct PlannerParams {
     /// The previous intermediate destination is kept unless the new best penalty is lower by
     /// more than this (s). Default 0.15.
     pub hysteresis_bonus: f64,
+    /// Hysteresis (ours): a candidate through the previous intermediate destination whose
+    /// only collision lies in the last this many seconds of the lookahead is compared
+    /// without eq. (2) and (4) (its reported penalty stays eq. (6)). As the lookahead moves
+    /// on with time it uncovers obstacles just behind the end of the previous plan's checked
+    /// part; without this grace the continuation of the previous plan then loses 5 s at once
+    /// and the robot keeps choosing plans that end their checked part just short of the
+    /// obstacle, and stalls in crowds. After the paper's remark (section 2.3) that a
+    /// collision far ahead is acceptable. 0 turns it off. Default 0.2.
+    pub previous_collision_grace: f64,
     /// Penalty of a present collision, eq. (2) (s). Default 5.0.
     pub collision_penalty: f64,
     /// Factor of the front collision duration, eq. (5). Default 3.0.
@@ -132,6 +195,7 @@ impl Default for PlannerParams {
             switch_step: 0.2,
             hysteresis_step: 0.0625,
             hysteresis_bonus: 0.15,
+            previous_collision_grace: 0.2,
             collision_penalty: 5.0,
             front_collision_factor: 3.0,
             sampling: Sampling::Systematic,
@@ -167,6 +231,12 @@ impl PlannerParams {
             if !(value.is_finite() && value > 0.0) {
                 return Err(PlanError::InvalidParam { name, value });
             }
+        }
+        if self.previous_collision_grace.is_nan() || self.previous_collision_grace < 0.0 {
+            return Err(PlanError::InvalidParam {
+                name: "previous_collision_grace",
+                value: self.previous_collision_grace,
+            });
         }
         let non_negative = [
             ("hysteresis_bonus", self.hysteresis_bonus),

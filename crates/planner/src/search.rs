@@ -194,6 +194,10 @@ fn check(name: &'static str, value: f64) -> Result<(), PlanError> {
 #[derive(Debug, Clone, Copy)]
 struct Rated {
     t_switch: f64,
+    /// What candidates are compared by: the penalty, except for the previous destination's
+    /// candidates whose only collision is at least the grace time ahead (then without eq.
+    /// (2) and (4)).
+    rank: f64,
     kind: CandidateKind,
     intermediate: Option<DVec2>,
     penalty: Penalty,
@@ -474,8 +478,22 @@ impl Ctx<'_> {
         self.counters.candidates += 1;
         let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
+        // Collisions in the last `previous_collision_grace` seconds of the lookahead.
+        let grace = self.params.collision_lookahead - self.params.previous_collision_grace;
+        let rank = match collision.first_collision_time {
+            Some(t_fc)
+                if kind == CandidateKind::Previous
+                    && t_fc >= grace
+                    && collision.front_collision_duration == 0.0
+                    && !collision.always_colliding =>
+            {
+                penalty.total - penalty.collision - penalty.first_collision
+            }
+            _ => penalty.total,
+        };
         let r = Rated {
             t_switch: traj.t_switch(),
+            rank,
             kind,
             intermediate: Some(p),
             penalty,
@@ -487,7 +505,7 @@ impl Ctx<'_> {
 
     /// A lower bound on the penalty of the combination switching at `t_s`, and whether it
     /// is known to collide, from the switch state and the first trajectory's stepping.
-    fn penalty_bound(&mut self, first: &Traj2d, t_s: f64) -> (f64, bool) {
+    fn penalty_bound(&mut self, first: &Traj2d, t_s: f64, kind: CandidateKind) -> (f64, bool) {
         let p = self.params;
         let s = first.state(t_s);
         let mut lb = if self.bound_valid {
@@ -503,7 +521,13 @@ impl Ctx<'_> {
         match (scan.first_free, scan.collision) {
             // An intermediate collision before the switch: eq. (2), (4), (5) are known
             // (no back collision can contain it when the destination is clear).
-            (Some(kf), Some(kc)) if kc < ps && self.dest_clear => {
+            (Some(kf), Some(kc))
+                if kc < ps
+                    && self.dest_clear
+                    && (kind != CandidateKind::Previous
+                        || (kc as f64 * dt)
+                            < p.collision_lookahead - p.previous_collision_grace) =>
+            {
                 lb += p.collision_penalty
                     + (p.collision_lookahead - (kc - kf) as f64 * dt).max(0.0)
                     + p.front_collision_factor * kf as f64 * dt;
@@ -564,7 +588,7 @@ impl Ctx<'_> {
             }
             let th = threshold(best);
             if self.prune {
-                let (lb, known_colliding) = self.penalty_bound(&first, t_s);
+                let (lb, known_colliding) = self.penalty_bound(&first, t_s, kind);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;
                     if stop_at_free && !known_colliding {
@@ -586,7 +610,7 @@ impl Ctx<'_> {
             }
             self.scratch.pending.clear();
             let r = self.rate_switch(&first, t_s, p, kind)?;
-            if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
+            if best.is_none_or(|b| r.rank < b.rank) {
                 *best = Some(r);
             }
             if stop_at_free && r.collision_free() {
@@ -989,6 +1013,7 @@ pub(crate) fn plan(
     let (penalty, collision) = ctx.rate(&direct, 0);
     let direct = Rated {
         t_switch: direct.t_switch(),
+        rank: penalty.total,
         kind: CandidateKind::Direct,
         intermediate: None,
         penalty,
@@ -1022,14 +1047,14 @@ pub(crate) fn plan(
                 CandidateKind::Previous,
                 &mut previous,
                 &|b: &Option<Rated>| match b {
-                    Some(b) => b.penalty.total.min(limit + PRUNE_EPS * 2.0),
+                    Some(b) => b.rank.min(limit + PRUNE_EPS * 2.0),
                     None => limit + PRUNE_EPS * 2.0,
                 },
             )?;
         }
         // Section 2.4: new intermediate destinations. A new candidate is only chosen when
         // below both the best new one so far and the previous one minus the bonus.
-        let prev_limit = previous.map_or(f64::INFINITY, |r| r.penalty.total - bonus);
+        let prev_limit = previous.map_or(f64::INFINITY, |r| r.rank - bonus);
         let mut best_new = Some(direct);
         let dir = {
             let d = dest - start_pos;
@@ -1043,8 +1068,7 @@ pub(crate) fn plan(
         let mut rng =
             rand_chacha::ChaCha8Rng::seed_from_u64(params.random_seed.wrapping_add(state.calls));
         let n = params.num_intermediate_destinations();
-        let threshold =
-            |b: &Option<Rated>| b.map_or(f64::INFINITY, |b| b.penalty.total).min(prev_limit);
+        let threshold = |b: &Option<Rated>| b.map_or(f64::INFINITY, |b| b.rank).min(prev_limit);
         for i in 0..n {
             let p = match params.sampling {
                 Sampling::Systematic => systematic_destination(params, i, start_pos, dir),
@@ -1068,7 +1092,7 @@ pub(crate) fn plan(
         }
         let best_new = best_new.unwrap_or(direct);
         match previous {
-            Some(prev) if best_new.penalty.total + bonus >= prev.penalty.total => prev,
+            Some(prev) if best_new.rank + bonus >= prev.rank => prev,
             _ => best_new,
         }
     };

@@ -87,7 +87,12 @@ fn start_inside_an_obstacle_leaves_it_as_fast_as_the_candidates_allow() {
     let req =
         PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), lim()).with_debug(true);
     let r = planner.plan(&req, &set).unwrap();
-    assert!(r.collision.front_collision_duration > 0.0, "{:?} {:?}", r.collision, r.penalty);
+    assert!(
+        r.collision.front_collision_duration > 0.0,
+        "{:?} {:?}",
+        r.collision,
+        r.penalty
+    );
     assert!((r.penalty.front_collision - 3.0 * r.collision.front_collision_duration).abs() < 1e-12);
     let fastest_exit = planner
         .debug_candidates()
