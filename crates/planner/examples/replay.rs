@@ -212,12 +212,18 @@ fn main() {
             None => println!("run {run}: not reached, at {pos:?}"),
         }
     }
-    println!(
-        "{scenario}: {runs} runs, reached {reached}, reach min/avg/max {:.2}/{:.2}/{:.2} s, contacts {contacts}, defense entries {defense_entries}",
-        reach_min,
-        reach_sum / reached.max(1) as f64,
-        reach_max
-    );
+    if reached > 0 {
+        println!(
+            "{scenario}: {runs} runs, reached {reached}, reach min/avg/max {:.2}/{:.2}/{:.2} s, contacts {contacts}, defense entries {defense_entries}",
+            reach_min,
+            reach_sum / reached as f64,
+            reach_max
+        );
+    } else {
+        println!(
+            "{scenario}: {runs} runs, reached 0, contacts {contacts}, defense entries {defense_entries}"
+        );
+    }
     println!(
         "planning per call ({}): avg {:.4} ms, avg of run max {:.3} ms, worst {:.3} ms over {calls} calls; trajectories/call avg {:.1} max {max_trajs}",
         if use_wall { "wall clock" } else { "thread CPU time" },

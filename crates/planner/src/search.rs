@@ -715,10 +715,10 @@ fn build_list(s: &Sampled, track: &mut Track, w: usize) {
     let out = &mut track.lists[base..base + nc];
     let mut n = 0usize;
     for j in 0..nc {
-        let overlaps =
-            (ax[j] <= bb.max.x) & (bb.min.x <= bx[j]) & (ay[j] <= bb.max.y) & (bb.min.y <= by[j]);
-        out[n] = j as u16;
-        n += overlaps as usize;
+        if ax[j] <= bb.max.x && bb.min.x <= bx[j] && ay[j] <= bb.max.y && bb.min.y <= by[j] {
+            out[n] = j as u16;
+            n += 1;
+        }
     }
     track.list_len[w] = n as u32;
 }
