@@ -1,9 +1,312 @@
-//! `sslplan bench ...`.
+//! `sslplan bench ...`: benchmarks of the library on one core.
+
+use anyhow::{ensure, Result};
+use clap::Subcommand;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d};
+use std::hint::black_box;
+use std::time::Instant;
 
 /// Arguments of `sslplan bench`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(subcommand)]
+    what: What,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("sslplan bench: not implemented yet")
+#[derive(Subcommand)]
+enum What {
+    /// Trajectory generation, sampling and composition on random requests (positions uniform
+    /// in the 12 x 9 m field, start speed up to 3 m/s, vmax 3 m/s, amax 3 m/s^2).
+    Traj(TrajArgs),
+}
+
+#[derive(clap::Args)]
+struct TrajArgs {
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Random requests per repetition.
+    #[arg(long, default_value_t = 1_000_000)]
+    count: usize,
+    /// Seed of the random requests.
+    #[arg(long, default_value_t = 2019)]
+    seed: u64,
+    /// Repetitions; the figures are medians over them.
+    #[arg(long, default_value_t = 5)]
+    reps: usize,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    match args.what {
+        What::Traj(a) => traj(a),
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Request {
+    s0: DVec2,
+    v0: DVec2,
+    s1: DVec2,
+    /// A uniform number in [0, 1) for sampling and switch times.
+    frac: f64,
+}
+
+/// The benchmark's figures (ns are medians over the repetitions).
+#[derive(Serialize)]
+struct Report {
+    count: usize,
+    seed: u64,
+    reps: usize,
+    /// `thread-cpu` (time on a core, Linux) or `wall`.
+    clock: &'static str,
+    ns_per_1d: f64,
+    ns_per_2d: f64,
+    trajectories_per_second: f64,
+    ns_per_sample: f64,
+    ns_per_composition: f64,
+    /// Baseline in the same run: 2D by plain 60-step bisection over alpha.
+    ns_per_2d_bisection: f64,
+    bisection_requests: usize,
+    /// Largest |t_x - t_y| over all 2D requests (s), degenerate axes excluded.
+    max_sync_error_s: f64,
+    /// Largest amount by which a 2D total time exceeds the bisection's (s); <= 0 is better.
+    max_excess_over_bisection_s: f64,
+}
+
+fn requests(count: usize, seed: u64) -> Vec<Request> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let field =
+        |rng: &mut ChaCha8Rng| DVec2::new(rng.random_range(-6.0..6.0), rng.random_range(-4.5..4.5));
+    (0..count)
+        .map(|_| {
+            let s0 = field(&mut rng);
+            let s1 = field(&mut rng);
+            let speed = rng.random_range(0.0..3.0);
+            let dir = rng.random_range(0.0..core::f64::consts::TAU);
+            Request {
+                s0,
+                v0: DVec2::from_angle(dir) * speed,
+                s1,
+                frac: rng.random_range(0.0..1.0),
+            }
+        })
+        .collect()
+}
+
+/// Median of `reps` runs of `f`, each returning the ns per operation.
+fn median(reps: usize, mut f: impl FnMut() -> f64) -> f64 {
+    let mut v: Vec<f64> = (0..reps).map(|_| f()).collect();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// A stopwatch of the time this thread spent on a core: on Linux the scheduler's count
+/// (`/proc/thread-self/schedstat`), so that time spent waiting for a core on a busy machine
+/// does not count; elsewhere wall-clock time.
+#[derive(Clone, Copy)]
+enum Stopwatch {
+    ThreadCpu(u64),
+    Wall(Instant),
+}
+
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+impl Stopwatch {
+    fn start() -> Self {
+        match thread_cpu_ns() {
+            Some(ns) => Stopwatch::ThreadCpu(ns),
+            None => Stopwatch::Wall(Instant::now()),
+        }
+    }
+
+    fn kind() -> &'static str {
+        match Self::start() {
+            Stopwatch::ThreadCpu(_) => "thread-cpu",
+            Stopwatch::Wall(_) => "wall",
+        }
+    }
+
+    fn elapsed_ns(self) -> f64 {
+        match self {
+            Stopwatch::ThreadCpu(start) => {
+                thread_cpu_ns().map_or(f64::NAN, |now| now.saturating_sub(start) as f64)
+            }
+            Stopwatch::Wall(start) => start.elapsed().as_secs_f64() * 1e9,
+        }
+    }
+}
+
+fn ns_per(ops: usize, start: Stopwatch) -> f64 {
+    start.elapsed_ns() / ops as f64
+}
+
+/// The baseline: the split angle by plain 60-step bisection on the time difference.
+fn bisection_2d(r: &Request, l: Limits) -> Option<(Traj1d, Traj1d)> {
+    let axis = |s0: f64, v0: f64, s1: f64, share: f64| {
+        let share = share.max(1e-12);
+        Traj1d::new_unclamped(
+            s0,
+            v0,
+            s1,
+            Limits::new(l.vmax * share, l.amax * share).ok()?,
+        )
+        .ok()
+    };
+    let both = |alpha: f64| {
+        let (sin, cos) = alpha.sin_cos();
+        Some((
+            axis(r.s0.x, r.v0.x, r.s1.x, cos)?,
+            axis(r.s0.y, r.v0.y, r.s1.y, sin)?,
+        ))
+    };
+    let (mut lo, mut hi) = (0.0, core::f64::consts::FRAC_PI_2);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let (x, y) = both(mid)?;
+        if x.total_time() > y.total_time() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    both(0.5 * (lo + hi))
+}
+
+fn traj(a: TrajArgs) -> Result<()> {
+    ensure!(a.count > 0, "--count must be at least 1");
+    ensure!(a.reps > 0, "--reps must be at least 1");
+    let limits = Limits::new(3.0, 3.0)?;
+    let reqs = requests(a.count, a.seed);
+    // Trajectories to sample and compose from: a pool that fits in cache, like a planner's.
+    const POOL: usize = 4096;
+    let pool: Vec<Traj2d> = reqs
+        .iter()
+        .cycle()
+        .take(POOL)
+        .map(|r| Traj2d::new(r.s0, r.v0, r.s1, limits))
+        .collect::<Result<_, _>>()?;
+    let n = a.count;
+
+    let ns_per_1d = median(a.reps, || {
+        let start = Stopwatch::start();
+        for r in &reqs {
+            black_box(Traj1d::new(black_box(r.s0.x), r.v0.x, r.s1.x, limits)).ok();
+        }
+        ns_per(n, start)
+    });
+    let ns_per_2d = median(a.reps, || {
+        let start = Stopwatch::start();
+        for r in &reqs {
+            black_box(Traj2d::new(black_box(r.s0), r.v0, r.s1, limits)).ok();
+        }
+        ns_per(n, start)
+    });
+    let ns_per_sample = median(a.reps, || {
+        let start = Stopwatch::start();
+        for (i, r) in reqs.iter().enumerate() {
+            let t = &pool[i % POOL];
+            black_box(t.state(black_box(r.frac * 1.1 * t.total_time())));
+        }
+        ns_per(n, start)
+    });
+    let ns_per_composition = median(a.reps, || {
+        let start = Stopwatch::start();
+        for (i, r) in reqs.iter().enumerate() {
+            let t = &pool[i % POOL];
+            black_box(Composed2d::new(
+                *t,
+                black_box(r.frac * t.total_time()),
+                r.s0,
+                limits,
+            ))
+            .ok();
+        }
+        ns_per(n, start)
+    });
+    let nb = (n / 20).clamp(1, n);
+    let ns_per_2d_bisection = median(a.reps, || {
+        let start = Stopwatch::start();
+        for r in &reqs[..nb] {
+            black_box(bisection_2d(black_box(r), limits));
+        }
+        ns_per(nb, start)
+    });
+
+    let mut max_sync_error_s: f64 = 0.0;
+    for r in &reqs {
+        let t = Traj2d::new(r.s0, r.v0, r.s1, limits)?;
+        let degenerate = |s0: f64, v0: f64, s1: f64| s0 == s1 && v0 == 0.0;
+        if !degenerate(r.s0.x, r.v0.x, r.s1.x) && !degenerate(r.s0.y, r.v0.y, r.s1.y) {
+            max_sync_error_s =
+                max_sync_error_s.max((t.x().total_time() - t.y().total_time()).abs());
+        }
+    }
+    let mut max_excess_over_bisection_s = f64::NEG_INFINITY;
+    for r in &reqs[..nb] {
+        let t = Traj2d::new(r.s0, r.v0, r.s1, limits)?;
+        if let Some((x, y)) = bisection_2d(r, limits) {
+            let excess = t.total_time() - x.total_time().max(y.total_time());
+            max_excess_over_bisection_s = max_excess_over_bisection_s.max(excess);
+        }
+    }
+
+    let report = Report {
+        count: n,
+        seed: a.seed,
+        reps: a.reps,
+        clock: Stopwatch::kind(),
+        ns_per_1d,
+        ns_per_2d,
+        trajectories_per_second: 1e9 / ns_per_2d,
+        ns_per_sample,
+        ns_per_composition,
+        ns_per_2d_bisection,
+        bisection_requests: nb,
+        max_sync_error_s,
+        max_excess_over_bisection_s,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!(
+            "sslplan bench traj: {} random requests (seed {}), median of {} repetitions, one core ({} time)",
+            report.count, report.seed, report.reps, report.clock
+        );
+        println!("  1D generation            {:8.1} ns", report.ns_per_1d);
+        println!(
+            "  2D generation            {:8.1} ns   ({:.0} trajectories per second)",
+            report.ns_per_2d, report.trajectories_per_second
+        );
+        println!(
+            "  2D by 60-step bisection  {:8.1} ns   (baseline, first {} requests; {:.1}x slower)",
+            report.ns_per_2d_bisection,
+            report.bisection_requests,
+            report.ns_per_2d_bisection / report.ns_per_2d
+        );
+        println!("  sample (2D state)        {:8.1} ns", report.ns_per_sample);
+        println!(
+            "  composition              {:8.1} ns",
+            report.ns_per_composition
+        );
+        println!(
+            "  max sync error           {:8.1e} s   (|t_x - t_y|, degenerate axes excluded)",
+            report.max_sync_error_s
+        );
+        println!(
+            "  max excess over bisection {:7.1e} s   (total time minus the baseline's)",
+            report.max_excess_over_bisection_s
+        );
+    }
+    Ok(())
 }

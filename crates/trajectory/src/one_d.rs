@@ -8,6 +8,9 @@ use crate::{check_finite, check_finite_any, Limits, TrajError, OVERSPEED_CLAMP};
 /// them, and adjacent parts with the same acceleration are merged.
 pub const MAX_PARTS: usize = 3;
 
+// Traj1d::state counts the slots 1..=3 that have started.
+const _: () = assert!(MAX_PARTS == 3);
+
 /// One constant-acceleration part of a 1D trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Part {
@@ -33,13 +36,13 @@ pub struct State1d {
 }
 
 /// A time-optimal 1D trajectory from `(s0, v0)` to rest at `s1`, stored as at most
-/// [`MAX_PARTS`] constant-acceleration parts. `Copy`, 120 bytes, no allocation.
+/// [`MAX_PARTS`] constant-acceleration parts. `Copy`, 136 bytes, no allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Traj1d {
-    parts: [Part; MAX_PARTS],
+    /// The `n` parts, then "at rest on the target from `total` on" in every remaining slot:
+    /// sampling picks its part without branches, and the end state is exact.
+    parts: [Part; MAX_PARTS + 1],
     n: u8,
-    total: f64,
-    s1: f64,
 }
 
 impl Traj1d {
@@ -74,7 +77,7 @@ impl Traj1d {
     /// `s1 - s0` beyond `f64::MAX` or a distance of 1e300 m at 1e-300 m/s).
     #[inline]
     pub(crate) fn checked(self) -> Result<Self, TrajError> {
-        check_finite_any("total_time", self.total)?;
+        check_finite_any("total_time", self.total_time())?;
         for p in self.parts() {
             check_finite_any("part position", p.s)?;
             check_finite_any("part velocity", p.v)?;
@@ -88,23 +91,21 @@ impl Traj1d {
     pub(crate) fn generate(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> Self {
         let mut b = Builder {
             traj: Traj1d {
-                parts: [Part::default(); MAX_PARTS],
+                parts: [Part::default(); MAX_PARTS + 1],
                 n: 0,
-                total: 0.0,
-                s1,
             },
             t: 0.0,
             s: s0,
             v: v0,
         };
         b.solve(s1, vmax, amax);
-        b.finish()
+        b.finish(s1)
     }
 
     /// Total duration (s).
     #[inline]
     pub fn total_time(&self) -> f64 {
-        self.total
+        self.parts[MAX_PARTS].t_start
     }
 
     /// The parts, in time order.
@@ -116,25 +117,19 @@ impl Traj1d {
     /// Target position (m).
     #[inline]
     pub fn target(&self) -> f64 {
-        self.s1
+        self.parts[MAX_PARTS].s
     }
 
     /// State at time `t` (s). `t < 0` gives the start state; `t` beyond the end gives the
     /// target at rest. A NaN `t` is treated as 0.
     #[inline]
     pub fn state(&self, t: f64) -> State1d {
-        if t >= self.total {
-            return State1d {
-                pos: self.s1,
-                vel: 0.0,
-                acc: 0.0,
-            };
-        }
-        let t = if t > 0.0 { t } else { 0.0 };
-        let mut i = self.n as usize - 1;
-        while i > 0 && self.parts[i].t_start > t {
-            i -= 1;
-        }
+        // max() maps NaN to 0. Parts start in order and the last slot at the end time, so
+        // the part containing t is the number of later slots that have started.
+        let t = t.max(0.0).min(self.total_time());
+        let i = (t >= self.parts[1].t_start) as usize
+            + (t >= self.parts[2].t_start) as usize
+            + (t >= self.parts[3].t_start) as usize;
         let p = &self.parts[i];
         let dt = t - p.t_start;
         State1d {
@@ -354,18 +349,21 @@ impl Builder {
         }
     }
 
-    fn finish(mut self) -> Traj1d {
+    fn finish(mut self, s1: f64) -> Traj1d {
+        let rest = Part {
+            t_start: self.t,
+            s: s1,
+            v: 0.0,
+            a: 0.0,
+        };
         if self.traj.n == 0 {
             // Already at rest on the target.
-            self.traj.parts[0] = Part {
-                t_start: 0.0,
-                s: self.traj.s1,
-                v: 0.0,
-                a: 0.0,
-            };
+            self.traj.parts[0] = rest;
             self.traj.n = 1;
         }
-        self.traj.total = self.t;
+        for p in &mut self.traj.parts[self.traj.n as usize..] {
+            *p = rest;
+        }
         self.traj
     }
 }

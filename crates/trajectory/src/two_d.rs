@@ -59,8 +59,8 @@ pub struct State2d {
 pub struct Traj2d {
     x: Traj1d,
     y: Traj1d,
-    /// `tan(alpha / 2)`, in `[0, 1]`.
-    p: f64,
+    /// `tan alpha`, in `[0, inf]`.
+    tan: f64,
 }
 
 impl Traj2d {
@@ -85,12 +85,12 @@ impl Traj2d {
     /// Generation without checks or clamping (finite inputs, limits > 0).
     #[inline]
     pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
-        let p = find_p(s0, v0, s1, vmax, amax);
-        let (c, s) = shares(p);
+        let tan = find_tan(s0, v0, s1, vmax, amax);
+        let (c, s) = shares(tan);
         Traj2d {
             x: Traj1d::generate(s0.x, v0.x, s1.x, vmax * c, amax * c),
             y: Traj1d::generate(s0.y, v0.y, s1.y, vmax * s, amax * s),
-            p,
+            tan,
         }
     }
 
@@ -110,7 +110,7 @@ impl Traj2d {
     /// The angle (rad, in [0, pi/2]) that splits the limits between the axes.
     #[inline]
     pub fn alpha(&self) -> f64 {
-        2.0 * libm::atan(self.p)
+        libm::atan(self.tan)
     }
 
     /// The x axis.
@@ -179,31 +179,44 @@ pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
 const MIN_SHARE: f64 = 1e-12;
 /// The root finder stops once the axis times differ by at most this (s).
 const SYNC_TOL: f64 = 1e-9;
-/// The bracket in `p` is never narrowed below this.
-const P_TOL: f64 = 1e-15;
-/// Evaluations of `f` per root search, at most.
+/// Search range of `tan alpha`; beyond it both shares are clamped by [`MIN_SHARE`] anyway.
+const TAN_MIN: f64 = 1e-13;
+const TAN_MAX: f64 = 1e13;
+/// The bracket in `tan alpha` is never narrowed below this relative width.
+const TAN_REL: f64 = 1e-15;
+/// Evaluations of the time difference per root search, at most.
 const MAX_ITER: usize = 100;
 
-/// The shares `(cos alpha, sin alpha)` of the limits for `p = tan(alpha / 2)`, at least
-/// [`MIN_SHARE`] each.
+/// The shares `(cos alpha, sin alpha)` of the limits for `tan alpha` in `[0, inf]`, each at
+/// least [`MIN_SHARE`].
 #[inline]
-pub(crate) fn shares(p: f64) -> (f64, f64) {
-    let q = p * p;
-    let inv = 1.0 / (1.0 + q);
-    (
-        ((1.0 - q) * inv).max(MIN_SHARE),
-        (2.0 * p * inv).max(MIN_SHARE),
-    )
+pub(crate) fn shares(tan: f64) -> (f64, f64) {
+    let (c, s) = shares_raw(tan);
+    (c.max(MIN_SHARE), s.max(MIN_SHARE))
 }
 
-/// One evaluation of both axis times at `p`.
+/// `(cos alpha, sin alpha)` for `tan alpha` in `[0, inf]`, without overflow.
+#[inline]
+fn shares_raw(tan: f64) -> (f64, f64) {
+    if tan <= 1.0 {
+        let c = 1.0 / libm::sqrt(1.0 + tan * tan);
+        (c, tan * c)
+    } else {
+        let cot = 1.0 / tan;
+        let s = 1.0 / libm::sqrt(1.0 + cot * cot);
+        (cot * s, s)
+    }
+}
+
+/// One evaluation of both axis times at `tan alpha`.
 #[derive(Debug, Clone, Copy)]
 struct Eval {
-    p: f64,
+    tan: f64,
     tx: f64,
     ty: f64,
-    /// `d(tx - ty)/dp`.
-    df: f64,
+    /// `g = ln(tx / ty)` and `dg/dz` with `z = ln tan alpha`.
+    g: f64,
+    dg: f64,
 }
 
 impl Eval {
@@ -228,95 +241,87 @@ struct Sync {
 
 impl Sync {
     #[inline]
-    fn eval(&self, p: f64) -> Eval {
-        let q = p * p;
-        let inv = 1.0 / (1.0 + q);
-        let c = (1.0 - q) * inv;
-        let s = 2.0 * p * inv;
+    fn eval(&self, tan: f64) -> Eval {
+        let (c, s) = shares_raw(tan);
         let (tx, dtx) = self
             .x
             .time_and_slope(c.max(MIN_SHARE), self.vmax, self.amax);
         let (ty, dty) = self
             .y
             .time_and_slope(s.max(MIN_SHARE), self.vmax, self.amax);
-        let dc = if c > MIN_SHARE {
-            -4.0 * p * inv * inv
-        } else {
-            0.0
-        };
-        let ds = if s > MIN_SHARE {
-            2.0 * (1.0 - q) * inv * inv
-        } else {
-            0.0
-        };
+        // dc/dz = -s^2 c and ds/dz = s c^2 for z = ln tan alpha.
+        let dcz = if c > MIN_SHARE { -s * s * c } else { 0.0 };
+        let dsz = if s > MIN_SHARE { s * c * c } else { 0.0 };
         Eval {
-            p,
+            tan,
             tx,
             ty,
-            df: dtx * dc - dty * ds,
+            g: libm::log(tx / ty),
+            dg: dtx * dcz / tx - dty * dsz / ty,
         }
     }
 
     #[inline]
-    fn tx_at(&self, p: f64) -> f64 {
-        self.x.time_and_slope(shares(p).0, self.vmax, self.amax).0
+    fn tx_at(&self, tan: f64) -> f64 {
+        self.x.time_and_slope(shares(tan).0, self.vmax, self.amax).0
     }
 
     #[inline]
-    fn ty_at(&self, p: f64) -> f64 {
-        self.y.time_and_slope(shares(p).1, self.vmax, self.amax).0
+    fn ty_at(&self, tan: f64) -> f64 {
+        self.y.time_and_slope(shares(tan).1, self.vmax, self.amax).0
     }
 
-    /// The root of `f` in `[lo, hi]`, where `f` is monotone (rising: increasing) and
-    /// `f(lo)`, `f(hi)` have the signs that bracket a root (assumed, not evaluated).
-    /// Safeguarded Newton (Newton steps, bisection when a step leaves the bracket or does
-    /// not shrink fast enough). Returns the best evaluation seen.
+    /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
+    /// (`rising`: increasing) and its signs at `lo` and `hi` bracket a root (assumed, not
+    /// evaluated). Safeguarded Newton on `ln(tx / ty)` over `ln tan alpha`, nearly linear
+    /// there; bisection (geometric in `tan alpha`) when a step leaves the bracket or does
+    /// not shrink fast enough. Returns the best evaluation seen.
     fn solve_monotone(&self, mut lo: f64, mut hi: f64, guess: f64, rising: bool) -> Eval {
         let sign = if rising { 1.0 } else { -1.0 };
-        let mut p = if guess > lo && guess < hi {
+        let mut tan = if guess > lo && guess < hi {
             guess
         } else {
-            0.5 * (lo + hi)
+            libm::sqrt(lo * hi)
         };
         let mut best: Option<Eval> = None;
-        let mut step_old = hi - lo;
-        let mut step = step_old;
+        let mut step_old = f64::INFINITY;
+        let mut step = f64::INFINITY;
         for _ in 0..MAX_ITER {
-            let e = self.eval(p);
-            let g = sign * e.f();
-            if best.is_none_or(|b| g.abs() < b.f().abs()) {
+            let e = self.eval(tan);
+            let f = sign * e.f();
+            if best.is_none_or(|b| f.abs() < b.f().abs()) {
                 best = Some(e);
             }
-            if g.abs() <= SYNC_TOL {
+            if f.abs() <= SYNC_TOL {
                 return e;
             }
-            if g < 0.0 {
-                lo = p;
+            if f < 0.0 {
+                lo = tan;
             } else {
-                hi = p;
+                hi = tan;
             }
-            if hi - lo <= P_TOL {
+            if hi - lo <= TAN_REL * hi {
                 break;
             }
-            let dg = sign * e.df;
-            let newton = p - g / dg;
-            let next = if newton > lo && newton < hi && (2.0 * g).abs() <= (step_old * dg).abs() {
+            let dz = -e.g / e.dg;
+            let newton = tan * libm::exp(dz);
+            let next = if newton > lo && newton < hi && 2.0 * dz.abs() <= step_old {
                 newton
             } else {
-                0.5 * (lo + hi)
+                libm::sqrt(lo * hi)
             };
             step_old = step;
-            step = (next - p).abs();
-            p = next;
+            step = libm::log(next / tan).abs();
+            tan = next;
         }
         // best is always set: the loop runs at least once.
-        best.unwrap_or_else(|| self.eval(p))
+        best.unwrap_or_else(|| self.eval(tan))
     }
 
-    /// The fastest root of `f` in `[a, b]` where both axis times move in the same direction
-    /// (`decreasing`: both decrease with `p`, so the rightmost root is the fastest; else both
-    /// increase and the leftmost is). Branch and bound on the bounds that monotonicity gives;
-    /// returns `None` when `f` has no root there.
+    /// The fastest root of the time difference in `[a, b]` where both axis times move in
+    /// the same direction (`decreasing`: both decrease with alpha, so the rightmost root is
+    /// the fastest; else both increase and the leftmost is). Branch and bound on the bounds
+    /// that monotonicity gives; returns `None` when there is no root.
     fn search_same_direction(&self, a: Eval, b: Eval, decreasing: bool) -> Option<Eval> {
         const DEPTH: usize = 64;
         let mut stack = [(a, b); DEPTH];
@@ -325,18 +330,19 @@ impl Sync {
         while n > 0 {
             n -= 1;
             let (l, r) = stack[n];
-            // Bounds of f = tx - ty on [l, r].
+            // Bounds of tx - ty on [l, r].
             let (tx_lo, tx_hi) = (l.tx.min(r.tx), l.tx.max(r.tx));
             let (ty_lo, ty_hi) = (l.ty.min(r.ty), l.ty.max(r.ty));
             let (f_lo, f_hi) = (tx_lo - ty_hi, tx_hi - ty_lo);
             if f_lo > 0.0 || f_hi < 0.0 {
                 continue;
             }
-            if f_hi - f_lo <= SYNC_TOL || r.p - l.p <= P_TOL || evals >= 4 * MAX_ITER {
-                // |f| <= f_hi - f_lo everywhere in here: take the better end.
+            if f_hi - f_lo <= SYNC_TOL || r.tan - l.tan <= TAN_REL * r.tan || evals >= 4 * MAX_ITER
+            {
+                // |tx - ty| <= f_hi - f_lo everywhere in here: take the better end.
                 return Some(if l.f().abs() <= r.f().abs() { l } else { r });
             }
-            let m = self.eval(0.5 * (l.p + r.p));
+            let m = self.eval(libm::sqrt(l.tan * r.tan));
             evals += 1;
             if n + 2 > DEPTH {
                 return Some(m);
@@ -354,9 +360,9 @@ impl Sync {
         None
     }
 
-    /// Every monotone piece between the sorted `bounds` (including 0 and 1) is searched;
-    /// the fastest root wins. `x_dip` and `y_dip` are the `p` intervals where the x time
-    /// decreases and the y time increases with `p`.
+    /// Every monotone piece between the sorted `bounds` is searched; the fastest root wins.
+    /// `x_dip` and `y_dip` are the `tan alpha` intervals where the x time decreases and the
+    /// y time increases with alpha.
     fn search_pieces(
         &self,
         bounds: &[f64],
@@ -364,7 +370,7 @@ impl Sync {
         y_dip: Option<(f64, f64)>,
         guess: f64,
     ) -> Eval {
-        let inside = |dip: Option<(f64, f64)>, p: f64| dip.is_some_and(|(a, b)| p > a && p < b);
+        let inside = |dip: Option<(f64, f64)>, t: f64| dip.is_some_and(|(a, b)| t > a && t < b);
         let mut best: Option<Eval> = None;
         let mut left = self.eval(bounds[0]);
         let first = left;
@@ -372,7 +378,7 @@ impl Sync {
             let right = self.eval(bp);
             let (l, r) = (left, right);
             left = right;
-            if r.p <= l.p {
+            if r.tan <= l.tan {
                 continue;
             }
             // A root here takes at least max(min tx, min ty) on this piece.
@@ -380,11 +386,11 @@ impl Sync {
             if best.is_some_and(|b| floor >= b.total()) {
                 continue;
             }
-            let mid = 0.5 * (l.p + r.p);
+            let mid = libm::sqrt(l.tan * r.tan);
             let x_falls = inside(x_dip, mid);
             let y_rises = inside(y_dip, mid);
             let found = if x_falls == y_rises {
-                // f monotone: increasing when neither dips, decreasing when both do.
+                // Monotone: increasing when neither dips, decreasing when both do.
                 let rising = !x_falls;
                 let (gl, gr) = if rising {
                     (l.f(), r.f())
@@ -396,7 +402,7 @@ impl Sync {
                 } else if gr.abs() <= SYNC_TOL {
                     Some(r)
                 } else if gl < 0.0 && gr > 0.0 {
-                    Some(self.solve_monotone(l.p, r.p, guess, rising))
+                    Some(self.solve_monotone(l.tan, r.tan, guess, rising))
                 } else {
                     None
                 }
@@ -434,46 +440,49 @@ fn dip(a: &Axis, vmax: f64, amax: f64) -> Option<(f64, f64)> {
     Some((k_c, k_m))
 }
 
-/// `p = tan(alpha / 2)` for `cos alpha = k`.
+/// `tan alpha` for `cos alpha = k` in (0, 1].
 #[inline]
-fn p_of_cos(k: f64) -> f64 {
-    libm::sqrt((1.0 - k) / (1.0 + k))
+fn tan_of_cos(k: f64) -> f64 {
+    (libm::sqrt((1.0 - k * k).max(0.0)) / k).clamp(TAN_MIN, TAN_MAX)
 }
 
-/// `p = tan(alpha / 2)` for `sin alpha = k`.
+/// `tan alpha` for `sin alpha = k` in (0, 1].
 #[inline]
-fn p_of_sin(k: f64) -> f64 {
-    k / (1.0 + libm::sqrt((1.0 - k * k).max(0.0)))
+fn tan_of_sin(k: f64) -> f64 {
+    (k / libm::sqrt((1.0 - k * k).max(0.0))).clamp(TAN_MIN, TAN_MAX)
 }
 
-/// Finds `p = tan(alpha / 2)` for the split angle where both axes take the same time, the
-/// fastest such one (see the module docs).
-fn find_p(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
+/// Finds `tan alpha` for the split angle where both axes take the same time, the fastest
+/// such one (see the module docs).
+fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
     let x = Axis::new(s0.x, v0.x, s1.x);
     let y = Axis::new(s0.y, v0.y, s1.y);
     if x.at_rest_on_target() {
-        return if y.at_rest_on_target() { 0.0 } else { 1.0 };
+        return if y.at_rest_on_target() {
+            0.0
+        } else {
+            f64::INFINITY
+        };
     }
     if y.at_rest_on_target() {
         return 0.0;
     }
     let sync = Sync { x, y, vmax, amax };
-    // First guess: exact for rest to rest, tan alpha = |dy'| / |dx'|, with the braking
-    // distance added to the displacement.
+    // First guess: exact for rest to rest, tan alpha = dy / dx, with the distance to
+    // brake to rest added to each axis's distance.
     let half = 0.5 / amax;
-    let gx = (x.d + x.u * x.u.abs() * half).abs();
-    let gy = (y.d + y.u * y.u.abs() * half).abs();
-    let len = libm::sqrt(gx * gx + gy * gy);
-    let guess = if len > 0.0 { gy / (len + gx) } else { 0.5 };
+    let gx = x.d + x.u * x.u * half;
+    let gy = y.d + y.u * y.u * half;
+    let guess = (gy / gx).clamp(TAN_MIN, TAN_MAX);
 
-    let x_dip = dip(&x, vmax, amax).map(|(k_c, k_m)| (p_of_cos(k_m), p_of_cos(k_c)));
-    let y_dip = dip(&y, vmax, amax).map(|(k_c, k_m)| (p_of_sin(k_c), p_of_sin(k_m)));
-    // Try to exclude the dips: on [x0, 1] the x time is at least 2 d / u (uniform braking
-    // onto the target, its minimum there) and the y time at most its value at x0; likewise
-    // on [0, y1] for y.
-    let mut lo = 0.0;
-    let mut hi = 1.0;
-    // The bounds need the y dip left of the x dip (always so when |v0| <= vmax).
+    let x_dip = dip(&x, vmax, amax).map(|(k_c, k_m)| (tan_of_cos(k_m), tan_of_cos(k_c)));
+    let y_dip = dip(&y, vmax, amax).map(|(k_c, k_m)| (tan_of_sin(k_c), tan_of_sin(k_m)));
+    // Try to exclude the dips: beyond the start x0 of the x dip the x time is at least
+    // 2 d / u (uniform braking onto the target, its minimum there) and the y time at most
+    // its value at x0; likewise before the end y1 of the y dip. This needs the y dip left
+    // of the x dip (always so when |v0| <= vmax).
+    let mut lo = TAN_MIN;
+    let mut hi = TAN_MAX;
     let mut excluded = match (x_dip, y_dip) {
         (Some((x0, _)), Some((_, y1))) => y1 <= x0,
         _ => true,
@@ -485,30 +494,28 @@ fn find_p(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
             excluded = false;
         }
     }
-    if excluded {
-        if let Some((_, y1)) = y_dip {
-            if 2.0 * y.d / y.u > sync.tx_at(y1) {
-                lo = y1;
-            } else {
-                excluded = false;
-            }
+    if let (true, Some((_, y1))) = (excluded, y_dip) {
+        if 2.0 * y.d / y.u > sync.tx_at(y1) {
+            lo = y1;
+        } else {
+            excluded = false;
         }
     }
     if excluded && lo < hi {
-        // f rises on [lo, hi], f(lo) < 0 < f(hi): the only root.
-        return sync.solve_monotone(lo, hi, guess, true).p;
+        // The time difference rises on [lo, hi] and changes sign: the only root.
+        return sync.solve_monotone(lo, hi, guess, true).tan;
     }
     // General case: search every monotone piece.
-    let mut bounds = [0.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let mut bounds = [TAN_MIN, TAN_MAX, TAN_MAX, TAN_MAX, TAN_MAX, TAN_MAX];
     let mut n = 1;
     for (a, b) in [x_dip, y_dip].into_iter().flatten() {
         bounds[n] = a;
         bounds[n + 1] = b;
         n += 2;
     }
-    bounds[n] = 1.0;
+    bounds[n] = TAN_MAX;
     n += 1;
     let bounds = &mut bounds[..n];
     bounds.sort_unstable_by(f64::total_cmp);
-    sync.search_pieces(bounds, x_dip, y_dip, guess).p
+    sync.search_pieces(bounds, x_dip, y_dip, guess).tan
 }
