@@ -108,18 +108,29 @@ fn median(reps: usize, mut f: impl FnMut() -> f64) -> f64 {
     }
 }
 
-/// A stopwatch of the time this thread spent on a core: on Linux the scheduler's count
-/// (`/proc/thread-self/schedstat`), so that time spent waiting for a core on a busy machine
-/// does not count; elsewhere wall-clock time.
+/// A stopwatch of the time this thread spent on a core (`CLOCK_THREAD_CPUTIME_ID` on Unix),
+/// so that time spent waiting for a core on a busy machine does not count; elsewhere
+/// wall-clock time.
 #[derive(Clone, Copy)]
 enum Stopwatch {
     ThreadCpu(u64),
     Wall(Instant),
 }
 
+#[cfg(unix)]
 fn thread_cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the timespec we own and pass by reference.
+    let r = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (r == 0).then(|| ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64)
+}
+
+#[cfg(not(unix))]
+fn thread_cpu_ns() -> Option<u64> {
+    None
 }
 
 impl Stopwatch {
