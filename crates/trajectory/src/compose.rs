@@ -44,7 +44,8 @@ impl Composed2d {
         let s = first.state(t_switch);
         // Replanning from a state slightly above the new vmax clamps, like Traj2d::new.
         let v = clamp_overspeed_2d(s.vel, limits.vmax);
-        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax).checked()?;
+        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax);
+        second.check()?;
         Ok(Composed2d {
             first,
             second: Some(second),

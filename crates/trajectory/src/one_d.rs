@@ -57,7 +57,9 @@ impl Traj1d {
         check_finite("s1", s1)?;
         limits.validate()?;
         let v0 = clamp_overspeed(v0, limits.vmax);
-        Self::generate(s0, v0, s1, limits.vmax, limits.amax).checked()
+        let t = Self::generate(s0, v0, s1, limits.vmax, limits.amax);
+        t.check()?;
+        Ok(t)
     }
 
     /// Like [`Traj1d::new`] but without the [`OVERSPEED_CLAMP`]: any `|v0| > vmax` is braked
@@ -70,37 +72,56 @@ impl Traj1d {
         check_finite("v0", v0)?;
         check_finite("s1", s1)?;
         limits.validate()?;
-        Self::generate(s0, v0, s1, limits.vmax, limits.amax).checked()
+        let t = Self::generate(s0, v0, s1, limits.vmax, limits.amax);
+        t.check()?;
+        Ok(t)
     }
 
     /// Rejects trajectories whose numbers overflowed (finite but extreme inputs, such as
     /// `s1 - s0` beyond `f64::MAX` or a distance of 1e300 m at 1e-300 m/s).
     #[inline]
-    pub(crate) fn checked(self) -> Result<Self, TrajError> {
-        check_finite_any("total_time", self.total_time())?;
-        for p in self.parts() {
-            check_finite_any("part position", p.s)?;
-            check_finite_any("part velocity", p.v)?;
-        }
-        Ok(self)
+    pub(crate) fn check(&self) -> Result<(), TrajError> {
+        // One test for all: a sum with an infinity or NaN in it is not finite.
+        let sum = self
+            .parts
+            .iter()
+            .fold(self.total_time(), |acc, p| acc + p.s + p.v);
+        check_finite_any("trajectory (overflow)", sum)
     }
 
     /// Generation without input checks or clamping: the inputs must be finite and the limits
     /// > 0. Used by the 2D synchronization, which calls it many times per trajectory.
     #[inline]
     pub(crate) fn generate(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> Self {
+        let mut t = Traj1d::EMPTY;
+        t.generate_into(s0, v0, s1, vmax, amax);
+        t
+    }
+
+    /// [`Traj1d::generate`] writing into `self` (no copy of the parts).
+    #[inline]
+    pub(crate) fn generate_into(&mut self, s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) {
+        self.n = 0;
         let mut b = Builder {
-            traj: Traj1d {
-                parts: [Part::default(); MAX_PARTS + 1],
-                n: 0,
-            },
+            traj: self,
             t: 0.0,
             s: s0,
             v: v0,
+            inv_amax: 1.0 / amax,
         };
         b.solve(s1, vmax, amax);
-        b.finish(s1)
+        b.finish(s1);
     }
+
+    pub(crate) const EMPTY: Traj1d = Traj1d {
+        parts: [Part {
+            t_start: 0.0,
+            s: 0.0,
+            v: 0.0,
+            a: 0.0,
+        }; MAX_PARTS + 1],
+        n: 0,
+    };
 
     /// Total duration (s).
     #[inline]
@@ -197,62 +218,74 @@ impl Axis {
 
     /// Total time `T(k)` of [`Traj1d::generate`] with the share `k` (> 0) of the limits,
     /// `vmax_k = k vmax`, `amax_k = k amax`, and its derivative `dT/dk`, in closed form
-    /// (same case split as [`Builder::ahead`]). Returns `(T, dT/dk)` in (s, s).
+    /// (same case split as [`Builder::ahead`]). `inv_k = 1 / k`. Returns `(T, dT/dk)` (s).
     #[inline]
-    pub(crate) fn time_and_slope(&self, k: f64, vmax: f64, amax: f64) -> (f64, f64) {
-        let vm = k * vmax;
-        let am = k * amax;
+    pub(crate) fn time_and_slope(&self, k: f64, inv_k: f64, l: &InvLimits) -> (f64, f64) {
+        let vm = k * l.vmax;
+        let inv_vm = inv_k * l.inv_vmax;
+        let inv_am = inv_k * l.inv_amax;
         let (d, u) = (self.d, self.u);
-        let inv_am = 1.0 / am;
         if u < 0.0 {
             // Moving away: brake to rest (|u| / am), then rest to rest over d + u^2 / (2 am).
             let w = -u;
-            let e = d + 0.5 * w * w * inv_am;
-            let de = -e_slope(w, inv_am, k);
-            let (t, dt) = rest_to_rest(e, de, k, vm, inv_am);
-            return (w * inv_am + t, -w * inv_am / k + dt);
+            let brake = 0.5 * w * w * inv_am;
+            let (t, dt) = rest_to_rest(d + brake, -brake * inv_k, inv_k, vm, inv_vm, inv_am);
+            return (w * inv_am + t, -w * inv_am * inv_k + dt);
         }
         let d_stop = 0.5 * u * u * inv_am;
         if d_stop > d {
             // Too fast to stop in time: brake to rest beyond the target, come back.
-            let e = d_stop - d;
-            let de = -e_slope(u, inv_am, k);
-            let (t, dt) = rest_to_rest(e, de, k, vm, inv_am);
-            return (u * inv_am + t, -u * inv_am / k + dt);
+            let (t, dt) = rest_to_rest(d_stop - d, -d_stop * inv_k, inv_k, vm, inv_vm, inv_am);
+            return (u * inv_am + t, -u * inv_am * inv_k + dt);
         }
         if u > vm {
             // Brake down to vm, cruise, brake to rest: T = u/am + (d - u^2/(2 am)) / vm.
             let cruise = d - d_stop;
-            let t = u * inv_am + cruise / vm;
-            let dt = (-u * inv_am + (d_stop - cruise) / vm) / k;
+            let t = u * inv_am + cruise * inv_vm;
+            let dt = (-u * inv_am + (d_stop - cruise) * inv_vm) * inv_k;
             return (t, dt);
         }
-        let vp2 = am * d + 0.5 * u * u;
-        let vp = libm::sqrt(vp2);
-        if vp <= vm {
-            // Triangle: T = (2 vp - u) / am.
+        let vp2 = k * l.amax * d + 0.5 * u * u;
+        if vp2 <= vm * vm {
+            // Triangle with peak speed vp: T = (2 vp - u) / am.
+            let vp = libm::sqrt(vp2);
             let t = (2.0 * vp - u) * inv_am;
-            let dt = if vp > 0.0 { (d / vp - t) / k } else { 0.0 };
+            let dt = if vp > 0.0 { (d / vp - t) * inv_k } else { 0.0 };
             (t, dt)
         } else {
             // Trapezoid: T = d/vm + ((vm - u)^2 + vm^2) / (2 am vm).
-            let t = d / vm + ((vm - u) * (vm - u) + vm * vm) * 0.5 * inv_am / vm;
-            let dt = (-d / vm + u * inv_am - u * u * inv_am / vm) / k;
+            let t = d * inv_vm + ((vm - u) * (vm - u) + vm * vm) * 0.5 * inv_am * inv_vm;
+            let dt = (-d * inv_vm + u * inv_am - u * u * inv_am * inv_vm) * inv_k;
             (t, dt)
         }
     }
 }
 
-/// `-dE/dk` of the braking distance `E = w^2 / (2 am)` with `am = k amax` (m per unit share).
-#[inline]
-fn e_slope(w: f64, inv_am: f64, k: f64) -> f64 {
-    0.5 * w * w * inv_am / k
+/// Limits with their reciprocals, computed once per 2D trajectory.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct InvLimits {
+    pub vmax: f64,
+    pub amax: f64,
+    pub inv_vmax: f64,
+    pub inv_amax: f64,
 }
 
-/// Time from rest to rest over `e >= 0` with `vm = k vmax`, `am = k amax`, and its derivative
-/// in `k` given `de = dE/dk`.
+impl InvLimits {
+    #[inline]
+    pub(crate) fn new(vmax: f64, amax: f64) -> Self {
+        InvLimits {
+            vmax,
+            amax,
+            inv_vmax: 1.0 / vmax,
+            inv_amax: 1.0 / amax,
+        }
+    }
+}
+
+/// Time from rest to rest over `e >= 0` with `vm = k vmax`, `am = k amax`, and its
+/// derivative in `k` given `de = dE/dk`.
 #[inline]
-fn rest_to_rest(e: f64, de: f64, k: f64, vm: f64, inv_am: f64) -> (f64, f64) {
+fn rest_to_rest(e: f64, de: f64, inv_k: f64, vm: f64, inv_vm: f64, inv_am: f64) -> (f64, f64) {
     if e <= 0.0 {
         return (0.0, 0.0);
     }
@@ -262,21 +295,22 @@ fn rest_to_rest(e: f64, de: f64, k: f64, vm: f64, inv_am: f64) -> (f64, f64) {
     if g <= t_vm * t_vm {
         // Triangle: T = 2 sqrt(e / am).
         let r = libm::sqrt(g);
-        (2.0 * r, (de - e / k) * inv_am / r)
+        (2.0 * r, (de - e * inv_k) * inv_am / r)
     } else {
         // Trapezoid: T = e / vm + vm / am.
-        (e / vm + vm * inv_am, (de - e / k) / vm)
+        (e * inv_vm + t_vm, (de - e * inv_k) * inv_vm)
     }
 }
 
-struct Builder {
-    traj: Traj1d,
+struct Builder<'a> {
+    traj: &'a mut Traj1d,
     t: f64,
     s: f64,
     v: f64,
+    inv_amax: f64,
 }
 
-impl Builder {
+impl Builder<'_> {
     /// Appends a part of duration `dt` with acceleration `a`, merging with the previous part
     /// when the acceleration is the same.
     #[inline]
@@ -307,7 +341,7 @@ impl Builder {
     fn solve(&mut self, s1: f64, vmax: f64, amax: f64) {
         if self.v.abs() > vmax {
             let v0 = self.v;
-            let dt = (v0.abs() - vmax) / amax;
+            let dt = (v0.abs() - vmax) * self.inv_amax;
             let a = -amax.copysign(v0);
             self.push(dt, a);
             // Set exactly: v0 + a dt can round past vmax, even past zero when vmax is tiny
@@ -324,32 +358,34 @@ impl Builder {
 
     /// Same case split as [`Axis::time_and_slope`], in mirrored coordinates (`dir` = +-1).
     fn ahead(&mut self, d: f64, v: f64, dir: f64, vmax: f64, amax: f64) {
+        let ia = self.inv_amax;
         if v < 0.0 {
-            let tb = -v / amax;
-            self.push(tb, amax * dir);
+            // Moving away: brake to rest, then from rest.
+            self.push(-v * ia, amax * dir);
             self.v = 0.0;
-            return self.ahead(d + v * v / (2.0 * amax), 0.0, dir, vmax, amax);
+            return self.ahead(d + 0.5 * v * v * ia, 0.0, dir, vmax, amax);
         }
-        let d_stop = v * v / (2.0 * amax);
+        let d_stop = 0.5 * v * v * ia;
         if d_stop > d {
-            let tb = v / amax;
-            self.push(tb, -amax * dir);
+            // Too fast to stop in time: brake to rest beyond the target, then come back.
+            self.push(v * ia, -amax * dir);
             self.v = 0.0;
             return self.ahead(d_stop - d, 0.0, -dir, vmax, amax);
         }
+        // Accelerate to the peak speed vp (eq. of the triangle: amax d = vp^2 - v^2 / 2).
         let vp = libm::sqrt(amax * d + 0.5 * v * v);
         if vp <= vmax {
-            self.push((vp - v) / amax, amax * dir);
-            self.push(vp / amax, -amax * dir);
+            self.push((vp - v) * ia, amax * dir);
+            self.push(vp * ia, -amax * dir);
         } else {
-            let d_cruise = d - (vmax * vmax - v * v) / (2.0 * amax) - vmax * vmax / (2.0 * amax);
-            self.push((vmax - v) / amax, amax * dir);
+            let d_cruise = d - (vmax * vmax - 0.5 * v * v) * ia;
+            self.push((vmax - v) * ia, amax * dir);
             self.push(d_cruise / vmax, 0.0);
-            self.push(vmax / amax, -amax * dir);
+            self.push(vmax * ia, -amax * dir);
         }
     }
 
-    fn finish(mut self, s1: f64) -> Traj1d {
+    fn finish(self, s1: f64) {
         let rest = Part {
             t_start: self.t,
             s: s1,
@@ -364,6 +400,5 @@ impl Builder {
         for p in &mut self.traj.parts[self.traj.n as usize..] {
             *p = rest;
         }
-        self.traj
     }
 }

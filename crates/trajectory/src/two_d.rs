@@ -33,7 +33,7 @@
 //! or pi/2) and the other axis the full limits. An axis whose required share is below
 //! `1e-12` is treated the same way (it arrives early, by a negligible margin of time).
 
-use crate::one_d::{Axis, Traj1d};
+use crate::one_d::{Axis, InvLimits, Traj1d};
 use crate::{check_finite, Limits, TrajError, OVERSPEED_CLAMP};
 use glam::DVec2;
 
@@ -79,7 +79,9 @@ impl Traj2d {
         check_finite("s1.y", s1.y)?;
         limits.validate()?;
         let v0 = clamp_overspeed_2d(v0, limits.vmax);
-        Self::generate(s0, v0, s1, limits.vmax, limits.amax).checked()
+        let t = Self::generate(s0, v0, s1, limits.vmax, limits.amax);
+        t.check()?;
+        Ok(t)
     }
 
     /// Generation without checks or clamping (finite inputs, limits > 0).
@@ -87,18 +89,20 @@ impl Traj2d {
     pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
         let tan = find_tan(s0, v0, s1, vmax, amax);
         let (c, s) = shares(tan);
-        Traj2d {
-            x: Traj1d::generate(s0.x, v0.x, s1.x, vmax * c, amax * c),
-            y: Traj1d::generate(s0.y, v0.y, s1.y, vmax * s, amax * s),
+        let mut t = Traj2d {
+            x: Traj1d::EMPTY,
+            y: Traj1d::EMPTY,
             tan,
-        }
+        };
+        t.x.generate_into(s0.x, v0.x, s1.x, vmax * c, amax * c);
+        t.y.generate_into(s0.y, v0.y, s1.y, vmax * s, amax * s);
+        t
     }
 
     #[inline]
-    pub(crate) fn checked(self) -> Result<Self, TrajError> {
-        self.x.checked()?;
-        self.y.checked()?;
-        Ok(self)
+    pub(crate) fn check(&self) -> Result<(), TrajError> {
+        self.x.check()?;
+        self.y.check()
     }
 
     /// Total duration (s): the later of the two axes.
@@ -198,13 +202,24 @@ pub(crate) fn shares(tan: f64) -> (f64, f64) {
 /// `(cos alpha, sin alpha)` for `tan alpha` in `[0, inf]`, without overflow.
 #[inline]
 fn shares_raw(tan: f64) -> (f64, f64) {
+    let (c, s, _, _) = shares_and_inverses(tan);
+    (c, s)
+}
+
+/// `(cos, sin, 1 / max(cos, MIN_SHARE), 1 / max(sin, MIN_SHARE))` for `tan alpha` in
+/// `[0, inf]`: two divisions and a square root.
+#[inline]
+fn shares_and_inverses(tan: f64) -> (f64, f64, f64, f64) {
+    const MAX_INV: f64 = 1.0 / MIN_SHARE;
     if tan <= 1.0 {
-        let c = 1.0 / libm::sqrt(1.0 + tan * tan);
-        (c, tan * c)
+        let r = libm::sqrt(1.0 + tan * tan);
+        let c = 1.0 / r;
+        (c, tan * c, r, (r / tan).min(MAX_INV))
     } else {
         let cot = 1.0 / tan;
-        let s = 1.0 / libm::sqrt(1.0 + cot * cot);
-        (cot * s, s)
+        let r = libm::sqrt(1.0 + cot * cot);
+        let s = 1.0 / r;
+        (cot * s, s, (r * tan).min(MAX_INV), r)
     }
 }
 
@@ -214,9 +229,9 @@ struct Eval {
     tan: f64,
     tx: f64,
     ty: f64,
-    /// `g = ln(tx / ty)` and `dg/dz` with `z = ln tan alpha`.
-    g: f64,
-    dg: f64,
+    /// The Newton step in `z = ln tan alpha` on `g = 2 (tx - ty) / (tx + ty)` (that is
+    /// `2 tanh(ln(tx / ty) / 2)`, nearly linear in `z`): `-g / (dg/dz)`.
+    dz: f64,
 }
 
 impl Eval {
@@ -235,47 +250,45 @@ impl Eval {
 struct Sync {
     x: Axis,
     y: Axis,
-    vmax: f64,
-    amax: f64,
+    l: InvLimits,
 }
 
 impl Sync {
     #[inline]
     fn eval(&self, tan: f64) -> Eval {
-        let (c, s) = shares_raw(tan);
-        let (tx, dtx) = self
-            .x
-            .time_and_slope(c.max(MIN_SHARE), self.vmax, self.amax);
-        let (ty, dty) = self
-            .y
-            .time_and_slope(s.max(MIN_SHARE), self.vmax, self.amax);
+        let (c, s, inv_c, inv_s) = shares_and_inverses(tan);
+        let (tx, dtx) = self.x.time_and_slope(c.max(MIN_SHARE), inv_c, &self.l);
+        let (ty, dty) = self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l);
         // dc/dz = -s^2 c and ds/dz = s c^2 for z = ln tan alpha.
         let dcz = if c > MIN_SHARE { -s * s * c } else { 0.0 };
         let dsz = if s > MIN_SHARE { s * c * c } else { 0.0 };
+        let (dtx, dty) = (dtx * dcz, dty * dsz);
+        // g = 2 (tx - ty) / (tx + ty), dg/dz = 4 (dtx ty - tx dty) / (tx + ty)^2.
         Eval {
             tan,
             tx,
             ty,
-            g: libm::log(tx / ty),
-            dg: dtx * dcz / tx - dty * dsz / ty,
+            dz: -(tx - ty) * (tx + ty) / (2.0 * (dtx * ty - tx * dty)),
         }
     }
 
     #[inline]
     fn tx_at(&self, tan: f64) -> f64 {
-        self.x.time_and_slope(shares(tan).0, self.vmax, self.amax).0
+        let (c, _, inv_c, _) = shares_and_inverses(tan);
+        self.x.time_and_slope(c.max(MIN_SHARE), inv_c, &self.l).0
     }
 
     #[inline]
     fn ty_at(&self, tan: f64) -> f64 {
-        self.y.time_and_slope(shares(tan).1, self.vmax, self.amax).0
+        let (_, s, _, inv_s) = shares_and_inverses(tan);
+        self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l).0
     }
 
     /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
     /// (`rising`: increasing) and its signs at `lo` and `hi` bracket a root (assumed, not
-    /// evaluated). Safeguarded Newton on `ln(tx / ty)` over `ln tan alpha`, nearly linear
-    /// there; bisection (geometric in `tan alpha`) when a step leaves the bracket or does
-    /// not shrink fast enough. Returns the best evaluation seen.
+    /// evaluated). Safeguarded Newton on [`Eval::g`] over `ln tan alpha`; bisection
+    /// (geometric in `tan alpha`) when a step leaves the bracket or the previous step did
+    /// not halve the time difference. Returns the best evaluation seen.
     fn solve_monotone(&self, mut lo: f64, mut hi: f64, guess: f64, rising: bool) -> Eval {
         let sign = if rising { 1.0 } else { -1.0 };
         let mut tan = if guess > lo && guess < hi {
@@ -284,8 +297,7 @@ impl Sync {
             libm::sqrt(lo * hi)
         };
         let mut best: Option<Eval> = None;
-        let mut step_old = f64::INFINITY;
-        let mut step = f64::INFINITY;
+        let mut f_old = f64::INFINITY;
         for _ in 0..MAX_ITER {
             let e = self.eval(tan);
             let f = sign * e.f();
@@ -303,15 +315,13 @@ impl Sync {
             if hi - lo <= TAN_REL * hi {
                 break;
             }
-            let dz = -e.g / e.dg;
-            let newton = tan * libm::exp(dz);
-            let next = if newton > lo && newton < hi && 2.0 * dz.abs() <= step_old {
+            let newton = tan * exp_step(e.dz);
+            let next = if newton > lo && newton < hi && f.abs() <= 0.5 * f_old {
                 newton
             } else {
                 libm::sqrt(lo * hi)
             };
-            step_old = step;
-            step = libm::log(next / tan).abs();
+            f_old = f.abs();
             tan = next;
         }
         // best is always set: the loop runs at least once.
@@ -424,6 +434,20 @@ impl Sync {
     }
 }
 
+/// `exp(dz)` for a Newton step `dz` in `ln tan alpha`: the (2, 2) Pade approximant (relative
+/// error below 1e-4 for |dz| <= 0.5, so the iteration stays quadratic near the root) on
+/// `dz` clamped to [-3, 3], where it is positive and increasing; NaN gives 1.
+#[inline]
+fn exp_step(dz: f64) -> f64 {
+    let x = if dz.is_nan() {
+        0.0
+    } else {
+        dz.clamp(-3.0, 3.0)
+    };
+    let q = x * x * (1.0 / 12.0);
+    (1.0 + 0.5 * x + q) / (1.0 - 0.5 * x + q)
+}
+
 /// The dip interval `[k_c, k_m]` of shares where an axis's time increases with its share
 /// (see the module docs), if it is non-empty and below 1.
 #[inline]
@@ -467,10 +491,14 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
     if y.at_rest_on_target() {
         return 0.0;
     }
-    let sync = Sync { x, y, vmax, amax };
+    let sync = Sync {
+        x,
+        y,
+        l: InvLimits::new(vmax, amax),
+    };
     // First guess: exact for rest to rest, tan alpha = dy / dx, with the distance to
     // brake to rest added to each axis's distance.
-    let half = 0.5 / amax;
+    let half = 0.5 * sync.l.inv_amax;
     let gx = x.d + x.u * x.u * half;
     let gy = y.d + y.u * y.u * half;
     let guess = (gy / gx).clamp(TAN_MIN, TAN_MAX);
