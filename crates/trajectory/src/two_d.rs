@@ -87,16 +87,27 @@ impl Traj2d {
     /// Generation without checks or clamping (finite inputs, limits > 0).
     #[inline]
     pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
-        let tan = find_tan(s0, v0, s1, vmax, amax);
-        let (c, s) = shares(tan);
         let mut t = Traj2d {
             x: Traj1d::EMPTY,
             y: Traj1d::EMPTY,
-            tan,
+            tan: find_tan(s0, v0, s1, vmax, amax, true),
         };
-        t.x.generate_into(s0.x, v0.x, s1.x, vmax * c, amax * c);
-        t.y.generate_into(s0.y, v0.y, s1.y, vmax * s, amax * s);
+        t.build(s0, v0, s1, vmax, amax);
+        // The fast search takes its last Newton step unverified; the axes just built verify
+        // it. Degenerate splits (0 or inf) are exact or unsynchronizable by design.
+        let err = (t.x.total_time() - t.y.total_time()).abs();
+        if !(err <= SYNC_CHECK) && t.tan > 0.0 && t.tan < f64::INFINITY {
+            t.tan = find_tan(s0, v0, s1, vmax, amax, false);
+            t.build(s0, v0, s1, vmax, amax);
+        }
         t
+    }
+
+    #[inline]
+    fn build(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) {
+        let (c, s) = shares(self.tan);
+        self.x.generate_into(s0.x, v0.x, s1.x, vmax * c, amax * c);
+        self.y.generate_into(s0.y, v0.y, s1.y, vmax * s, amax * s);
     }
 
     #[inline]
@@ -183,6 +194,13 @@ pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
 const MIN_SHARE: f64 = 1e-12;
 /// The root finder stops once the axis times differ by at most this (s).
 const SYNC_TOL: f64 = 1e-9;
+/// The fast search takes a last Newton step without evaluating it once the axis times
+/// differ by at most this (s): the iteration is quadratic with a constant below 1 here, so
+/// the step lands within about 1e-9 s.
+const SYNC_ACCEPT: f64 = 1e-4;
+/// A fast result is redone by the verified search when the built axes differ by more than
+/// this (s).
+const SYNC_CHECK: f64 = 1e-7;
 /// Search range of `tan alpha`; beyond it both shares are clamped by [`MIN_SHARE`] anyway.
 const TAN_MIN: f64 = 1e-13;
 const TAN_MAX: f64 = 1e13;
@@ -288,8 +306,16 @@ impl Sync {
     /// (`rising`: increasing) and its signs at `lo` and `hi` bracket a root (assumed, not
     /// evaluated). Safeguarded Newton on [`Eval::g`] over `ln tan alpha`; bisection
     /// (geometric in `tan alpha`) when a step leaves the bracket or the previous step did
-    /// not halve the time difference. Returns the best evaluation seen.
-    fn solve_monotone(&self, mut lo: f64, mut hi: f64, guess: f64, rising: bool) -> Eval {
+    /// not halve the time difference. Returns the best evaluation seen; with `fast`, it may
+    /// return an unverified last Newton step instead (only its `tan` is meaningful then).
+    fn solve_monotone(
+        &self,
+        mut lo: f64,
+        mut hi: f64,
+        guess: f64,
+        rising: bool,
+        fast: bool,
+    ) -> Eval {
         let sign = if rising { 1.0 } else { -1.0 };
         let mut tan = if guess > lo && guess < hi {
             guess
@@ -316,7 +342,16 @@ impl Sync {
                 break;
             }
             let newton = tan * exp_step(e.dz);
-            let next = if newton > lo && newton < hi && f.abs() <= 0.5 * f_old {
+            let newton_ok = newton > lo && newton < hi && f.abs() <= 0.5 * f_old;
+            if fast && newton_ok && f.abs() <= SYNC_ACCEPT {
+                return Eval {
+                    tan: newton,
+                    tx: f64::NAN,
+                    ty: f64::NAN,
+                    dz: f64::NAN,
+                };
+            }
+            let next = if newton_ok {
                 newton
             } else {
                 libm::sqrt(lo * hi)
@@ -412,7 +447,7 @@ impl Sync {
                 } else if gr.abs() <= SYNC_TOL {
                     Some(r)
                 } else if gl < 0.0 && gr > 0.0 {
-                    Some(self.solve_monotone(l.tan, r.tan, guess, rising))
+                    Some(self.solve_monotone(l.tan, r.tan, guess, rising, false))
                 } else {
                     None
                 }
@@ -434,18 +469,21 @@ impl Sync {
     }
 }
 
-/// `exp(dz)` for a Newton step `dz` in `ln tan alpha`: the (2, 2) Pade approximant (relative
-/// error below 1e-4 for |dz| <= 0.5, so the iteration stays quadratic near the root) on
-/// `dz` clamped to [-3, 3], where it is positive and increasing; NaN gives 1.
+/// `exp(dz)` for a Newton step `dz` in `ln tan alpha`: the fourth power of the (2, 2) Pade
+/// approximant at `dz / 4` (relative error about 1e-7 dz^5, so the iteration stays
+/// quadratic near the root), positive and increasing for `dz` clamped to [-12, 12]; NaN
+/// gives 1.
 #[inline]
 fn exp_step(dz: f64) -> f64 {
     let x = if dz.is_nan() {
         0.0
     } else {
-        dz.clamp(-3.0, 3.0)
+        0.25 * dz.clamp(-12.0, 12.0)
     };
     let q = x * x * (1.0 / 12.0);
-    (1.0 + 0.5 * x + q) / (1.0 - 0.5 * x + q)
+    let p = (1.0 + 0.5 * x + q) / (1.0 - 0.5 * x + q);
+    let p2 = p * p;
+    p2 * p2
 }
 
 /// The dip interval `[k_c, k_m]` of shares where an axis's time increases with its share
@@ -478,7 +516,8 @@ fn tan_of_sin(k: f64) -> f64 {
 
 /// Finds `tan alpha` for the split angle where both axes take the same time, the fastest
 /// such one (see the module docs).
-fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
+/// With `fast`, the last Newton step is not verified (see [`SYNC_ACCEPT`]).
+fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -> f64 {
     let x = Axis::new(s0.x, v0.x, s1.x);
     let y = Axis::new(s0.y, v0.y, s1.y);
     if x.at_rest_on_target() {
@@ -496,12 +535,20 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
         y,
         l: InvLimits::new(vmax, amax),
     };
-    // First guess: exact for rest to rest, tan alpha = dy / dx, with the distance to
-    // brake to rest added to each axis's distance.
-    let half = 0.5 * sync.l.inv_amax;
-    let gx = x.d + x.u * x.u * half;
-    let gy = y.d + y.u * y.u * half;
-    let guess = (gy / gx).clamp(TAN_MIN, TAN_MAX);
+    // First guess: tan alpha = a_y / a_x with a = d / vmax - u / amax, the synchronization
+    // of T ~ a / k, which is the time of a long trapezoid (the u^2 / k^2 term neglected)
+    // and exact for rest to rest; else from the distances including braking.
+    let (ax, ay) = (
+        x.d * sync.l.inv_vmax - x.u * sync.l.inv_amax,
+        y.d * sync.l.inv_vmax - y.u * sync.l.inv_amax,
+    );
+    let guess = if ax > 0.0 && ay > 0.0 {
+        ay / ax
+    } else {
+        let half = 0.5 * sync.l.inv_amax;
+        (y.d + y.u * y.u * half) / (x.d + x.u * x.u * half)
+    }
+    .clamp(TAN_MIN, TAN_MAX);
 
     let x_dip = dip(&x, vmax, amax).map(|(k_c, k_m)| (tan_of_cos(k_m), tan_of_cos(k_c)));
     let y_dip = dip(&y, vmax, amax).map(|(k_c, k_m)| (tan_of_sin(k_c), tan_of_sin(k_m)));
@@ -531,7 +578,7 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
     }
     if excluded && lo < hi {
         // The time difference rises on [lo, hi] and changes sign: the only root.
-        return sync.solve_monotone(lo, hi, guess, true).tan;
+        return sync.solve_monotone(lo, hi, guess, true, fast).tan;
     }
     // General case: search every monotone piece.
     let mut bounds = [TAN_MIN, TAN_MAX, TAN_MAX, TAN_MAX, TAN_MAX, TAN_MAX];
