@@ -96,7 +96,7 @@ impl Traj2d {
         // The fast search takes its last Newton step unverified; the axes just built verify
         // it. Degenerate splits (0 or inf) are exact or unsynchronizable by design.
         let err = (t.x.total_time() - t.y.total_time()).abs();
-        if !(err <= SYNC_CHECK) && t.tan > 0.0 && t.tan < f64::INFINITY {
+        if (err.is_nan() || err > SYNC_CHECK) && t.tan > 0.0 && t.tan < f64::INFINITY {
             t.tan = find_tan(s0, v0, s1, vmax, amax, false);
             t.build(s0, v0, s1, vmax, amax);
         }
