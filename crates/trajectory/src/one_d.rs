@@ -77,16 +77,17 @@ impl Traj1d {
         Ok(t)
     }
 
-    /// Rejects trajectories whose numbers overflowed (finite but extreme inputs, such as
-    /// `s1 - s0` beyond `f64::MAX` or a distance of 1e300 m at 1e-300 m/s).
+    /// Rejects a trajectory whose numbers overflowed. With inputs within [`MAX_MAGNITUDE`]
+    /// and limits within [[`MIN_LIMIT`], [`MAX_LIMIT`]] (even at the 2D synchronization's
+    /// smallest share, 1e-12) every intermediate stays below about 1e40, so this is a
+    /// cheap last line of defence: the total time is the sum of all part durations.
+    ///
+    /// [`MAX_MAGNITUDE`]: crate::MAX_MAGNITUDE
+    /// [`MIN_LIMIT`]: crate::MIN_LIMIT
+    /// [`MAX_LIMIT`]: crate::MAX_LIMIT
     #[inline]
     pub(crate) fn check(&self) -> Result<(), TrajError> {
-        // One test for all: a sum with an infinity or NaN in it is not finite.
-        let sum = self
-            .parts
-            .iter()
-            .fold(self.total_time(), |acc, p| acc + p.s + p.v);
-        check_finite_any("trajectory (overflow)", sum)
+        check_finite_any("total_time", self.total_time())
     }
 
     /// Generation without input checks or clamping: the inputs must be finite and the limits

@@ -192,12 +192,13 @@ pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
 
 /// Smallest share of the limits an axis gets (keeps the 1D limits > 0).
 const MIN_SHARE: f64 = 1e-12;
+const MAX_INV_SHARE: f64 = 1.0 / MIN_SHARE;
 /// The root finder stops once the axis times differ by at most this (s).
 const SYNC_TOL: f64 = 1e-9;
 /// The fast search takes a last Newton step without evaluating it once the axis times
 /// differ by at most this (s): the iteration is quadratic with a constant below 1 here, so
 /// the step lands within about 1e-9 s.
-const SYNC_ACCEPT: f64 = 1e-4;
+const SYNC_ACCEPT: f64 = 3e-4;
 /// A fast result is redone by the verified search when the built axes differ by more than
 /// this (s).
 const SYNC_CHECK: f64 = 1e-7;
@@ -248,8 +249,9 @@ struct Eval {
     tx: f64,
     ty: f64,
     /// The Newton step in `z = ln tan alpha` on `g = 2 (tx - ty) / (tx + ty)` (that is
-    /// `2 tanh(ln(tx / ty) / 2)`, nearly linear in `z`): `-g / (dg/dz)`.
-    dz: f64,
+    /// `2 tanh(ln(tx / ty) / 2)`, nearly linear in `z`) is `dz = -g / (dg/dz) = nz / nd`.
+    nz: f64,
+    nd: f64,
 }
 
 impl Eval {
@@ -274,7 +276,12 @@ struct Sync {
 impl Sync {
     #[inline]
     fn eval(&self, tan: f64) -> Eval {
-        let (c, s, inv_c, inv_s) = shares_and_inverses(tan);
+        // One division for all four: q = 1 / (r tan) with r = sqrt(1 + tan^2) = 1 / cos.
+        let r = libm::sqrt(1.0 + tan * tan);
+        let q = 1.0 / (r * tan);
+        let c = tan * q;
+        let s = tan * c;
+        let (inv_c, inv_s) = (r.min(MAX_INV_SHARE), (r * r * q).min(MAX_INV_SHARE));
         let (tx, dtx) = self.x.time_and_slope(c.max(MIN_SHARE), inv_c, &self.l);
         let (ty, dty) = self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l);
         // dc/dz = -s^2 c and ds/dz = s c^2 for z = ln tan alpha.
@@ -286,7 +293,8 @@ impl Sync {
             tan,
             tx,
             ty,
-            dz: -(tx - ty) * (tx + ty) / (2.0 * (dtx * ty - tx * dty)),
+            nz: -(tx - ty) * (tx + ty),
+            nd: 2.0 * (dtx * ty - tx * dty),
         }
     }
 
@@ -341,14 +349,15 @@ impl Sync {
             if hi - lo <= TAN_REL * hi {
                 break;
             }
-            let newton = tan * exp_step(e.dz);
+            let newton = tan * exp_step(e.nz, e.nd);
             let newton_ok = newton > lo && newton < hi && f.abs() <= 0.5 * f_old;
             if fast && newton_ok && f.abs() <= SYNC_ACCEPT {
                 return Eval {
                     tan: newton,
                     tx: f64::NAN,
                     ty: f64::NAN,
-                    dz: f64::NAN,
+                    nz: f64::NAN,
+                    nd: f64::NAN,
                 };
             }
             let next = if newton_ok {
@@ -469,19 +478,27 @@ impl Sync {
     }
 }
 
-/// `exp(dz)` for a Newton step `dz` in `ln tan alpha`: the fourth power of the (2, 2) Pade
-/// approximant at `dz / 4` (relative error about 1e-7 dz^5, so the iteration stays
-/// quadratic near the root), positive and increasing for `dz` clamped to [-12, 12]; NaN
-/// gives 1.
+/// `exp(dz)` for a Newton step `dz = nz / nd` in `ln tan alpha`: the fourth power of the
+/// (2, 2) Pade approximant at `dz / 4` (relative error about 1e-7 dz^5, so the iteration
+/// stays quadratic near the root), positive and increasing for `dz` clamped to [-12, 12].
+/// One division: with `x = dz / 4`, `(1 + x/2 + x^2/12) / (1 - x/2 + x^2/12)` times
+/// `192 nd^2` is `(192 nd^2 + 24 nz nd + nz^2) / (192 nd^2 - 24 nz nd + nz^2)`. NaN when
+/// `nd` is 0 or NaN (the caller then bisects).
 #[inline]
-fn exp_step(dz: f64) -> f64 {
-    let x = if dz.is_nan() {
-        0.0
+fn exp_step(nz: f64, nd: f64) -> f64 {
+    let (nz, nd) = if nd < 0.0 { (-nz, -nd) } else { (nz, nd) };
+    let lim = 12.0 * nd;
+    // Not f64::clamp: it panics on a NaN bound.
+    let nz = if nz > lim {
+        lim
+    } else if nz < -lim {
+        -lim
     } else {
-        0.25 * dz.clamp(-12.0, 12.0)
+        nz
     };
-    let q = x * x * (1.0 / 12.0);
-    let p = (1.0 + 0.5 * x + q) / (1.0 - 0.5 * x + q);
+    let d2 = 192.0 * nd * nd + nz * nz;
+    let cross = 24.0 * nz * nd;
+    let p = (d2 + cross) / (d2 - cross);
     let p2 = p * p;
     p2 * p2
 }
