@@ -220,7 +220,7 @@ impl Axis {
     /// Total time `T(k)` of [`Traj1d::generate`] with the share `k` (> 0) of the limits,
     /// `vmax_k = k vmax`, `amax_k = k amax`, and its derivative `dT/dk`, in closed form
     /// (same case split as [`Builder::ahead`]). `inv_k = 1 / k`. Returns `(T, dT/dk)` (s).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn time_and_slope(&self, k: f64, inv_k: f64, l: &InvLimits) -> (f64, f64) {
         let vm = k * l.vmax;
         let inv_vm = inv_k * l.inv_vmax;
@@ -248,10 +248,16 @@ impl Axis {
         }
         let vp2 = k * l.amax * d + 0.5 * u * u;
         if vp2 <= vm * vm {
-            // Triangle with peak speed vp: T = (2 vp - u) / am.
+            // Triangle with peak speed vp: T = (2 vp - u) / am. (d / vp as vp d / vp^2: the
+            // division does not wait for the square root.)
             let vp = libm::sqrt(vp2);
+            let d_vp2 = d / vp2;
             let t = (2.0 * vp - u) * inv_am;
-            let dt = if vp > 0.0 { (d / vp - t) * inv_k } else { 0.0 };
+            let dt = if vp > 0.0 {
+                (vp * d_vp2 - t) * inv_k
+            } else {
+                0.0
+            };
             (t, dt)
         } else {
             // Trapezoid: T = d/vm + ((vm - u)^2 + vm^2) / (2 am vm).
@@ -285,7 +291,7 @@ impl InvLimits {
 
 /// Time from rest to rest over `e >= 0` with `vm = k vmax`, `am = k amax`, and its
 /// derivative in `k` given `de = dE/dk`.
-#[inline]
+#[inline(always)]
 fn rest_to_rest(e: f64, de: f64, inv_k: f64, vm: f64, inv_vm: f64, inv_am: f64) -> (f64, f64) {
     if e <= 0.0 {
         return (0.0, 0.0);
@@ -294,9 +300,10 @@ fn rest_to_rest(e: f64, de: f64, inv_k: f64, vm: f64, inv_vm: f64, inv_am: f64) 
     let t_vm = vm * inv_am;
     // Peak speed sqrt(am e) <= vm, i.e. e / am <= (vm / am)^2.
     if g <= t_vm * t_vm {
-        // Triangle: T = 2 sqrt(e / am).
+        // Triangle: T = 2 sqrt(e / am); 1 / sqrt(g) as sqrt(g) / g, in parallel.
         let r = libm::sqrt(g);
-        (2.0 * r, (de - e * inv_k) * inv_am / r)
+        let inv_g = 1.0 / g;
+        (2.0 * r, (de - e * inv_k) * inv_am * r * inv_g)
     } else {
         // Trapezoid: T = e / vm + vm / am.
         (e * inv_vm + t_vm, (de - e * inv_k) * inv_vm)

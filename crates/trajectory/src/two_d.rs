@@ -87,27 +87,36 @@ impl Traj2d {
     /// Generation without checks or clamping (finite inputs, limits > 0).
     #[inline]
     pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
+        let x = Axis::new(s0.x, v0.x, s1.x);
+        let y = Axis::new(s0.y, v0.y, s1.y);
         let mut t = Traj2d {
             x: Traj1d::EMPTY,
             y: Traj1d::EMPTY,
-            tan: find_tan(s0, v0, s1, vmax, amax, true),
+            tan: fast_tan(&x, &y, vmax, amax),
         };
-        t.build(s0, v0, s1, vmax, amax);
-        // The fast search takes its last Newton step unverified; the axes just built verify
-        // it. Degenerate splits (0 or inf) are exact or unsynchronizable by design.
-        let err = (t.x.total_time() - t.y.total_time()).abs();
-        if (err.is_nan() || err > SYNC_CHECK) && t.tan > 0.0 && t.tan < f64::INFINITY {
-            t.tan = find_tan(s0, v0, s1, vmax, amax, false);
-            t.build(s0, v0, s1, vmax, amax);
+        let (c, s) = t.build(s0, v0, s1, vmax, amax);
+        if t.tan > 0.0 && t.tan < f64::INFINITY {
+            // The fast search takes its last Newton step unverified and assumes a single
+            // root; the axes just built verify both. (Degenerate splits, 0 or inf, are exact
+            // or unsynchronizable by design.)
+            let (tx, ty) = (t.x.total_time(), t.y.total_time());
+            let err = (tx - ty).abs();
+            let synced = err <= SYNC_CHECK;
+            if !(synced && only_root(&x, &y, c, s, tx.max(ty) + SYNC_CHECK, vmax, amax)) {
+                t.tan = find_tan(s0, v0, s1, vmax, amax, false);
+                t.build(s0, v0, s1, vmax, amax);
+            }
         }
         t
     }
 
+    /// Generates both axes for `self.tan`; returns the shares `(cos, sin)` used.
     #[inline]
-    fn build(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) {
+    fn build(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> (f64, f64) {
         let (c, s) = shares(self.tan);
         self.x.generate_into(s0.x, v0.x, s1.x, vmax * c, amax * c);
         self.y.generate_into(s0.y, v0.y, s1.y, vmax * s, amax * s);
+        (c, s)
     }
 
     #[inline]
@@ -202,6 +211,8 @@ const SYNC_ACCEPT: f64 = 3e-4;
 /// A fast result is redone by the verified search when the built axes differ by more than
 /// this (s).
 const SYNC_CHECK: f64 = 1e-7;
+/// Fixed-point iterations of the first guess (see [`first_guess`]).
+const GUESS_ITERATIONS: usize = 2;
 /// Search range of `tan alpha`; beyond it both shares are clamped by [`MIN_SHARE`] anyway.
 const TAN_MIN: f64 = 1e-13;
 const TAN_MAX: f64 = 1e13;
@@ -276,12 +287,14 @@ struct Sync {
 impl Sync {
     #[inline]
     fn eval(&self, tan: f64) -> Eval {
-        // One division for all four: q = 1 / (r tan) with r = sqrt(1 + tan^2) = 1 / cos.
-        let r = libm::sqrt(1.0 + tan * tan);
-        let q = 1.0 / (r * tan);
-        let c = tan * q;
+        // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
+        let t2 = 1.0 + tan * tan;
+        let r = libm::sqrt(t2);
+        let w = 1.0 / t2;
+        let inv_tan = 1.0 / tan;
+        let c = r * w;
         let s = tan * c;
-        let (inv_c, inv_s) = (r.min(MAX_INV_SHARE), (r * r * q).min(MAX_INV_SHARE));
+        let (inv_c, inv_s) = (r.min(MAX_INV_SHARE), (r * inv_tan).min(MAX_INV_SHARE));
         let (tx, dtx) = self.x.time_and_slope(c.max(MIN_SHARE), inv_c, &self.l);
         let (ty, dty) = self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l);
         // dc/dz = -s^2 c and ds/dz = s c^2 for z = ln tan alpha.
@@ -531,8 +544,112 @@ fn tan_of_sin(k: f64) -> f64 {
     (k / libm::sqrt((1.0 - k * k).max(0.0))).clamp(TAN_MIN, TAN_MAX)
 }
 
+/// The first guess: `tan alpha = a_y / a_x` with `a = d / vmax - u / amax`, the
+/// synchronization of `T ~ a / k`, which is the time of a long trapezoid (the `u^2 / k^2`
+/// term neglected) and exact for rest to rest; else from the distances including braking.
+#[inline]
+fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
+    let (ax, ay) = (
+        x.d * l.inv_vmax - x.u * l.inv_amax,
+        y.d * l.inv_vmax - y.u * l.inv_amax,
+    );
+    if ax > 0.0 && ay > 0.0 {
+        // Fixed-point iterations on the long-trapezoid model including its u^2 terms,
+        // T ~ vmax/amax + a/k + b/k^2 with b = u^2 / (2 amax vmax):
+        // tan alpha = (a_y + b_y / sin) / (a_x + b_x / cos).
+        let b = 0.5 * l.inv_amax * l.inv_vmax;
+        let (bx, by) = (b * x.u * x.u, b * y.u * y.u);
+        let mut t = ay / ax;
+        for _ in 0..GUESS_ITERATIONS {
+            let r = libm::sqrt(1.0 + t * t);
+            let q = 1.0 / (r * t);
+            t = (ay + by * r * r * q) / (ax + bx * r);
+        }
+        t
+    } else {
+        let half = 0.5 * l.inv_amax;
+        (y.d + y.u * y.u * half) / (x.d + x.u * x.u * half)
+    }
+    .clamp(TAN_MIN, TAN_MAX)
+}
+
+/// The fast search: one safeguarded Newton run over the whole range, the last step
+/// unverified. Its result is checked by [`only_root`] once the axes are built.
+#[inline]
+fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
+    if x.at_rest_on_target() {
+        return if y.at_rest_on_target() {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    if y.at_rest_on_target() {
+        return 0.0;
+    }
+    let sync = Sync {
+        x: *x,
+        y: *y,
+        l: InvLimits::new(vmax, amax),
+    };
+    let guess = first_guess(x, y, &sync.l);
+    sync.solve_monotone(TAN_MIN, TAN_MAX, guess, true, true).tan
+}
+
+/// Where a root's share `k` of one axis lies relative to that axis's dip (module docs).
+enum DipSide {
+    /// No dip: the axis time is monotone in its share.
+    None,
+    /// Share below the dip (`k < k_c`).
+    Below,
+    /// Share above the dip (`k > k_m`); the axis takes at least `2 d / u` at every share
+    /// from the dip down, so with `2 d / u > T` no root there beats the one at time `T`.
+    Above { clear: bool },
+    /// Inside the dip.
+    Inside,
+}
+
+/// Division-free classification for the share `k` of axis `a` at a root of time `t`.
+#[inline]
+fn dip_side(a: &Axis, k: f64, t: f64, vmax: f64, amax: f64) -> DipSide {
+    let u2 = a.u * a.u;
+    let ad = amax * a.d;
+    // Dip exists: u > 0, d amax > u vmax and k_c = u^2 / (2 amax d) < 1.
+    if !(a.u > 0.0 && ad > a.u * vmax && u2 < 2.0 * ad) {
+        DipSide::None
+    } else if k * 2.0 * ad < u2 {
+        DipSide::Below
+    } else if k * (a.u * vmax + ad) > u2 {
+        DipSide::Above {
+            clear: 2.0 * a.d > t * a.u,
+        }
+    } else {
+        DipSide::Inside
+    }
+}
+
+/// True when the root with shares `(c, s)` and total time `t` (an upper bound) is provably
+/// the fastest root (see the module docs): the x time increases and the y time decreases
+/// with alpha except inside their dips, so
+/// * without dips the root is the only one;
+/// * with one dip, a root past it (share below) is the only one on its monotone side and
+///   the others are slower; a root before it (share above) is the only one when the dip
+///   side is cleared by the `2 d / u` bound;
+/// * with both dips, a root between them (both shares above) when both bounds clear.
+#[inline]
+fn only_root(x: &Axis, y: &Axis, c: f64, s: f64, t: f64, vmax: f64, amax: f64) -> bool {
+    use DipSide::*;
+    match (dip_side(x, c, t, vmax, amax), dip_side(y, s, t, vmax, amax)) {
+        (None, None) => true,
+        (Below, None) | (None, Below) => true,
+        (Above { clear }, None) | (None, Above { clear }) => clear,
+        (Above { clear: cx }, Above { clear: cy }) => cx && cy,
+        _ => false,
+    }
+}
+
 /// Finds `tan alpha` for the split angle where both axes take the same time, the fastest
-/// such one (see the module docs).
+/// such one (see the module docs). The verified path behind [`fast_tan`].
 /// With `fast`, the last Newton step is not verified (see [`SYNC_ACCEPT`]).
 fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -> f64 {
     let x = Axis::new(s0.x, v0.x, s1.x);
@@ -552,20 +669,7 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -
         y,
         l: InvLimits::new(vmax, amax),
     };
-    // First guess: tan alpha = a_y / a_x with a = d / vmax - u / amax, the synchronization
-    // of T ~ a / k, which is the time of a long trapezoid (the u^2 / k^2 term neglected)
-    // and exact for rest to rest; else from the distances including braking.
-    let (ax, ay) = (
-        x.d * sync.l.inv_vmax - x.u * sync.l.inv_amax,
-        y.d * sync.l.inv_vmax - y.u * sync.l.inv_amax,
-    );
-    let guess = if ax > 0.0 && ay > 0.0 {
-        ay / ax
-    } else {
-        let half = 0.5 * sync.l.inv_amax;
-        (y.d + y.u * y.u * half) / (x.d + x.u * x.u * half)
-    }
-    .clamp(TAN_MIN, TAN_MAX);
+    let guess = first_guess(&x, &y, &sync.l);
 
     let x_dip = dip(&x, vmax, amax).map(|(k_c, k_m)| (tan_of_cos(k_m), tan_of_cos(k_c)));
     let y_dip = dip(&y, vmax, amax).map(|(k_c, k_m)| (tan_of_sin(k_c), tan_of_sin(k_m)));
