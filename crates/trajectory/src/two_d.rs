@@ -3,35 +3,62 @@
 //! # Method
 //!
 //! Following Purwin and D'Andrea ("Trajectory generation and control for four wheeled
-//! omnidirectional vehicles", Robotics and Autonomous Systems 54(1), 2006; the design
-//! paper's reference \[6\]), the limits are split between the axes by an angle `alpha`:
-//! the x axis gets the share `cos alpha` of `vmax` and `amax`, the y axis `sin alpha`, and
-//! `alpha` is chosen so that both 1D trajectories take the same time.
+//! omnidirectional vehicles", Robotics and Autonomous Systems 54(1), 2006; presented 2005;
+//! the design paper's reference \[6\]), the limits are split between the axes by an angle
+//! `alpha`: the x axis gets the share `cos alpha` of `vmax` and `amax`, the y axis
+//! `sin alpha`, and `alpha` is chosen so that both 1D trajectories take the same time. Their
+//! implementation bisects on `alpha`; this one finds it with a safeguarded Newton iteration.
 //!
-//! The angle is searched as `p = tan(alpha / 2)` in `[0, 1]`, so that
-//! `cos alpha = (1 - p^2) / (1 + p^2)` and `sin alpha = 2 p / (1 + p^2)` need no
-//! trigonometry. With `T(k)` the time of one axis under the share `k` of the limits
-//! (closed form with its derivative `dT/dk` per case, [`Axis::time_and_slope`]), the
-//! root of `f(p) = T_x(cos alpha) - T_y(sin alpha)` is found by a safeguarded Newton
-//! iteration (Newton steps with a bisection fallback inside a sign bracket), starting from
-//! the exact answer of the rest-to-rest problem, `tan alpha = dy' / dx'`, for the
-//! displacement `d' = d + v0 |v0| / (2 amax)` that includes the distance needed to brake.
-//! It typically converges in two to four evaluations of `f`.
+//! **Axis times in closed form.** `T(k)`, the time of one axis under the share `k` of the
+//! limits, and its derivative `dT/dk` are closed forms per case (moving away, overshoot,
+//! braking from above its share of `vmax`, triangle, trapezoid; [`Axis::time_and_slope`]),
+//! without building the trajectory.
 //!
-//! Where `f` has several roots, the one with the shortest total time is taken. `T(k)` is
-//! non-increasing in `k` (a larger share allows every motion a smaller one does) except for
-//! an axis that starts towards its target faster than its share of `vmax` and brakes into
-//! a cruise: there `T = u/(k amax) + d/(k vmax) - u^2/(2 k^2 amax vmax)`, which increases
-//! with `k` on `k in [u^2/(2 amax d), u^2/(u vmax + d amax)]` (non-empty when
-//! `d > u vmax / amax`). Outside these "dip" intervals `f` increases with `alpha` and has
-//! a single root. Each dip is first excluded by a bound (inside and beyond it the axis
-//! takes at least `2 d / u`, the time of braking uniformly onto the target); when that
-//! fails, every monotone piece is searched (Newton where `f` is monotone, branch and bound
-//! on the monotone bounds of both axis times where it is not) and the fastest root wins.
+//! **Variable and function.** The search runs on `z = ln tan alpha` with
+//! `g = 2 (T_x - T_y) / (T_x + T_y)`, which is `2 tanh(ln(T_x / T_y) / 2)`. For the long
+//! trapezoid (`T ~ d / (k vmax)`) and the triangle from rest (`T ~ sqrt(d / k)`)
+//! `ln(T_x / T_y)` is linear in `z`, so Newton on `g` converges fast from far away (on
+//! `2 tanh(e / 2)` one step leaves an error of about `e^3 / 6`). The shares come from
+//! `tan alpha` with one square root and no trigonometry; the step `exp(dz)` is the fourth
+//! power of a (2, 2) Pade approximant, fused with the Newton quotient into one division.
+//! A step that leaves the sign bracket, or follows a step that did not halve `|T_x - T_y|`,
+//! is replaced by a bisection (geometric in `tan alpha`).
 //!
-//! Degenerate cases are exact: an axis at rest on its target gets no share (`alpha` is 0
-//! or pi/2) and the other axis the full limits. An axis whose required share is below
+//! **First guess.** `tan alpha = a_y / a_x` with `a = d / vmax - u / amax` (`d` the
+//! distance to the target and `u` the start velocity towards it), which synchronizes the
+//! long trapezoid `T ~ vmax/amax + a/k`, and is exact for rest to rest; then two fixed-point
+//! steps with the trapezoid's `u^2 / (2 amax vmax k^2)` term. On random field requests
+//! (12 x 9 m, start speed up to 3 m/s) the median search needs 2 evaluations.
+//!
+//! **Stopping.** Once `|T_x - T_y| <= 3e-4 s` the next Newton step is taken without
+//! evaluating it (the iteration is quadratic with a small constant there, so it lands near
+//! 1e-9 s); the two 1D trajectories built at the result verify it. If they differ by more
+//! than 1e-7 s, the verified search below (which stops at 1e-9 s) redoes the split.
+//!
+//! **Several roots.** Where `T_x - T_y` has several roots, the one with the shortest total
+//! time is taken. `T(k)` is non-increasing in `k` (a larger share allows every motion a
+//! smaller one does) except for an axis that starts towards its target faster than its
+//! share of `vmax` and brakes into a cruise: there `T = u/(k amax) + d/(k vmax) -
+//! u^2/(2 k^2 amax vmax)`, which increases with `k` on `k in [u^2/(2 amax d),
+//! u^2/(u vmax + d amax)]` (non-empty when `d > u vmax / amax`). Outside these "dip"
+//! intervals the time difference increases with `alpha`; at every share from the dip down
+//! the axis takes at least `2 d / u`, the time of braking uniformly onto the target. So the
+//! root found is provably the fastest when (checked without divisions, [`only_root`]): no
+//! axis has a dip; or one has and the root lies past it (the only root on its monotone
+//! side; the others are slower, since the other axis's time is monotone); or the root lies
+//! before the dips and `2 d / u` exceeds its total time for each dip. Otherwise every
+//! monotone piece between the dip ends is searched: Newton where the time difference is
+//! monotone, branch and bound where both axis times move the same way (each interval is
+//! bounded by the axis times at its ends), and the fastest root wins. About 2% of random
+//! field requests take this path.
+//!
+//! **Degenerate cases** are exact: an axis at rest on its target gets no share (`alpha` is
+//! 0 or pi/2) and the other axis the full limits. An axis whose required share is below
 //! `1e-12` is treated the same way (it arrives early, by a negligible margin of time).
+//!
+//! **Validation.** The property tests compare against a plain 60-step bisection on `alpha`
+//! (never slower by more than 1e-6 s) and check the synchronization error (at most 1e-6 s;
+//! by construction at most 1e-7 s).
 
 use crate::one_d::{Axis, InvLimits, Traj1d};
 use crate::{check_finite, Limits, TrajError, OVERSPEED_CLAMP};
