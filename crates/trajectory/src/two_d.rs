@@ -26,9 +26,10 @@
 //!
 //! **First guess.** `tan alpha = a_y / a_x` with `a = d / vmax - u / amax` (`d` the
 //! distance to the target and `u` the start velocity towards it), which synchronizes the
-//! long trapezoid `T ~ vmax/amax + a/k`, and is exact for rest to rest; then two fixed-point
-//! steps with the trapezoid's `u^2 / (2 amax vmax k^2)` term. On random field requests
-//! (12 x 9 m, start speed up to 3 m/s) the median search needs 2 evaluations.
+//! long trapezoid `T ~ vmax/amax + a/k`, and is exact for rest to rest; then two Newton
+//! steps on that model with the trapezoid's `u^2 / (2 amax vmax k^2)` term included. On
+//! random field requests (12 x 9 m, start speed up to 3 m/s) the search then needs 2.9
+//! evaluations of the two axis times on average (median 2; 37% need one).
 //!
 //! **Stopping.** Once `|T_x - T_y| <= 3e-4 s` the next Newton step is taken without
 //! evaluating it (the iteration is quadratic with a small constant there, so it lands near
@@ -238,7 +239,7 @@ const SYNC_ACCEPT: f64 = 3e-4;
 /// A fast result is redone by the verified search when the built axes differ by more than
 /// this (s).
 const SYNC_CHECK: f64 = 1e-7;
-/// Fixed-point iterations of the first guess (see [`first_guess`]).
+/// Newton steps on the trapezoid model for the first guess (see [`first_guess`]).
 const GUESS_ITERATIONS: usize = 2;
 /// Search range of `tan alpha`; beyond it both shares are clamped by [`MIN_SHARE`] anyway.
 const TAN_MIN: f64 = 1e-13;
@@ -573,7 +574,8 @@ fn tan_of_sin(k: f64) -> f64 {
 
 /// The first guess: `tan alpha = a_y / a_x` with `a = d / vmax - u / amax`, the
 /// synchronization of `T ~ a / k`, which is the time of a long trapezoid (the `u^2 / k^2`
-/// term neglected) and exact for rest to rest; else from the distances including braking.
+/// term neglected) and exact for rest to rest, refined by Newton steps on the model with
+/// that term; else from the distances including braking.
 #[inline]
 fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
     let (ax, ay) = (
@@ -581,16 +583,26 @@ fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
         y.d * l.inv_vmax - y.u * l.inv_amax,
     );
     if ax > 0.0 && ay > 0.0 {
-        // Fixed-point iterations on the long-trapezoid model including its u^2 terms,
-        // T ~ vmax/amax + a/k + b/k^2 with b = u^2 / (2 amax vmax):
-        // tan alpha = (a_y + b_y / sin) / (a_x + b_x / cos).
+        // Newton steps on the long-trapezoid model including its u^2 terms,
+        // T ~ vmax/amax + a/k + b/k^2 with b = u^2 / (2 amax vmax): with r = sqrt(1 + t^2)
+        // (1/cos = r, 1/sin = r/t) the synchronization a_x/cos + b_x/cos^2 = a_y/sin +
+        // b_y/sin^2 is h(t) = a_x t^2 + r (b_x t^2 - b_y) - a_y t = 0.
         let b = 0.5 * l.inv_amax * l.inv_vmax;
         let (bx, by) = (b * x.u * x.u, b * y.u * y.u);
         let mut t = ay / ax;
         for _ in 0..GUESS_ITERATIONS {
-            let r = libm::sqrt(1.0 + t * t);
-            let q = 1.0 / (r * t);
-            t = (ay + by * r * r * q) / (ax + bx * r);
+            let t2 = 1.0 + t * t;
+            let r = libm::sqrt(t2);
+            // 1 / r as r / (1 + t^2): the division does not wait for the square root.
+            let inv_r = r * (1.0 / t2);
+            let w = bx * t * t - by;
+            let h = ax * t * t + r * w - ay * t;
+            let dh = 2.0 * ax * t + t * inv_r * w + 2.0 * r * bx * t - ay;
+            let next = t - h / dh;
+            // The model root is positive; a wild step keeps the previous value.
+            if next > 0.0 {
+                t = next;
+            }
         }
         t
     } else {
