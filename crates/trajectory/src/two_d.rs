@@ -131,8 +131,19 @@ impl Traj2d {
             let err = (tx - ty).abs();
             let synced = err <= SYNC_CHECK;
             if !(synced && only_root(&x, &y, c, s, tx.max(ty) + SYNC_CHECK, vmax, amax)) {
-                t.tan = find_tan(s0, v0, s1, vmax, amax, false);
-                t.build(s0, v0, s1, vmax, amax);
+                // A synchronized result is a root: the search below only has to beat it.
+                let known = synced.then_some(Eval {
+                    tan: t.tan,
+                    tx,
+                    ty,
+                    nz: f64::NAN,
+                    nd: f64::NAN,
+                });
+                let tan = find_tan(s0, v0, s1, vmax, amax, false, known);
+                if tan != t.tan {
+                    t.tan = tan;
+                    t.build(s0, v0, s1, vmax, amax);
+                }
             }
         }
         t
@@ -464,9 +475,10 @@ impl Sync {
         x_dip: Option<(f64, f64)>,
         y_dip: Option<(f64, f64)>,
         guess: f64,
+        known: Option<Eval>,
     ) -> Eval {
         let inside = |dip: Option<(f64, f64)>, t: f64| dip.is_some_and(|(a, b)| t > a && t < b);
-        let mut best: Option<Eval> = None;
+        let mut best: Option<Eval> = known;
         let mut left = self.eval(bounds[0]);
         let first = left;
         for &bp in &bounds[1..] {
@@ -689,8 +701,17 @@ fn only_root(x: &Axis, y: &Axis, c: f64, s: f64, t: f64, vmax: f64, amax: f64) -
 
 /// Finds `tan alpha` for the split angle where both axes take the same time, the fastest
 /// such one (see the module docs). The verified path behind [`fast_tan`].
-/// With `fast`, the last Newton step is not verified (see [`SYNC_ACCEPT`]).
-fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -> f64 {
+/// With `fast`, the last Newton step is not verified (see [`SYNC_ACCEPT`]); `known` is a
+/// root found before, to beat.
+fn find_tan(
+    s0: DVec2,
+    v0: DVec2,
+    s1: DVec2,
+    vmax: f64,
+    amax: f64,
+    fast: bool,
+    known: Option<Eval>,
+) -> f64 {
     let x = Axis::new(s0.x, v0.x, s1.x);
     let y = Axis::new(s0.y, v0.y, s1.y);
     if x.at_rest_on_target() {
@@ -737,6 +758,10 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -
         }
     }
     if excluded && lo < hi {
+        if let Some(k) = known.filter(|k| k.tan >= lo && k.tan <= hi) {
+            // The only root in [lo, hi], and no root outside.
+            return k.tan;
+        }
         // The time difference rises on [lo, hi] and changes sign: the only root.
         return sync.solve_monotone(lo, hi, guess, true, fast).tan;
     }
@@ -752,5 +777,5 @@ fn find_tan(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64, fast: bool) -
     n += 1;
     let bounds = &mut bounds[..n];
     bounds.sort_unstable_by(f64::total_cmp);
-    sync.search_pieces(bounds, x_dip, y_dip, guess).tan
+    sync.search_pieces(bounds, x_dip, y_dip, guess, known).tan
 }
