@@ -115,4 +115,13 @@ impl Composed2d {
             _ => self.first.velocity(t),
         }
     }
+
+    /// Acceleration at `t` (m/s^2).
+    #[inline]
+    pub fn acceleration(&self, t: f64) -> DVec2 {
+        match &self.second {
+            Some(s) if t >= self.t_switch => s.acceleration(t - self.t_switch),
+            _ => self.first.acceleration(t),
+        }
+    }
 }
