@@ -230,12 +230,16 @@ impl Traj2d {
 /// to `vmax`.
 #[inline]
 pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
-    let speed = v0.length();
-    if speed > vmax && speed < vmax + OVERSPEED_CLAMP {
-        v0 * (vmax / speed)
-    } else {
-        v0
+    // Squared speeds first: no square root unless it clamps.
+    let speed2 = v0.length_squared();
+    let hi = vmax + OVERSPEED_CLAMP;
+    if speed2 > vmax * vmax && speed2 < hi * hi {
+        let speed = libm::sqrt(speed2);
+        if speed > vmax && speed < hi {
+            return v0 * (vmax / speed);
+        }
     }
+    v0
 }
 
 /// Smallest share of the limits an axis gets (keeps the 1D limits > 0).
