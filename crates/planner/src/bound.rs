@@ -48,26 +48,24 @@ pub(crate) fn time_1d(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> f64 {
 }
 
 /// A lower bound (s) on the total time of the synchronized 2D trajectory from `s0` with
-/// velocity `v0` to rest at `s1` under `vmax`, `amax`.
+/// velocity `v0` to rest at `s1` under `vmax`, `amax`, for `|v0| <= vmax`.
 ///
-/// Valid because each axis of the 2D trajectory runs on a share of the limits (`vmax cos
-/// alpha`, `amax cos alpha`), so it is no faster than that axis alone on the full limits;
-/// and because the acceleration magnitude never exceeds `amax` and the speed never
-/// exceeds `sqrt(vmax^2 + |v0|^2)`, so the motion projected on any line is no faster than
-/// the 1D optimum on that line with these limits. Only for `|v0| <= vmax`.
+/// Physical, so it holds whatever split of the limits the generator picks: each axis moves
+/// with `|a| <= amax` and, as `|v0| <= vmax`, `|v| <= vmax`, so it is no faster than the
+/// 1D optimum on the full limits; and the 2D motion has `|a| <= amax` and
+/// `|v| <= sqrt(vmax^2 + |v0|^2)`, so its projection on the line to the target is no faster
+/// than the 1D optimum there with these limits.
 #[inline]
 pub(crate) fn lower_bound_2d(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> f64 {
     let tx = time_1d(s0.x, v0.x, s1.x, vmax, amax);
     let ty = time_1d(s0.y, v0.y, s1.y, vmax, amax);
+    let mut t = tx.max(ty);
     let d = s1 - s0;
     let len = d.length();
-    let mut t = tx.max(ty);
     if len > 1e-9 {
         let u = d / len;
-        let n = u.perp();
         let vb = (vmax * vmax + v0.length_squared()).sqrt();
         t = t.max(time_1d(0.0, v0.dot(u), len, vb, amax));
-        t = t.max(time_1d(0.0, v0.dot(n), 0.0, vb, amax));
     }
     t
 }

@@ -53,13 +53,6 @@ impl Aabb {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
-    #[inline]
-    fn overlaps(&self, o: &Aabb) -> bool {
-        self.min.x <= o.max.x
-            && o.min.x <= self.max.x
-            && self.min.y <= o.max.y
-            && o.min.y <= self.max.y
-    }
 }
 
 /// Obstacles sampled at the collision steps of one call (read-only while rating).
@@ -74,20 +67,79 @@ struct Sampled {
     circle_kind: Vec<ObstacleKind>,
     /// `circle_box[w * n_circ + j]`: its bounding box over the steps of window w.
     circle_box: Vec<Aabb>,
+    /// The same boxes as separate coordinate arrays (for a branch-free culling loop).
+    box_min_x: Vec<f64>,
+    box_min_y: Vec<f64>,
+    box_max_x: Vec<f64>,
+    box_max_y: Vec<f64>,
     /// `others[k * n_other + j]`: any other obstacle j at step k.
     others: Vec<Shape>,
     other_kind: Vec<ObstacleKind>,
 }
 
-/// Per-candidate scratch space.
+/// Positions of one trajectory at the collision steps, with its culled obstacle lists.
 #[derive(Debug, Clone, Default)]
-struct Scratch {
+struct Track {
+    /// Positions at the steps; `positions[..filled]` are valid, `n` steps in all.
     positions: Vec<DVec2>,
+    filled: usize,
+    n: usize,
     /// Culled circle indices per window: `lists[w * n_circ ..][.. list_len[w]]`.
     lists: Vec<u16>,
     list_len: Vec<u32>,
+}
+
+impl Track {
+    fn prepare(&mut self, n_windows: usize, n_circ: usize, n_steps: usize) {
+        self.positions.resize(n_steps, DVec2::ZERO);
+        self.positions.truncate(n_steps);
+        self.lists.resize(n_windows * n_circ, 0);
+        self.list_len.resize(n_windows, NOT_BUILT);
+        self.list_len.truncate(n_windows);
+    }
+
+    /// Starts a new trajectory of `n` steps; positions are computed when first needed.
+    #[inline]
+    fn start(&mut self, n: usize) {
+        self.n = n.min(self.positions.len());
+        self.filled = 0;
+        for l in self.list_len.iter_mut() {
+            *l = NOT_BUILT;
+        }
+    }
+
+    /// Positions of the steps `0..upto` are known after this.
+    #[inline]
+    fn ensure(&mut self, upto: usize, dt: f64, position: &impl Fn(f64) -> DVec2) {
+        let upto = upto.min(self.n);
+        while self.filled < upto {
+            self.positions[self.filled] = position(self.filled as f64 * dt);
+            self.filled += 1;
+        }
+    }
+}
+
+/// What stepping the current first trajectory found so far (shared by its switch times).
+#[derive(Debug, Clone, Copy, Default)]
+struct PrefixScan {
+    /// Steps `0..scanned` have flags.
+    scanned: usize,
+    /// The first non-colliding step, once found.
+    first_free: Option<usize>,
+    /// The first colliding step after `first_free`.
+    collision: Option<usize>,
+}
+
+/// Per-call scratch space.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    /// The candidate being rated.
+    cand: Track,
+    /// The current first trajectory.
+    first: Track,
     /// Collision flags of the current first trajectory's steps: `None` unknown.
     prefix: Vec<Option<Option<ObstacleKind>>>,
+    scan: PrefixScan,
     /// The start step's flag, shared by all candidates of a call.
     step0: Option<Option<ObstacleKind>>,
     /// Switch times skipped by pruning, not yet known to be collision-free or not.
@@ -137,10 +189,11 @@ fn check(name: &'static str, value: f64) -> Result<(), PlanError> {
     }
 }
 
-/// A rated candidate.
+/// A rated candidate (its trajectory is rebuilt from these for the chosen one only, which
+/// saves copying trajectories around).
 #[derive(Debug, Clone, Copy)]
 struct Rated {
-    trajectory: Composed2d,
+    t_switch: f64,
     kind: CandidateKind,
     intermediate: Option<DVec2>,
     penalty: Penalty,
@@ -164,10 +217,15 @@ struct Ctx<'a> {
     limits: Limits,
     start_pos: DVec2,
     start_vel: DVec2,
+    /// The current first trajectory (of the intermediate destination being stepped).
+    first: Traj2d,
     /// Pruning allowed (off while the debug record is on).
     prune: bool,
     /// The lower bound is valid (start speed within the limit).
     bound_valid: bool,
+    /// No obstacle comes near the destination at any step, so no candidate has a back
+    /// collision.
+    dest_clear: bool,
     counters: PlanCounters,
 }
 
@@ -211,111 +269,78 @@ fn penalty_from(
 }
 
 impl Ctx<'_> {
-    /// Whether the candidate collides at step `k` (uncached), the kind of the obstacle hit.
-    /// With the swept check (default) step `k > 0` tests the motion since step `k - 1`
-    /// relative to each circle (exact for motion linear within a step), else only the point.
+    /// Collision flag of step `k` of the candidate `traj`; steps before `prefix_steps` lie
+    /// on the current first trajectory and use its cached flags.
     #[inline]
-    fn hit(&mut self, k: usize) -> Option<ObstacleKind> {
-        let s = self.sampled;
-        self.counters.steps += 1;
-        let p = self.scratch.positions[k];
-        let swept = self.params.swept_collision_check && k > 0;
-        let prev = if swept {
-            self.scratch.positions[k - 1]
-        } else {
-            p
-        };
-        let no = s.n_other;
-        for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
-            if shape.contains(p) || (swept && shape.contains(0.5 * (p + prev))) {
-                self.counters.collision_checks += j as u32 + 1;
-                return Some(s.other_kind[j]);
-            }
+    fn flag(&mut self, traj: &Composed2d, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+        if k < prefix_steps || k == 0 {
+            return self.prefix_flag(k);
         }
-        self.counters.collision_checks += no as u32;
-        let nc = s.n_circ;
-        if nc == 0 {
-            return None;
-        }
-        let w = k / WINDOW;
-        if self.scratch.list_len[w] == NOT_BUILT {
-            self.build_list(w);
-        }
-        let list = &self.scratch.lists[w * nc..w * nc + self.scratch.list_len[w] as usize];
-        let row = &s.circles[k * nc..(k + 1) * nc];
-        if swept {
-            let row_prev = &s.circles[(k - 1) * nc..k * nc];
-            for (i, &j) in list.iter().enumerate() {
-                let c = row[j as usize];
-                // Relative motion from a to b against a circle at the origin.
-                let b = p - c.center;
-                let a = prev - row_prev[j as usize].center;
-                let d = b - a;
-                let dd = d.length_squared();
-                let u = if dd > 0.0 {
-                    (-a.dot(d) / dd).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                if (a + d * u).length_squared() < c.r2 {
-                    self.counters.collision_checks += i as u32 + 1;
-                    return Some(s.circle_kind[j as usize]);
-                }
-            }
-        } else {
-            for (i, &j) in list.iter().enumerate() {
-                let c = row[j as usize];
-                if (p - c.center).length_squared() < c.r2 {
-                    self.counters.collision_checks += i as u32 + 1;
-                    return Some(s.circle_kind[j as usize]);
-                }
-            }
-        }
-        self.counters.collision_checks += list.len() as u32;
-        None
+        hit(
+            self.params,
+            self.sampled,
+            &mut self.scratch.cand,
+            &|t| traj.position(t),
+            &mut self.counters,
+            k,
+        )
     }
 
-    /// The circles whose box over window `w` (and the step before it) meets the
-    /// candidate's positions there.
-    fn build_list(&mut self, w: usize) {
-        let s = self.sampled;
-        let nc = s.n_circ;
-        let k0 = (w * WINDOW).saturating_sub(1);
-        let k1 = ((w + 1) * WINDOW).min(self.scratch.positions.len());
-        let mut bb = Aabb::EMPTY;
-        for p in &self.scratch.positions[k0..k1] {
-            bb.add_point(*p);
-        }
-        let mut n = 0usize;
-        for j in 0..nc {
-            if s.circle_box[w * nc + j].overlaps(&bb) {
-                self.scratch.lists[w * nc + n] = j as u16;
-                n += 1;
-            }
-        }
-        self.scratch.list_len[w] = n as u32;
-    }
-
-    /// Collision flag of step `k`, from the caches where valid.
+    /// Collision flag of step `k` of the current first trajectory (cached); step 0 is the
+    /// start, the same for every candidate.
     #[inline]
-    fn hit_cached(&mut self, k: usize, prefix_steps: usize) -> Option<ObstacleKind> {
+    fn prefix_flag(&mut self, k: usize) -> Option<ObstacleKind> {
         if k == 0 {
             if let Some(f) = self.scratch.step0 {
                 return f;
             }
-            let f = self.hit(0);
+            let start = self.start_pos;
+            let n = self.scratch.first.n;
+            self.scratch.first.start(self.sampled.n_steps);
+            let f = hit(
+                self.params,
+                self.sampled,
+                &mut self.scratch.first,
+                &|_| start,
+                &mut self.counters,
+                0,
+            );
+            // The track held the start only for this; let it refill.
+            self.scratch.first.start(n);
             self.scratch.step0 = Some(f);
             return f;
         }
-        if k < prefix_steps {
-            if let Some(f) = self.scratch.prefix[k] {
-                return f;
-            }
-            let f = self.hit(k);
-            self.scratch.prefix[k] = Some(f);
+        if let Some(f) = self.scratch.prefix[k] {
             return f;
         }
-        self.hit(k)
+        let first = self.first;
+        let f = hit(
+            self.params,
+            self.sampled,
+            &mut self.scratch.first,
+            &|t| first.position(t),
+            &mut self.counters,
+            k,
+        );
+        self.scratch.prefix[k] = Some(f);
+        f
+    }
+
+    /// Extends the scan of the first trajectory to the steps `0..steps` (until its first
+    /// intermediate collision).
+    fn scan_prefix(&mut self, steps: usize) {
+        let steps = steps.min(self.scratch.first.n);
+        while self.scratch.scan.scanned < steps && self.scratch.scan.collision.is_none() {
+            let k = self.scratch.scan.scanned;
+            let f = self.prefix_flag(k);
+            let scan = &mut self.scratch.scan;
+            match (f, scan.first_free) {
+                (None, None) => scan.first_free = Some(k),
+                (Some(_), Some(_)) => scan.collision = Some(k),
+                _ => {}
+            }
+            scan.scanned = k + 1;
+        }
     }
 
     /// Rates one candidate by eq. (1) to (6), stepping every `collision_step` up to the
@@ -328,21 +353,25 @@ impl Ctx<'_> {
         let total = traj.total_time();
         let t_end = total.min(t_cl);
         let last = ((t_end / dt + 1e-9).floor() as usize).min(self.sampled.n_steps - 1);
-        self.scratch.positions.clear();
-        for k in 0..=last {
-            self.scratch.positions.push(traj.position(k as f64 * dt));
-        }
-        for l in self.scratch.list_len.iter_mut() {
-            *l = NOT_BUILT;
+        self.scratch.cand.start(last + 1);
+        // The steps before the switch lie on the first trajectory: reuse its positions.
+        let shared = prefix_steps
+            .min(self.scratch.first.filled)
+            .min(self.scratch.cand.n);
+        if shared > 0 {
+            let (cand, first) = (&mut self.scratch.cand, &self.scratch.first);
+            cand.positions[..shared].copy_from_slice(&first.positions[..shared]);
+            cand.filled = shared;
         }
         let mut info = CollisionInfo::default();
 
         // Back collision: the run of colliding steps reaching the end (ends in the lookahead).
         let mut back_start = last + 1;
-        if total <= t_cl {
+        // With the destination clear the last step is free: no back collision.
+        if total <= t_cl && !self.dest_clear {
             let mut k = last;
             loop {
-                if self.hit_cached(k, prefix_steps).is_none() {
+                if self.flag(traj, k, prefix_steps).is_none() {
                     break;
                 }
                 back_start = k;
@@ -356,7 +385,7 @@ impl Ctx<'_> {
         let mut first_free = 0usize;
         let mut front_kind = None;
         while first_free < back_start {
-            match self.hit_cached(first_free, prefix_steps) {
+            match self.flag(traj, first_free, prefix_steps) {
                 Some(kind) => {
                     front_kind.get_or_insert(kind);
                     first_free += 1;
@@ -369,7 +398,7 @@ impl Ctx<'_> {
         let mut first_collision = None;
         let mut k = first_free + 1;
         while k < back_start {
-            if let Some(kind) = self.hit_cached(k, prefix_steps) {
+            if let Some(kind) = self.flag(traj, k, prefix_steps) {
                 first_collision = Some((k, kind));
                 break;
             }
@@ -410,11 +439,26 @@ impl Ctx<'_> {
             d.push(DebugCandidate {
                 kind: r.kind,
                 intermediate_destination: r.intermediate.unwrap_or(self.dest),
-                t_switch: r.trajectory.t_switch(),
+                t_switch: r.t_switch,
                 penalty: r.penalty,
                 collision: r.collision,
             });
         }
+    }
+
+    /// Number of collision steps strictly before the switch time `t_s` (they lie on the
+    /// first trajectory).
+    #[inline]
+    fn prefix_steps(&self, t_s: f64) -> usize {
+        let dt = self.params.collision_step;
+        let mut n = (t_s / dt).ceil().max(0.0) as usize;
+        while n > 0 && (n - 1) as f64 * dt >= t_s {
+            n -= 1;
+        }
+        while (n as f64) * dt < t_s {
+            n += 1;
+        }
+        n.min(self.scratch.prefix.len())
     }
 
     /// Generates and rates the combination switching from `first` at `t_s`.
@@ -428,19 +472,10 @@ impl Ctx<'_> {
         let traj = Composed2d::new(*first, t_s, self.dest, self.limits)?;
         self.counters.trajectories_generated += 1;
         self.counters.candidates += 1;
-        let dt = self.params.collision_step;
-        // Steps strictly before the switch lie on the first trajectory.
-        let mut prefix_steps = (traj.t_switch() / dt).ceil() as usize;
-        while prefix_steps > 0 && (prefix_steps - 1) as f64 * dt >= traj.t_switch() {
-            prefix_steps -= 1;
-        }
-        while (prefix_steps as f64) * dt < traj.t_switch() {
-            prefix_steps += 1;
-        }
-        let prefix_steps = prefix_steps.min(self.scratch.prefix.len());
+        let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
         let r = Rated {
-            trajectory: traj,
+            t_switch: traj.t_switch(),
             kind,
             intermediate: Some(p),
             penalty,
@@ -450,14 +485,49 @@ impl Ctx<'_> {
         Ok(r)
     }
 
+    /// A lower bound on the penalty of the combination switching at `t_s`, and whether it
+    /// is known to collide, from the switch state and the first trajectory's stepping.
+    fn penalty_bound(&mut self, first: &Traj2d, t_s: f64) -> (f64, bool) {
+        let p = self.params;
+        let s = first.state(t_s);
+        let mut lb = if self.bound_valid {
+            t_s + lower_bound_2d(s.pos, s.vel, self.dest, self.limits.vmax, self.limits.amax)
+        } else {
+            t_s
+        };
+        let ps = self.prefix_steps(t_s);
+        self.scan_prefix(ps);
+        let scan = self.scratch.scan;
+        let dt = p.collision_step;
+        let start_colliding = matches!(self.scratch.step0, Some(Some(_)));
+        match (scan.first_free, scan.collision) {
+            // An intermediate collision before the switch: eq. (2), (4), (5) are known
+            // (no back collision can contain it when the destination is clear).
+            (Some(kf), Some(kc)) if kc < ps && self.dest_clear => {
+                lb += p.collision_penalty
+                    + (p.collision_lookahead - (kc - kf) as f64 * dt).max(0.0)
+                    + p.front_collision_factor * kf as f64 * dt;
+                (lb, true)
+            }
+            // Starting inside an obstacle: a collision is present, eq. (2).
+            _ if start_colliding => (lb + p.collision_penalty, true),
+            _ => (lb, false),
+        }
+    }
+
     /// Section 2.4: steps the switch time along the trajectory to `p` every `switch_step`
-    /// and rates each combination, stopping at the first collision-free one. Candidates that
-    /// cannot get below `threshold(best)` are pruned. Updates `best` when one is better.
+    /// and rates each combination, stopping at the first collision-free one when
+    /// `stop_at_free` (new destinations; the previous one is rated on its whole finer grid so
+    /// that the continuation of the previous plan is always among its candidates).
+    /// Candidates that cannot get below `threshold(best)` are pruned. Updates `best` when one
+    /// is better.
+    #[allow(clippy::too_many_arguments)]
     fn along_intermediate(
         &mut self,
         p: DVec2,
         switch_step: f64,
         anchor: Option<f64>,
+        stop_at_free: bool,
         kind: CandidateKind,
         best: &mut Option<Rated>,
         threshold: &dyn Fn(&Option<Rated>) -> f64,
@@ -465,9 +535,13 @@ impl Ctx<'_> {
         let first = Traj2d::new(self.start_pos, self.start_vel, p, self.limits)?;
         self.counters.trajectories_generated += 1;
         let t1 = first.total_time();
+        let n_steps = self.sampled.n_steps;
+        self.first = first;
+        self.scratch.first.start(n_steps);
         for f in self.scratch.prefix.iter_mut() {
             *f = None;
         }
+        self.scratch.scan = PrefixScan::default();
         self.scratch.pending.clear();
         // Switch times j * step, or on the grid through the anchor when there is one.
         let offset = match anchor {
@@ -489,13 +563,13 @@ impl Ctx<'_> {
                 break;
             }
             let th = threshold(best);
-            if self.prune && self.bound_valid {
-                let s = first.state(t_s);
-                let lb = t_s
-                    + lower_bound_2d(s.pos, s.vel, self.dest, self.limits.vmax, self.limits.amax);
+            if self.prune {
+                let (lb, known_colliding) = self.penalty_bound(&first, t_s);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;
-                    self.scratch.pending.push(t_s);
+                    if stop_at_free && !known_colliding {
+                        self.scratch.pending.push(t_s);
+                    }
                     continue;
                 }
             }
@@ -515,7 +589,7 @@ impl Ctx<'_> {
             if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
                 *best = Some(r);
             }
-            if r.collision_free() {
+            if stop_at_free && r.collision_free() {
                 break;
             }
         }
@@ -523,25 +597,184 @@ impl Ctx<'_> {
     }
 }
 
-/// Projects the destination out of defense areas and into the field border obstacle.
-fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
-    let mut d = dest;
-    for _ in 0..3 {
-        let mut moved = false;
-        for e in obstacles.entries() {
-            if matches!(
-                e,
-                ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-            ) {
-                let s = e.shape_at(0.0);
-                if s.contains(d) {
-                    d = s.project_out(d, clearance);
-                    moved = true;
-                }
+/// Whether `track` collides at step `k`, the kind of the obstacle hit. With the swept check
+/// (default) step `k > 0` tests the motion since step `k - 1` relative to each circle
+/// (exact for motion linear within a step), else only the point.
+#[inline]
+fn hit(
+    params: &PlannerParams,
+    s: &Sampled,
+    track: &mut Track,
+    position: &impl Fn(f64) -> DVec2,
+    counters: &mut PlanCounters,
+    k: usize,
+) -> Option<ObstacleKind> {
+    counters.steps += 1;
+    let w = k / WINDOW;
+    // The window's positions (for its box) and this step's.
+    track.ensure(
+        ((w + 1) * WINDOW).max(k + 1),
+        params.collision_step,
+        position,
+    );
+    let p = track.positions[k];
+    let swept = params.swept_collision_check && k > 0;
+    let prev = if swept { track.positions[k - 1] } else { p };
+    let no = s.n_other;
+    for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
+        if shape.contains(p) || (swept && shape.contains(0.5 * (p + prev))) {
+            counters.collision_checks += j as u32 + 1;
+            return Some(s.other_kind[j]);
+        }
+    }
+    counters.collision_checks += no as u32;
+    let nc = s.n_circ;
+    if nc == 0 {
+        return None;
+    }
+    if track.list_len[w] == NOT_BUILT {
+        build_list(s, track, w);
+    }
+    let list = &track.lists[w * nc..w * nc + track.list_len[w] as usize];
+    let row = &s.circles[k * nc..(k + 1) * nc];
+    if swept {
+        let row_prev = &s.circles[(k - 1) * nc..k * nc];
+        for (i, &j) in list.iter().enumerate() {
+            let c = row[j as usize];
+            // Relative motion from a to b against a circle at the origin.
+            let b = p - c.center;
+            let a = prev - row_prev[j as usize].center;
+            let d = b - a;
+            let dd = d.length_squared();
+            // Cheap rejection: the segment lies within |d|/2 of its midpoint, and
+            // (r + h)^2 <= 2 (r^2 + h^2).
+            let mid = a + 0.5 * d;
+            if mid.length_squared() >= 2.0 * (c.r2 + 0.25 * dd) {
+                continue;
+            }
+            let u = if dd > 0.0 {
+                (-a.dot(d) / dd).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            if (a + d * u).length_squared() < c.r2 {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
             }
         }
-        if !moved {
-            break;
+    } else {
+        for (i, &j) in list.iter().enumerate() {
+            let c = row[j as usize];
+            if (p - c.center).length_squared() < c.r2 {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
+            }
+        }
+    }
+    counters.collision_checks += list.len() as u32;
+    None
+}
+
+/// The circles whose box over window `w` (and the step before it) meets the track's
+/// positions there.
+fn build_list(s: &Sampled, track: &mut Track, w: usize) {
+    let nc = s.n_circ;
+    let k0 = (w * WINDOW).saturating_sub(1);
+    let k1 = ((w + 1) * WINDOW).min(track.filled);
+    let mut bb = Aabb::EMPTY;
+    for p in &track.positions[k0..k1.max(k0)] {
+        bb.add_point(*p);
+    }
+    let base = w * nc;
+    let (ax, ay) = (&s.box_min_x[base..base + nc], &s.box_min_y[base..base + nc]);
+    let (bx, by) = (&s.box_max_x[base..base + nc], &s.box_max_y[base..base + nc]);
+    let out = &mut track.lists[base..base + nc];
+    let mut n = 0usize;
+    for j in 0..nc {
+        let overlaps =
+            (ax[j] <= bb.max.x) & (bb.min.x <= bx[j]) & (ay[j] <= bb.max.y) & (bb.min.y <= by[j]);
+        out[n] = j as u16;
+        n += overlaps as usize;
+    }
+    track.list_len[w] = n as u32;
+}
+
+/// Whether every step's obstacles stay clear of the destination by more than a trajectory
+/// can be away from it in its last two collision steps (it ends at rest with acceleration at
+/// most `amax`, so within `amax (2 dt)^2 / 2`), plus the obstacle's own motion in a step.
+/// Then no candidate's last step collides, hence none has a back collision.
+fn destination_clear(params: &PlannerParams, s: &Sampled, dest: DVec2, limits: Limits) -> bool {
+    let dt = params.collision_step;
+    let reach = 0.5 * limits.amax * (2.0 * dt) * (2.0 * dt) + 1e-6;
+    for k in 0..s.n_steps {
+        for shape in &s.others[k * s.n_other..(k + 1) * s.n_other] {
+            if shape.signed_distance(dest) <= reach {
+                return false;
+            }
+        }
+        for j in 0..s.n_circ {
+            let c = s.circles[k * s.n_circ + j];
+            let moved = if k > 0 {
+                (c.center - s.circles[(k - 1) * s.n_circ + j].center).length()
+            } else {
+                0.0
+            };
+            let r = c.r2.sqrt() + reach + moved;
+            if (dest - c.center).length_squared() <= r * r {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Projects the destination out of defense areas and into the field border obstacle: first
+/// into the allowed area of every field border, then out of every defense area through the
+/// nearest side whose point is allowed by all of them (the nearest side when none is).
+fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
+    let is_limit = |e: &ObstacleEntry| {
+        matches!(
+            e,
+            ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
+        )
+    };
+    let allowed = |p: DVec2| {
+        !obstacles
+            .entries()
+            .iter()
+            .filter(|e| is_limit(e))
+            .any(|e| e.shape_at(0.0).contains(p))
+    };
+    let mut d = dest;
+    for e in obstacles.entries() {
+        if let ObstacleEntry::FieldBorder(_) = e {
+            d = e.shape_at(0.0).project_out(d, clearance);
+        }
+    }
+    for e in obstacles.entries() {
+        if let (ObstacleEntry::DefenseArea(_), Shape::Rect { rect, margin }) = (e, e.shape_at(0.0))
+        {
+            if !e.shape_at(0.0).contains(d) {
+                continue;
+            }
+            let r = rect.grown(margin + clearance);
+            let sides = [
+                DVec2::new(r.min.x, d.y),
+                DVec2::new(r.max.x, d.y),
+                DVec2::new(d.x, r.min.y),
+                DVec2::new(d.x, r.max.y),
+            ];
+            let mut best: Option<DVec2> = None;
+            let mut nearest = sides[0];
+            for c in sides {
+                if c.distance(d) < nearest.distance(d) {
+                    nearest = c;
+                }
+                if allowed(c) && best.is_none_or(|b| c.distance(d) < b.distance(d)) {
+                    best = Some(c);
+                }
+            }
+            d = best.unwrap_or(nearest);
         }
     }
     if d.is_finite() {
@@ -634,11 +867,18 @@ fn sample_obstacles(
             jo += 1;
         }
     }
-    scratch.positions.clear();
-    scratch.positions.reserve(n_steps);
-    scratch.lists.resize(n_windows * s.n_circ, 0);
-    scratch.list_len.resize(n_windows, NOT_BUILT);
-    scratch.list_len.truncate(n_windows);
+    s.box_min_x.clear();
+    s.box_min_y.clear();
+    s.box_max_x.clear();
+    s.box_max_y.clear();
+    for b in &s.circle_box {
+        s.box_min_x.push(b.min.x);
+        s.box_min_y.push(b.min.y);
+        s.box_max_x.push(b.max.x);
+        s.box_max_y.push(b.max.y);
+    }
+    scratch.cand.prepare(n_windows, s.n_circ, n_steps);
+    scratch.first.prepare(n_windows, s.n_circ, n_steps);
     scratch.prefix.resize(n_steps, None);
     scratch.prefix.truncate(n_steps);
     scratch.step0 = None;
@@ -717,6 +957,8 @@ pub(crate) fn plan(
     );
 
     let prune = !req.debug;
+    // Section 2.3: the direct trajectory first.
+    let direct_traj = Traj2d::new(start_pos, start_vel, dest, req.limits)?;
     let mut ctx = Ctx {
         params,
         sampled: &state.sampled,
@@ -730,13 +972,13 @@ pub(crate) fn plan(
         limits: req.limits,
         start_pos,
         start_vel,
+        first: direct_traj,
         prune,
         bound_valid: start_vel.length() <= req.limits.vmax,
+        dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
         counters: PlanCounters::default(),
     };
 
-    // Section 2.3: the direct trajectory first.
-    let direct_traj = Traj2d::new(start_pos, start_vel, dest, req.limits)?;
     // Traj2d::new scales a start speed slightly above vmax down; use what it used.
     let start_vel = direct_traj.velocity(0.0);
     ctx.start_vel = start_vel;
@@ -746,7 +988,7 @@ pub(crate) fn plan(
     let direct = Composed2d::single(direct_traj);
     let (penalty, collision) = ctx.rate(&direct, 0);
     let direct = Rated {
-        trajectory: direct,
+        t_switch: direct.t_switch(),
         kind: CandidateKind::Direct,
         intermediate: None,
         penalty,
@@ -776,6 +1018,7 @@ pub(crate) fn plan(
                 p,
                 params.hysteresis_step,
                 anchor,
+                false,
                 CandidateKind::Previous,
                 &mut previous,
                 &|b: &Option<Rated>| match b {
@@ -817,6 +1060,7 @@ pub(crate) fn plan(
                 p,
                 params.switch_step,
                 None,
+                true,
                 CandidateKind::Sampled,
                 &mut best_new,
                 &threshold,
@@ -830,17 +1074,25 @@ pub(crate) fn plan(
     };
 
     let counters = ctx.counters;
+    // The chosen trajectory, generated again from the same inputs (deterministic).
+    let trajectory = match chosen.intermediate {
+        None => Composed2d::single(direct_traj),
+        Some(p) => {
+            let first = Traj2d::new(start_pos, start_vel, p, req.limits)?;
+            Composed2d::new(first, chosen.t_switch, dest, req.limits)?
+        }
+    };
     let safety = safety_verdict(params, &chosen, start_vel, req.limits);
     state.previous_intermediate = chosen.intermediate;
     state.previous = Some(Previous {
-        trajectory: chosen.trajectory,
+        trajectory,
         time: req.time,
     });
     Ok(PlanResult {
-        trajectory: chosen.trajectory,
+        trajectory,
         kind: chosen.kind,
         intermediate_destination: chosen.intermediate,
-        t_switch: chosen.trajectory.t_switch(),
+        t_switch: trajectory.t_switch(),
         dest,
         start_pos,
         start_vel,
