@@ -156,6 +156,10 @@ pub fn table(s: &Summary) -> String {
             ),
         ),
         ("defense area entries", s.defense_area_entries.to_string()),
+        (
+            "field exits (center beyond a field line)",
+            s.field_exits.to_string(),
+        ),
         ("runs with a stalled robot", s.stalled.to_string()),
         (
             "safety: slow-downs / emergency brakes (calls)",
@@ -177,12 +181,12 @@ pub fn table(s: &Summary) -> String {
     ));
     let w0 = 46;
     out.push_str(&format!(
-        "{:<w0$} {:<26} {:<18} {:<22} {}\n",
+        "{:<w0$} {:<32} {:<18} {:<22} {}\n",
         "", "ours", "paper (ETDP 2019)", "paper's impl., here", "target"
     ));
     for (name, ours, i) in rows {
         out.push_str(&format!(
-            "{:<w0$} {:<26} {:<18} {:<22} {}\n",
+            "{:<w0$} {:<32} {:<18} {:<22} {}\n",
             name, ours, r.paper[i], r.paper_impl[i], r.target[i]
         ));
     }

@@ -113,6 +113,8 @@ pub struct RunBrief {
     pub bot_crashes: u32,
     /// Defense area entries.
     pub defense_area_entries: u32,
+    /// Field exits (center beyond a field line).
+    pub field_exits: u32,
 }
 
 /// The summary of an evaluation (the JSON of `sslplan evaluate --json`).
@@ -146,6 +148,8 @@ pub struct Summary {
     pub collisions: Collisions,
     /// Defense area entries.
     pub defense_area_entries: u64,
+    /// Times a planner-controlled robot's center left the field into the run-off area.
+    pub field_exits: u64,
     /// Trajectories generated per call.
     pub trajectories_per_call: TrajectoriesPerCall,
     /// Safety verdicts, resets, errors.
@@ -367,6 +371,7 @@ pub fn summarize(
                 contacts: r.events.contacts,
                 bot_crashes: r.events.bot_crashes,
                 defense_area_entries: r.events.defense_area_entries,
+                field_exits: r.events.field_exits,
             }
         })
         .collect();
@@ -403,6 +408,7 @@ pub fn summarize(
             bot_crashes: sum_u(&|r| r.events.bot_crashes),
         },
         defense_area_entries: sum_u(&|r| r.events.defense_area_entries),
+        field_exits: sum_u(&|r| r.events.field_exits),
         trajectories_per_call: TrajectoriesPerCall {
             avg: if traj.is_empty() {
                 0.0

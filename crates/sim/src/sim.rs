@@ -120,6 +120,9 @@ pub struct Events {
     /// Times a planner-controlled robot's circle started to overlap a defense area (when
     /// defense areas are obstacles).
     pub defense_area_entries: u32,
+    /// Times a planner-controlled robot's center left the field (crossed a field line into
+    /// the run-off area).
+    pub field_exits: u32,
 }
 
 /// One tick as seen from outside, for traces and pictures.
@@ -177,6 +180,7 @@ pub struct Sim {
     tick: u64,
     contact: Vec<bool>,
     in_defense: Vec<bool>,
+    outside: Vec<bool>,
     pub(crate) calls: CallStats,
     events: Events,
     paths: Vec<Vec<DVec2>>,
@@ -196,6 +200,7 @@ impl Clone for Sim {
             tick: self.tick,
             contact: self.contact.clone(),
             in_defense: self.in_defense.clone(),
+            outside: self.outside.clone(),
             calls: self.calls.clone(),
             events: self.events,
             paths: self.paths.clone(),
@@ -268,6 +273,7 @@ impl Sim {
             tick: 0,
             contact: vec![false; n * n],
             in_defense: vec![false; n],
+            outside: vec![false; n],
             calls: CallStats::default(),
             events: Events::default(),
             paths,
@@ -532,6 +538,17 @@ impl Sim {
                 }
                 self.contact[i * n + j] = overlap;
             }
+        }
+        let play = self.scenario.field.playing_area();
+        for (i, b) in self.bodies.iter().enumerate() {
+            if !b.planned {
+                continue;
+            }
+            let out = !play.contains(b.pos);
+            if out && !self.outside[i] {
+                self.events.field_exits += 1;
+            }
+            self.outside[i] = out;
         }
         if self.scenario.defense_areas {
             let das = [
