@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod evaluate;
+mod rate;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -26,6 +27,8 @@ enum Command {
     /// The paper's evaluation on the built-in simulator: `random` (1000 crowded
     /// constellations), `wall`, `rows` (16 vs 16) or a scenario file.
     Evaluate(evaluate::Args),
+    /// Rate pass targets of a situation (JSON), write ratings (JSON) and heatmaps (PNG).
+    Rate(rate::Args),
 }
 
 fn main() -> Result<()> {
@@ -34,5 +37,6 @@ fn main() -> Result<()> {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Evaluate(a) => evaluate::run(a),
+        Command::Rate(a) => rate::run(a),
     }
 }
