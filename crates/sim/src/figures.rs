@@ -124,8 +124,12 @@ fn draw_obstacles(c: &mut Canvas, set: &ObstacleSet, t: f64) {
     }
 }
 
-fn draw_world(c: &mut Canvas, sim: &Sim) {
+/// The field, the obstacle zones (if given) and on top the robots and the ball.
+fn draw_world(c: &mut Canvas, sim: &Sim, obstacles: Option<&ObstacleSet>) {
     c.field(&sim.scenario().field);
+    if let Some(set) = obstacles {
+        draw_obstacles(c, set, 0.0);
+    }
     for b in sim.bodies() {
         c.robot(b.pos, Some(b.id), team_color(b.side));
     }
@@ -208,7 +212,7 @@ fn figure2(
     cands: &[DebugCandidate],
 ) -> Result<(), DrawError> {
     let mut c = Canvas::new(half_view(), PX_PER_M, 150)?;
-    draw_world(&mut c, sim);
+    draw_world(&mut c, sim, None);
     let start = res.start_pos;
     c.line(start, res.dest, with_alpha(colors::WHITE, 0.6), 1.5);
     destination_marker(&mut c, res.dest);
@@ -257,8 +261,7 @@ fn figure3(
     let view = Rect::from_corners(start - DVec2::splat(reach), start + DVec2::splat(reach));
     let mut c = Canvas::new(view, 110.0, 150)?;
     c.fill_view(colors::DARK);
-    draw_world(&mut c, sim);
-    draw_obstacles(&mut c, set, 0.0);
+    draw_world(&mut c, sim, Some(set));
     destination_marker(&mut c, res.dest);
     let sampled: Vec<&DebugCandidate> = cands
         .iter()
@@ -337,8 +340,7 @@ fn figure4(
     executed: &[DVec2],
 ) -> Result<(), DrawError> {
     let mut c = Canvas::new(half_view(), PX_PER_M, 150)?;
-    draw_world(&mut c, sim);
-    draw_obstacles(&mut c, set, 0.0);
+    draw_world(&mut c, sim, Some(set));
     c.polyline(executed, with_alpha(colors::WHITE, 0.8), 1.5);
     let traj = res.trajectory;
     let t_end = traj.total_time();
@@ -391,7 +393,7 @@ fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result<(), DrawEr
     let s = scenario::wall();
     let sim = Sim::new(&s, config, 0);
     let mut c = Canvas::new(half_view(), PX_PER_M, 120)?;
-    draw_world(&mut c, &sim);
+    draw_world(&mut c, &sim, None);
     let path_pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
     // Colour the path by time: green at the start to red at the end.
     let n = path_pts.len();
@@ -425,6 +427,10 @@ fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result<(), DrawEr
         "Robot 0 from (-4.5, -2.0) to (-1.5, -2.0): {outcome}."
     ));
     c.band_text("31 robots at x = -3.0 m, 0.25 m apart; the only gap is at the top edge.");
+    c.band_text(&format!(
+        "Contacts: {}; times the robot's center left the field (crossed a field line): {}.",
+        run.events.contacts, run.events.field_exits
+    ));
     let mut l = Legend::new();
     l.add(Symbol::Line(colors::GREEN), "path, start")
         .add(Symbol::Line(colors::RED), "path, end")

@@ -14,7 +14,12 @@ fn example_scenario_files_load_and_round_trip() {
         }
         let s = ScenarioFile::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let text = serde_json::to_string(&ScenarioFile::from_scenario(&s).unwrap()).unwrap();
-        assert_eq!(ScenarioFile::parse(&text, "again").unwrap(), s, "{}", path.display());
+        assert_eq!(
+            ScenarioFile::parse(&text, "again").unwrap(),
+            s,
+            "{}",
+            path.display()
+        );
         n += 1;
     }
     assert!(n >= 3, "expected the example files in {}", dir.display());
