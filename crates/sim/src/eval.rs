@@ -10,10 +10,12 @@ use std::io::Write;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// A robot that has not reached and moved less than this (m) ...
-pub const STALL_DISTANCE: f64 = 0.3;
-/// ... over the last this many seconds of its run stalled (s).
-pub const STALL_WINDOW_S: f64 = 3.0;
+/// A robot that has not reached stalled when, over the last this many seconds of its run
+/// (s), it came no closer to its destination than [`STALL_PROGRESS`] below the closest it
+/// had been before: it stands or oscillates without progress.
+pub const STALL_WINDOW_S: f64 = 5.0;
+/// See [`STALL_WINDOW_S`] (m).
+pub const STALL_PROGRESS: f64 = 0.1;
 
 /// Min, mean and max of a quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -99,7 +101,7 @@ pub struct RunBrief {
     pub reach_time_s: Option<f64>,
     /// Largest distance of a robot to its destination at the end (m).
     pub max_final_distance_m: f64,
-    /// Whether a robot stalled (see [`STALL_DISTANCE`]).
+    /// Whether a robot stalled (see [`STALL_WINDOW_S`]).
     pub stalled: bool,
     /// Planning calls.
     pub calls: usize,
@@ -162,16 +164,20 @@ pub struct Summary {
     pub per_run: Vec<RunBrief>,
 }
 
-/// Whether a robot that has not reached stalled: over the last [`STALL_WINDOW_S`] of its
-/// path it stayed within [`STALL_DISTANCE`] of where the window started.
-pub fn stalled(path: &[glam::DVec2], reached: bool, dt: f64) -> bool {
-    if reached || path.is_empty() {
+/// Whether a robot that has not reached stalled (see [`STALL_WINDOW_S`]); `path` has one
+/// point per tick of `dt` seconds.
+pub fn stalled(path: &[glam::DVec2], dest: glam::DVec2, reached: bool, dt: f64) -> bool {
+    if reached || path.len() < 2 {
         return false;
     }
     let n = ((STALL_WINDOW_S / dt).round() as usize).min(path.len() - 1);
-    let last = &path[path.len() - 1 - n..];
-    let p0 = last[0];
-    last.iter().all(|p| (*p - p0).length() < STALL_DISTANCE)
+    let (before, window) = path.split_at(path.len() - n);
+    let closest = |ps: &[glam::DVec2]| {
+        ps.iter()
+            .map(|p| (*p - dest).length())
+            .fold(f64::INFINITY, f64::min)
+    };
+    closest(window) > closest(before) - STALL_PROGRESS
 }
 
 /// Writes one trace line (the `--trace` format) for a tick of run `run`.
@@ -359,8 +365,9 @@ pub fn summarize(
                 stalled: r
                     .paths
                     .iter()
+                    .zip(&r.dests)
                     .zip(&r.reach_times)
-                    .any(|(p, t)| stalled(p, t.is_some(), dt)),
+                    .any(|((p, d), t)| stalled(p, *d, t.is_some(), dt)),
                 calls: n,
                 planning_ms_avg: if n > 0 {
                     r.calls.planning_ms.iter().sum::<f64>() / n as f64
@@ -426,5 +433,29 @@ pub fn summarize(
         simulated_s: results.iter().map(|r| r.end_time).sum(),
         wall_clock_s,
         per_run,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    #[test]
+    fn stall_means_no_progress_in_the_last_window() {
+        let dest = DVec2::new(10.0, 0.0);
+        let dt = 0.01;
+        // Oscillating between x = 0 and 1 for 20 s: never closer than 9 m.
+        let osc: Vec<DVec2> = (0..2000)
+            .map(|i| DVec2::new(((i as f64 * dt).sin()).abs(), 0.0))
+            .collect();
+        assert!(stalled(&osc, dest, false, dt));
+        // Approaching steadily: progress in the window.
+        let go: Vec<DVec2> = (0..2000)
+            .map(|i| DVec2::new(i as f64 * 0.004, 0.0))
+            .collect();
+        assert!(!stalled(&go, dest, false, dt));
+        assert!(!stalled(&osc, dest, true, dt), "reached runs never stall");
+        assert!(!stalled(&[], dest, false, dt));
     }
 }

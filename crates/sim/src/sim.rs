@@ -145,6 +145,8 @@ pub struct RunResult {
     pub final_distance: Vec<f64>,
     /// Per planner-controlled robot: executed path, one point per tick from the start.
     pub paths: Vec<Vec<DVec2>>,
+    /// Per planner-controlled robot: its destination (m).
+    pub dests: Vec<DVec2>,
     /// Simulated time at the end (s).
     pub end_time: f64,
     /// Planning calls.
@@ -590,6 +592,7 @@ impl Sim {
                 .map(|c| (self.bodies[c.body].pos - c.dest).length())
                 .collect(),
             paths: self.paths.clone(),
+            dests: self.controllers.iter().map(|c| c.dest).collect(),
             end_time: self.t,
             calls: self.calls.clone(),
             events: self.events,
