@@ -51,6 +51,10 @@ pub struct Args {
     /// Override the time limit of every run (s).
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Apply the planner's safety verdict (reduced speed, emergency brake) as a robot would;
+    /// by default robots follow the planned trajectory exactly, as in the paper.
+    #[arg(long)]
+    pub apply_safety: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -147,6 +151,13 @@ pub fn table(s: &Summary) -> String {
                 s.planning_ms.median, s.planning_ms.p99, s.planning_ms.max
             ),
         ),
+        (
+            "planning CPU time per call: avg / avg run max / max (ms)",
+            format!(
+                "{:.4} / {:.3} / {:.3}",
+                s.planning_cpu_ms.avg, s.planning_cpu_ms.avg_of_run_max, s.planning_cpu_ms.max
+            ),
+        ),
         ("planning calls", s.calls.to_string()),
         (
             "trajectories per call: avg / max",
@@ -176,10 +187,18 @@ pub fn table(s: &Summary) -> String {
     ];
     let mut out = String::new();
     out.push_str(&format!(
-        "sslplan evaluate --scenario {}: {} run(s), seed {}, {} thread(s), 100 Hz\n\n",
-        s.scenario, s.runs, s.seed, s.threads
+        "sslplan evaluate --scenario {}: {} run(s), seed {}, {} thread(s), 100 Hz{}\n\n",
+        s.scenario,
+        s.runs,
+        s.seed,
+        s.threads,
+        if s.safety_applied {
+            ", safety verdicts applied"
+        } else {
+            ""
+        }
     ));
-    let w0 = 46;
+    let w0 = 58;
     out.push_str(&format!(
         "{:<w0$} {:<32} {:<18} {:<22} {}\n",
         "", "ours", "paper (ETDP 2019)", "paper's impl., here", "target"
@@ -245,6 +264,7 @@ pub fn run(args: Args) -> Result<()> {
             vel_sigma: args.noise_vel,
         }),
         execution_delay: args.delay,
+        apply_safety: args.apply_safety,
         ..SimConfig::default()
     };
     let time_limit = args.time_limit;

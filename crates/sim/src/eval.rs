@@ -130,6 +130,8 @@ pub struct Summary {
     pub seed: u64,
     /// Worker threads.
     pub threads: usize,
+    /// Whether robots applied the planner's safety verdicts (`--apply-safety`).
+    pub safety_applied: bool,
     /// Runs in which every planner-controlled robot reached.
     pub reached: usize,
     /// Planner-controlled robots over all runs, and how many of them reached.
@@ -142,8 +144,11 @@ pub struct Summary {
     pub robot_reach_time_s: Option<MinAvgMax>,
     /// Runs with a stalled robot.
     pub stalled: usize,
-    /// Planning time per call (ms).
+    /// Planning time per call (ms, monotonic clock around each call).
     pub planning_ms: PlanningMs,
+    /// CPU time of the planning thread per call (ms): the same calls without the time other
+    /// processes took the core (0 where the platform has no thread clock).
+    pub planning_cpu_ms: PlanningMs,
     /// Planning calls in all runs.
     pub calls: u64,
     /// Collisions.
@@ -323,6 +328,32 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i.min(sorted.len() - 1)]
 }
 
+/// Statistics of per-call times (ms), one list per run.
+fn planning_stats<'a>(runs: impl Iterator<Item = &'a Vec<f64>>) -> PlanningMs {
+    let runs: Vec<&Vec<f64>> = runs.collect();
+    let mut all: Vec<f64> = runs.iter().flat_map(|r| r.iter().copied()).collect();
+    all.sort_by(f64::total_cmp);
+    let run_max: Vec<f64> = runs
+        .iter()
+        .filter(|r| !r.is_empty())
+        .map(|r| r.iter().copied().fold(0.0, f64::max))
+        .collect();
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            0.0
+        } else {
+            v.iter().sum::<f64>() / v.len() as f64
+        }
+    };
+    PlanningMs {
+        avg: mean(&all),
+        avg_of_run_max: mean(&run_max),
+        median: percentile(&all, 0.5),
+        p99: percentile(&all, 0.99),
+        max: all.last().copied().unwrap_or(0.0),
+    }
+}
+
 /// The summary of finished runs.
 pub fn summarize(
     ev: &Evaluation<'_>,
@@ -331,17 +362,9 @@ pub fn summarize(
     wall_clock_s: f64,
 ) -> Summary {
     let dt = ev.config.dt;
-    let mut all_ms: Vec<f64> = results
-        .iter()
-        .flat_map(|r| r.calls.planning_ms.iter().copied())
-        .collect();
-    all_ms.sort_by(f64::total_cmp);
-    let calls = all_ms.len();
-    let run_max: Vec<f64> = results
-        .iter()
-        .filter(|r| !r.calls.planning_ms.is_empty())
-        .map(|r| r.calls.planning_ms.iter().copied().fold(0.0, f64::max))
-        .collect();
+    let planning_ms = planning_stats(results.iter().map(|r| &r.calls.planning_ms));
+    let planning_cpu_ms = planning_stats(results.iter().map(|r| &r.calls.planning_cpu_ms));
+    let calls: usize = results.iter().map(|r| r.calls.planning_ms.len()).sum();
     let reach: Vec<f64> = results.iter().filter_map(|r| r.reach_time()).collect();
     let robot_reach: Vec<f64> = results
         .iter()
@@ -388,27 +411,15 @@ pub fn summarize(
         runs: results.len(),
         seed: ev.seed,
         threads,
+        safety_applied: ev.config.apply_safety,
         reached: results.iter().filter(|r| r.all_reached()).count(),
         robots: results.iter().map(|r| r.reach_times.len()).sum(),
         robots_reached: robot_reach.len(),
         reach_time_s: MinAvgMax::of(&reach),
         robot_reach_time_s: MinAvgMax::of(&robot_reach),
         stalled: per_run.iter().filter(|b| b.stalled).count(),
-        planning_ms: PlanningMs {
-            avg: if calls > 0 {
-                all_ms.iter().sum::<f64>() / calls as f64
-            } else {
-                0.0
-            },
-            avg_of_run_max: if run_max.is_empty() {
-                0.0
-            } else {
-                run_max.iter().sum::<f64>() / run_max.len() as f64
-            },
-            median: percentile(&all_ms, 0.5),
-            p99: percentile(&all_ms, 0.99),
-            max: all_ms.last().copied().unwrap_or(0.0),
-        },
+        planning_ms,
+        planning_cpu_ms,
         calls: calls as u64,
         collisions: Collisions {
             contacts: sum_u(&|r| r.events.contacts),

@@ -425,6 +425,27 @@ mod tests {
             assert!(s.defense_areas);
         }
         assert_ne!(random(1), random(2));
+        // The spacing rules, checked on the scenario the simulator runs.
+        for seed in 100..140 {
+            let s = random(seed);
+            let (start, dest) = (DVec2::new(-5.75, -4.25), DVec2::new(-0.25, 4.25));
+            let ball = s.ball.unwrap().pos;
+            assert!(ball.distance(start) >= 0.5 && ball.distance(dest) >= 0.5);
+            assert!(!(ball.x <= -4.2 && ball.y.abs() <= 1.8));
+            for (i, r) in s.robots.iter().enumerate().skip(1) {
+                let p = r.start;
+                assert!((-6.0..=0.0).contains(&p.x) && (-4.5..=4.5).contains(&p.y));
+                assert!(p.distance(start) >= 0.5 && p.distance(dest) >= 0.5);
+                assert!(p.distance(ball) >= 0.112);
+                assert!(
+                    !(p.x <= -4.2 + 0.1 && p.y.abs() <= 1.8 + 0.1),
+                    "seed {seed}: {p}"
+                );
+                for o in &s.robots[1..i] {
+                    assert!(o.start.distance(p) >= 0.2, "seed {seed}");
+                }
+            }
+        }
         let w = wall();
         w.validate().unwrap();
         assert_eq!(w.robots.len(), 32);

@@ -49,6 +49,11 @@ pub struct SimConfig {
     pub execution_delay: bool,
     /// The ball model.
     pub ball_model: BallModel,
+    /// Apply the planner's safety verdict (section 2.6) as a robot would: drive the plan with
+    /// the reduced velocity limit, or brake at full deceleration on an emergency brake.
+    /// Default off: robots follow the planned trajectory exactly, as the paper's evaluation
+    /// assumes.
+    pub apply_safety: bool,
 }
 
 impl Default for SimConfig {
@@ -59,6 +64,7 @@ impl Default for SimConfig {
             noise: None,
             execution_delay: false,
             ball_model: BallModel::default(),
+            apply_safety: false,
         }
     }
 }
@@ -95,8 +101,11 @@ pub(crate) struct Controller {
 /// Per-call planning statistics of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CallStats {
-    /// Planning time of every call (ms), in call order.
+    /// Planning time of every call (ms, monotonic clock), in call order.
     pub planning_ms: Vec<f64>,
+    /// CPU time of the planning thread during every call (ms), in call order: unlike the
+    /// clock time it does not grow when other processes take the core.
+    pub planning_cpu_ms: Vec<f64>,
     /// Trajectories generated per call, in call order.
     pub trajectories: Vec<u32>,
     /// Calls that returned an error (the robot kept its previous trajectory).
@@ -383,7 +392,7 @@ impl Sim {
     pub fn step(&mut self) {
         let dt = self.config.dt;
         // 1. Every team plans, all its robots in parallel, against one snapshot of the world.
-        let mut outcomes: Vec<(usize, Result<PlanResult, PlanError>, f64)> =
+        let mut outcomes: Vec<(usize, Result<PlanResult, PlanError>, f64, f64)> =
             Vec::with_capacity(self.controllers.len());
         for side in [Side::Own, Side::Opponent] {
             let ks: Vec<usize> = (0..self.controllers.len())
@@ -404,10 +413,12 @@ impl Sim {
                 .collect();
             let obs = &set;
             let plan_one = |((k, c), req): (&mut (usize, &mut Controller), &PlanRequest)| {
+                let cpu = thread_cpu_time();
                 let start = Instant::now();
                 let res = c.planner.plan(req, obs);
                 let ms = start.elapsed().as_secs_f64() * 1e3;
-                (*k, res, ms)
+                let cpu_ms = (thread_cpu_time() - cpu) * 1e3;
+                (*k, res, ms, cpu_ms)
             };
             if mine.len() == 1 {
                 outcomes.extend(mine.iter_mut().zip(requests.iter()).map(plan_one));
@@ -423,9 +434,11 @@ impl Sim {
             self.obstacles = set;
         }
         // 2. Planner-controlled robots follow their trajectories.
-        for (k, res, ms) in outcomes {
+        let apply_safety = self.config.apply_safety;
+        for (k, res, ms, cpu_ms) in outcomes {
             let c = &mut self.controllers[k];
             self.calls.planning_ms.push(ms);
+            self.calls.planning_cpu_ms.push(cpu_ms);
             match res {
                 Ok(r) => {
                     self.calls
@@ -447,10 +460,10 @@ impl Sim {
                         let s = c.exec.state(c.exec_t + dt);
                         b.pos = s.pos;
                         b.vel = s.vel;
-                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        c.exec = command(&r, b.pos, b.vel, c.limits, apply_safety);
                         c.exec_t = 0.0;
                     } else {
-                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        c.exec = command(&r, b.pos, b.vel, c.limits, apply_safety);
                         let s = c.exec.state(dt);
                         b.pos = s.pos;
                         b.vel = s.vel;
@@ -506,7 +519,8 @@ impl Sim {
                 *t = 0.0;
             }
         }
-        self.t = (self.tick + 1) as f64 * dt;
+        // Rounded to 1 ns so that times read as the tick they are (5.1, not 5.1000000000000005).
+        self.t = ((self.tick + 1) as f64 * dt * 1e9).round() / 1e9;
         self.tick += 1;
         // 5. Events and reaching.
         self.detect_events();
@@ -611,12 +625,73 @@ pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> 
     if (plan.start_pos - pos).length() < SAME && (plan.start_vel - vel).length() < SAME {
         return plan.trajectory;
     }
-    let rebuilt = match plan.intermediate_destination {
-        None => Traj2d::new(pos, vel, plan.dest, limits).map(Composed2d::single),
+    rebuild(plan, pos, vel, limits).unwrap_or(plan.trajectory)
+}
+
+/// The plan (intermediate destination, switch time, destination) generated from `pos`,
+/// `vel` under `limits`.
+fn rebuild(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Option<Composed2d> {
+    match plan.intermediate_destination {
+        None => Traj2d::new(pos, vel, plan.dest, limits)
+            .map(Composed2d::single)
+            .ok(),
         Some(idest) => Traj2d::new(pos, vel, idest, limits)
-            .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits)),
-    };
-    rebuilt.unwrap_or(plan.trajectory)
+            .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits))
+            .ok(),
+    }
+}
+
+/// What the robot executes for a plan: [`executable`], and with `apply_safety` the safety
+/// verdict on top: a reduced velocity limit regenerates the plan under that limit, an
+/// emergency brake stops along the current velocity at full deceleration.
+pub fn command(
+    plan: &PlanResult,
+    pos: DVec2,
+    vel: DVec2,
+    limits: Limits,
+    apply_safety: bool,
+) -> Composed2d {
+    if !apply_safety {
+        return executable(plan, pos, vel, limits);
+    }
+    match plan.safety {
+        Safety::Free => executable(plan, pos, vel, limits),
+        Safety::ReduceSpeed { vmax, .. } => {
+            let reduced = Limits {
+                vmax: vmax.clamp(1e-3, limits.vmax),
+                amax: limits.amax,
+            };
+            // Faster than the reduced limit now: the trajectory brakes down to it.
+            rebuild(plan, pos, vel, reduced).unwrap_or_else(|| executable(plan, pos, vel, limits))
+        }
+        Safety::EmergencyBrake { .. } => {
+            // The stopping point at full deceleration along the velocity: the time-optimal
+            // trajectory there brakes all the way.
+            let speed = vel.length();
+            let stop = pos + vel * (speed / (2.0 * limits.amax));
+            Traj2d::new(pos, vel, stop, limits)
+                .map(Composed2d::single)
+                .unwrap_or_else(|_| executable(plan, pos, vel, limits))
+        }
+    }
+}
+
+/// CPU time consumed by the calling thread so far (s); 0 where the platform has no such
+/// clock.
+fn thread_cpu_time() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut ts = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime writes one timespec into the valid pointer we pass.
+        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+        if rc == 0 {
+            return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
+        }
+    }
+    0.0
 }
 
 /// A standard normal sample (Box-Muller).
