@@ -482,13 +482,18 @@ impl Ctx<'_> {
     }
 
     /// Section 2.4: steps the switch time along the trajectory to `p` every `switch_step`
-    /// and rates each combination, stopping at the first collision-free one. Candidates that
-    /// cannot get below `threshold(best)` are pruned. Updates `best` when one is better.
+    /// and rates each combination, stopping at the first collision-free one when
+    /// `stop_at_free` (new destinations; the previous one is rated on its whole finer grid so
+    /// that the continuation of the previous plan is always among its candidates).
+    /// Candidates that cannot get below `threshold(best)` are pruned. Updates `best` when one
+    /// is better.
+    #[allow(clippy::too_many_arguments)]
     fn along_intermediate(
         &mut self,
         p: DVec2,
         switch_step: f64,
         anchor: Option<f64>,
+        stop_at_free: bool,
         kind: CandidateKind,
         best: &mut Option<Rated>,
         threshold: &dyn Fn(&Option<Rated>) -> f64,
@@ -528,7 +533,7 @@ impl Ctx<'_> {
                 let (lb, known_colliding) = self.penalty_bound(&first, t_s);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;
-                    if !known_colliding {
+                    if stop_at_free && !known_colliding {
                         self.scratch.pending.push(t_s);
                     }
                     continue;
@@ -550,7 +555,7 @@ impl Ctx<'_> {
             if best.is_none_or(|b| r.penalty.total < b.penalty.total) {
                 *best = Some(r);
             }
-            if r.collision_free() {
+            if stop_at_free && r.collision_free() {
                 break;
             }
         }
@@ -600,6 +605,12 @@ fn hit(
             let a = prev - row_prev[j as usize].center;
             let d = b - a;
             let dd = d.length_squared();
+            // Cheap rejection: the segment lies within |d|/2 of its midpoint, and
+            // (r + h)^2 <= 2 (r^2 + h^2).
+            let mid = a + 0.5 * d;
+            if mid.length_squared() >= 2.0 * (c.r2 + 0.25 * dd) {
+                continue;
+            }
             let u = if dd > 0.0 {
                 (-a.dot(d) / dd).clamp(0.0, 1.0)
             } else {
@@ -672,25 +683,53 @@ fn destination_clear(params: &PlannerParams, s: &Sampled, dest: DVec2, limits: L
     true
 }
 
-/// Projects the destination out of defense areas and into the field border obstacle.
+/// Projects the destination out of defense areas and into the field border obstacle: first
+/// into the allowed area of every field border, then out of every defense area through the
+/// nearest side whose point is allowed by all of them (the nearest side when none is).
 fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
+    let is_limit = |e: &ObstacleEntry| {
+        matches!(
+            e,
+            ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
+        )
+    };
+    let allowed = |p: DVec2| {
+        !obstacles
+            .entries()
+            .iter()
+            .filter(|e| is_limit(e))
+            .any(|e| e.shape_at(0.0).contains(p))
+    };
     let mut d = dest;
-    for _ in 0..3 {
-        let mut moved = false;
-        for e in obstacles.entries() {
-            if matches!(
-                e,
-                ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-            ) {
-                let s = e.shape_at(0.0);
-                if s.contains(d) {
-                    d = s.project_out(d, clearance);
-                    moved = true;
+    for e in obstacles.entries() {
+        if let ObstacleEntry::FieldBorder(_) = e {
+            d = e.shape_at(0.0).project_out(d, clearance);
+        }
+    }
+    for e in obstacles.entries() {
+        if let (ObstacleEntry::DefenseArea(_), Shape::Rect { rect, margin }) = (e, e.shape_at(0.0))
+        {
+            if !e.shape_at(0.0).contains(d) {
+                continue;
+            }
+            let r = rect.grown(margin + clearance);
+            let sides = [
+                DVec2::new(r.min.x, d.y),
+                DVec2::new(r.max.x, d.y),
+                DVec2::new(d.x, r.min.y),
+                DVec2::new(d.x, r.max.y),
+            ];
+            let mut best: Option<DVec2> = None;
+            let mut nearest = sides[0];
+            for c in sides {
+                if c.distance(d) < nearest.distance(d) {
+                    nearest = c;
+                }
+                if allowed(c) && best.is_none_or(|b| c.distance(d) < b.distance(d)) {
+                    best = Some(c);
                 }
             }
-        }
-        if !moved {
-            break;
+            d = best.unwrap_or(nearest);
         }
     }
     if d.is_finite() {
@@ -923,6 +962,7 @@ pub(crate) fn plan(
                 p,
                 params.hysteresis_step,
                 anchor,
+                false,
                 CandidateKind::Previous,
                 &mut previous,
                 &|b: &Option<Rated>| match b {
@@ -964,6 +1004,7 @@ pub(crate) fn plan(
                 p,
                 params.switch_step,
                 None,
+                true,
                 CandidateKind::Sampled,
                 &mut best_new,
                 &threshold,
