@@ -136,7 +136,6 @@ fn trace_agrees_with_summary() {
 }
 
 #[test]
-#[ignore = "fails with the planner of this commit (issue 3 not done): see the evaluation report"]
 fn short_random_evaluation_reaches_every_destination_without_contacts() {
     let make = |seed: u64| scenario::random(seed);
     let ev = Evaluation {
