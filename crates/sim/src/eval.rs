@@ -10,10 +10,12 @@ use std::io::Write;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// A robot that has not reached and moved less than this (m) ...
-pub const STALL_DISTANCE: f64 = 0.3;
-/// ... over the last this many seconds of its run stalled (s).
-pub const STALL_WINDOW_S: f64 = 3.0;
+/// A robot that has not reached stalled when, over the last this many seconds of its run
+/// (s), it came no closer to its destination than [`STALL_PROGRESS`] below the closest it
+/// had been before: it stands or oscillates without progress.
+pub const STALL_WINDOW_S: f64 = 5.0;
+/// See [`STALL_WINDOW_S`] (m).
+pub const STALL_PROGRESS: f64 = 0.1;
 
 /// Min, mean and max of a quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -99,7 +101,7 @@ pub struct RunBrief {
     pub reach_time_s: Option<f64>,
     /// Largest distance of a robot to its destination at the end (m).
     pub max_final_distance_m: f64,
-    /// Whether a robot stalled (see [`STALL_DISTANCE`]).
+    /// Whether a robot stalled (see [`STALL_WINDOW_S`]).
     pub stalled: bool,
     /// Planning calls.
     pub calls: usize,
@@ -113,6 +115,8 @@ pub struct RunBrief {
     pub bot_crashes: u32,
     /// Defense area entries.
     pub defense_area_entries: u32,
+    /// Field exits (center beyond a field line).
+    pub field_exits: u32,
 }
 
 /// The summary of an evaluation (the JSON of `sslplan evaluate --json`).
@@ -126,6 +130,8 @@ pub struct Summary {
     pub seed: u64,
     /// Worker threads.
     pub threads: usize,
+    /// Whether robots applied the planner's safety verdicts (`--apply-safety`).
+    pub safety_applied: bool,
     /// Runs in which every planner-controlled robot reached.
     pub reached: usize,
     /// Planner-controlled robots over all runs, and how many of them reached.
@@ -138,14 +144,19 @@ pub struct Summary {
     pub robot_reach_time_s: Option<MinAvgMax>,
     /// Runs with a stalled robot.
     pub stalled: usize,
-    /// Planning time per call (ms).
+    /// Planning time per call (ms, monotonic clock around each call).
     pub planning_ms: PlanningMs,
+    /// CPU time of the planning thread per call (ms): the same calls without the time other
+    /// processes took the core (0 where the platform has no thread clock).
+    pub planning_cpu_ms: PlanningMs,
     /// Planning calls in all runs.
     pub calls: u64,
     /// Collisions.
     pub collisions: Collisions,
     /// Defense area entries.
     pub defense_area_entries: u64,
+    /// Times a planner-controlled robot's center left the field into the run-off area.
+    pub field_exits: u64,
     /// Trajectories generated per call.
     pub trajectories_per_call: TrajectoriesPerCall,
     /// Safety verdicts, resets, errors.
@@ -158,16 +169,20 @@ pub struct Summary {
     pub per_run: Vec<RunBrief>,
 }
 
-/// Whether a robot that has not reached stalled: over the last [`STALL_WINDOW_S`] of its
-/// path it stayed within [`STALL_DISTANCE`] of where the window started.
-pub fn stalled(path: &[glam::DVec2], reached: bool, dt: f64) -> bool {
-    if reached || path.is_empty() {
+/// Whether a robot that has not reached stalled (see [`STALL_WINDOW_S`]); `path` has one
+/// point per tick of `dt` seconds.
+pub fn stalled(path: &[glam::DVec2], dest: glam::DVec2, reached: bool, dt: f64) -> bool {
+    if reached || path.len() < 2 {
         return false;
     }
     let n = ((STALL_WINDOW_S / dt).round() as usize).min(path.len() - 1);
-    let last = &path[path.len() - 1 - n..];
-    let p0 = last[0];
-    last.iter().all(|p| (*p - p0).length() < STALL_DISTANCE)
+    let (before, window) = path.split_at(path.len() - n);
+    let closest = |ps: &[glam::DVec2]| {
+        ps.iter()
+            .map(|p| (*p - dest).length())
+            .fold(f64::INFINITY, f64::min)
+    };
+    closest(window) > closest(before) - STALL_PROGRESS
 }
 
 /// Writes one trace line (the `--trace` format) for a tick of run `run`.
@@ -313,6 +328,32 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i.min(sorted.len() - 1)]
 }
 
+/// Statistics of per-call times (ms), one list per run.
+fn planning_stats<'a>(runs: impl Iterator<Item = &'a Vec<f64>>) -> PlanningMs {
+    let runs: Vec<&Vec<f64>> = runs.collect();
+    let mut all: Vec<f64> = runs.iter().flat_map(|r| r.iter().copied()).collect();
+    all.sort_by(f64::total_cmp);
+    let run_max: Vec<f64> = runs
+        .iter()
+        .filter(|r| !r.is_empty())
+        .map(|r| r.iter().copied().fold(0.0, f64::max))
+        .collect();
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            0.0
+        } else {
+            v.iter().sum::<f64>() / v.len() as f64
+        }
+    };
+    PlanningMs {
+        avg: mean(&all),
+        avg_of_run_max: mean(&run_max),
+        median: percentile(&all, 0.5),
+        p99: percentile(&all, 0.99),
+        max: all.last().copied().unwrap_or(0.0),
+    }
+}
+
 /// The summary of finished runs.
 pub fn summarize(
     ev: &Evaluation<'_>,
@@ -321,17 +362,9 @@ pub fn summarize(
     wall_clock_s: f64,
 ) -> Summary {
     let dt = ev.config.dt;
-    let mut all_ms: Vec<f64> = results
-        .iter()
-        .flat_map(|r| r.calls.planning_ms.iter().copied())
-        .collect();
-    all_ms.sort_by(f64::total_cmp);
-    let calls = all_ms.len();
-    let run_max: Vec<f64> = results
-        .iter()
-        .filter(|r| !r.calls.planning_ms.is_empty())
-        .map(|r| r.calls.planning_ms.iter().copied().fold(0.0, f64::max))
-        .collect();
+    let planning_ms = planning_stats(results.iter().map(|r| &r.calls.planning_ms));
+    let planning_cpu_ms = planning_stats(results.iter().map(|r| &r.calls.planning_cpu_ms));
+    let calls: usize = results.iter().map(|r| r.calls.planning_ms.len()).sum();
     let reach: Vec<f64> = results.iter().filter_map(|r| r.reach_time()).collect();
     let robot_reach: Vec<f64> = results
         .iter()
@@ -355,8 +388,9 @@ pub fn summarize(
                 stalled: r
                     .paths
                     .iter()
+                    .zip(&r.dests)
                     .zip(&r.reach_times)
-                    .any(|(p, t)| stalled(p, t.is_some(), dt)),
+                    .any(|((p, d), t)| stalled(p, *d, t.is_some(), dt)),
                 calls: n,
                 planning_ms_avg: if n > 0 {
                     r.calls.planning_ms.iter().sum::<f64>() / n as f64
@@ -367,6 +401,7 @@ pub fn summarize(
                 contacts: r.events.contacts,
                 bot_crashes: r.events.bot_crashes,
                 defense_area_entries: r.events.defense_area_entries,
+                field_exits: r.events.field_exits,
             }
         })
         .collect();
@@ -376,33 +411,22 @@ pub fn summarize(
         runs: results.len(),
         seed: ev.seed,
         threads,
+        safety_applied: ev.config.apply_safety,
         reached: results.iter().filter(|r| r.all_reached()).count(),
         robots: results.iter().map(|r| r.reach_times.len()).sum(),
         robots_reached: robot_reach.len(),
         reach_time_s: MinAvgMax::of(&reach),
         robot_reach_time_s: MinAvgMax::of(&robot_reach),
         stalled: per_run.iter().filter(|b| b.stalled).count(),
-        planning_ms: PlanningMs {
-            avg: if calls > 0 {
-                all_ms.iter().sum::<f64>() / calls as f64
-            } else {
-                0.0
-            },
-            avg_of_run_max: if run_max.is_empty() {
-                0.0
-            } else {
-                run_max.iter().sum::<f64>() / run_max.len() as f64
-            },
-            median: percentile(&all_ms, 0.5),
-            p99: percentile(&all_ms, 0.99),
-            max: all_ms.last().copied().unwrap_or(0.0),
-        },
+        planning_ms,
+        planning_cpu_ms,
         calls: calls as u64,
         collisions: Collisions {
             contacts: sum_u(&|r| r.events.contacts),
             bot_crashes: sum_u(&|r| r.events.bot_crashes),
         },
         defense_area_entries: sum_u(&|r| r.events.defense_area_entries),
+        field_exits: sum_u(&|r| r.events.field_exits),
         trajectories_per_call: TrajectoriesPerCall {
             avg: if traj.is_empty() {
                 0.0
@@ -420,5 +444,29 @@ pub fn summarize(
         simulated_s: results.iter().map(|r| r.end_time).sum(),
         wall_clock_s,
         per_run,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    #[test]
+    fn stall_means_no_progress_in_the_last_window() {
+        let dest = DVec2::new(10.0, 0.0);
+        let dt = 0.01;
+        // Oscillating between x = 0 and 1 for 20 s: never closer than 9 m.
+        let osc: Vec<DVec2> = (0..2000)
+            .map(|i| DVec2::new(((i as f64 * dt).sin()).abs(), 0.0))
+            .collect();
+        assert!(stalled(&osc, dest, false, dt));
+        // Approaching steadily: progress in the window.
+        let go: Vec<DVec2> = (0..2000)
+            .map(|i| DVec2::new(i as f64 * 0.004, 0.0))
+            .collect();
+        assert!(!stalled(&go, dest, false, dt));
+        assert!(!stalled(&osc, dest, true, dt), "reached runs never stall");
+        assert!(!stalled(&[], dest, false, dt));
     }
 }
