@@ -5,6 +5,8 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod run;
+mod serve;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -22,6 +24,11 @@ enum Command {
     Traj(traj::Args),
     /// Benchmarks (`sslplan bench traj`).
     Bench(bench::Args),
+    /// The built-in simulator (`sslplan sim serve`: a network peer speaking the league's
+    /// protocols).
+    Sim(serve::SimArgs),
+    /// The AI: vision and referee in, robot commands out, 100 Hz control loop.
+    Run(run::Args),
 }
 
 fn main() -> Result<()> {
@@ -29,5 +36,7 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Sim(a) => serve::run(a),
+        Command::Run(a) => run::run(a),
     }
 }

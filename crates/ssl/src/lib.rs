@@ -5,4 +5,6 @@ pub mod filter;
 pub mod net;
 pub mod peer_sim;
 pub mod proto;
+pub mod runner;
+pub mod serve;
 pub mod wire;

@@ -1,0 +1,149 @@
+//! `sslplan run`: the AI against a simulator or real robots.
+
+use anyhow::{Context, Result};
+use clap::{Args as ClapArgs, ValueEnum};
+use sslplan_ssl::control::parse_targets;
+use sslplan_ssl::net;
+use sslplan_ssl::runner::{self, default_port, Protocol, RunConfig, Targets};
+use sslplan_world::Team;
+use std::io::Write;
+use std::net::Ipv4Addr;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TeamArg {
+    Blue,
+    Yellow,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ProtocolArg {
+    /// SSL simulation protocol (grSim, ER-Force simulator, sslplan sim serve).
+    SslSim,
+    /// grSim's legacy command packets (port 20011).
+    Grsim,
+}
+
+/// Options of `run`.
+#[derive(ClapArgs)]
+pub struct Args {
+    /// Our team.
+    #[arg(long, value_enum)]
+    team: TeamArg,
+    /// Vision address (224.5.23.2:10006 for SSL-Vision, 10020 for simulators).
+    #[arg(long, default_value = "224.5.23.2:10020")]
+    vision: String,
+    /// Referee address, or `none`.
+    #[arg(long, default_value = "224.5.23.1:10003")]
+    referee: String,
+    /// Interface to receive multicast on (loopback unless you name another one).
+    #[arg(long, default_value = "127.0.0.1")]
+    iface: Ipv4Addr,
+    /// Simulator HOST[:PORT] for robot commands (port default: 10301 blue / 10302 yellow,
+    /// 20011 with --protocol grsim).
+    #[arg(long, default_value = "127.0.0.1")]
+    sim: String,
+    /// Command protocol.
+    #[arg(long, value_enum, default_value = "ssl-sim")]
+    protocol: ProtocolArg,
+    /// Targets: a JSON file {"id": {"x": m, "y": m, "orientation": rad}, ...} or the demo
+    /// `rows` (every robot to a row on the other side of the center line).
+    #[arg(long, default_value = "rows")]
+    targets: String,
+    /// Stop cleanly after this many seconds.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Write the summary as JSON to this file (`-` for stdout).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Loop period in seconds.
+    #[arg(long, default_value_t = 0.01)]
+    period: f64,
+    /// No live status line.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Runs `run`.
+pub fn run(a: Args) -> Result<()> {
+    let team = match a.team {
+        TeamArg::Blue => Team::Blue,
+        TeamArg::Yellow => Team::Yellow,
+    };
+    let protocol = match a.protocol {
+        ProtocolArg::SslSim => Protocol::SslSim,
+        ProtocolArg::Grsim => Protocol::GrSim,
+    };
+    let mut cfg = RunConfig::new(team);
+    cfg.protocol = protocol;
+    cfg.vision = net::resolve(&a.vision, net::SIM_VISION_ADDR.port())?;
+    cfg.referee = if a.referee == "none" {
+        None
+    } else {
+        Some(net::resolve(&a.referee, net::REFEREE_ADDR.port())?)
+    };
+    cfg.iface = a.iface;
+    cfg.sim = net::resolve(&a.sim, default_port(team, protocol))?;
+    cfg.period = a.period;
+    if let Some(d) = a.duration {
+        anyhow::ensure!(
+            d.is_finite() && d >= 0.0,
+            "--duration must be >= 0 s, got {d}"
+        );
+    }
+    cfg.duration = a.duration;
+    cfg.targets = if a.targets == "rows" {
+        Targets::Rows
+    } else {
+        let text = std::fs::read_to_string(&a.targets)
+            .with_context(|| format!("reading targets file {}", a.targets))?;
+        Targets::Map(parse_targets(&text).map_err(anyhow::Error::msg)?)
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    if !a.quiet {
+        eprintln!(
+            "run: {:?} team, vision {} on {}, commands to {} ({:?})",
+            team, cfg.vision, cfg.iface, cfg.sim, protocol
+        );
+    }
+    let quiet = a.quiet;
+    let summary = runner::run(&cfg, &stop, |s| {
+        if !quiet {
+            eprint!(
+                "\r{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target | loop {:.2} ms | {:?}   ",
+                s.vision_rate, s.robots_seen, s.reached, s.controlled, s.loop_ms, s.referee
+            );
+            let _ = std::io::stderr().flush();
+        }
+    })?;
+    if !quiet {
+        eprintln!();
+        eprintln!(
+            "run: {}/{} at target, {} contacts, {} crashes, latency median {:.3} ms p99 {:.3} ms, period p99 jitter {:.3} ms, {} deadline misses",
+            summary.targets_reached,
+            summary.robots_controlled,
+            summary.contacts,
+            summary.bot_crashes,
+            summary.latency.median_ms,
+            summary.latency.p99_ms,
+            summary.loop_jitter.p99_ms,
+            summary.deadline_misses
+        );
+    }
+    if let Some(path) = a.json {
+        let text = serde_json::to_string_pretty(&summary)?;
+        if path.as_os_str() == "-" {
+            println!("{text}");
+        } else {
+            std::fs::write(&path, text + "\n")
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+    }
+    Ok(())
+}

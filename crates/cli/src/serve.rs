@@ -1,0 +1,173 @@
+//! `sslplan sim serve`: the built-in simulator as a network peer.
+
+use anyhow::{Context, Result};
+use clap::{Args as ClapArgs, Subcommand, ValueEnum};
+use sslplan_ssl::net;
+use sslplan_ssl::peer_sim::PeerSimConfig;
+use sslplan_ssl::serve::{ServeConfig, Server};
+use sslplan_world::Division;
+use std::net::Ipv4Addr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// `sslplan sim ...`
+#[derive(ClapArgs)]
+pub struct SimArgs {
+    #[command(subcommand)]
+    command: SimCommand,
+}
+
+#[derive(Subcommand)]
+enum SimCommand {
+    /// Run the built-in simulator as a network peer: SSL-Vision out, simulation protocol
+    /// (and grSim legacy commands) in.
+    Serve(Args),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Div {
+    A,
+    B,
+}
+
+/// Options of `sim serve`.
+#[derive(ClapArgs)]
+pub struct Args {
+    /// Division: field size and default team size (A: 12 x 9 m, 11 robots; B: 9 x 6 m, 6).
+    #[arg(long, value_enum, default_value = "a")]
+    division: Div,
+    /// Robots per team (default 11 on A, 6 on B).
+    #[arg(long)]
+    robots: Option<u32>,
+    /// Stop cleanly after this many seconds.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Vision destination (multicast group or unicast address).
+    #[arg(long, default_value = "224.5.23.2:10020")]
+    vision: String,
+    /// Interface multicast leaves through; loopback unless you name another one.
+    #[arg(long, default_value = "127.0.0.1")]
+    iface: Ipv4Addr,
+    /// Multicast TTL.
+    #[arg(long, default_value_t = 1)]
+    ttl: u32,
+    /// Address the command ports listen on.
+    #[arg(long, default_value = "127.0.0.1")]
+    bind: Ipv4Addr,
+    /// Simulator control port.
+    #[arg(long, default_value_t = net::SIM_CONTROL_PORT)]
+    control_port: u16,
+    /// Blue robot control port.
+    #[arg(long, default_value_t = net::SIM_BLUE_PORT)]
+    blue_port: u16,
+    /// Yellow robot control port.
+    #[arg(long, default_value_t = net::SIM_YELLOW_PORT)]
+    yellow_port: u16,
+    /// grSim legacy command port (0 to disable).
+    #[arg(long, default_value_t = net::GRSIM_COMMAND_PORT)]
+    grsim_port: u16,
+    /// Vision frames per second.
+    #[arg(long, default_value_t = 100.0)]
+    rate: f64,
+    /// Number of cameras (1, 2 or 4; default 4 on A, 2 on B).
+    #[arg(long)]
+    cameras: Option<u32>,
+    /// Position noise of detections, standard deviation in metres.
+    #[arg(long, default_value_t = 0.002)]
+    noise: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print the summary as JSON on stdout at the end.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `sim ...`.
+pub fn run(a: SimArgs) -> Result<()> {
+    match a.command {
+        SimCommand::Serve(a) => serve(a),
+    }
+}
+
+fn serve(a: Args) -> Result<()> {
+    let division = match a.division {
+        Div::A => Division::DivisionA,
+        Div::B => Division::DivisionB,
+    };
+    let mut sim = PeerSimConfig::new(division);
+    if let Some(n) = a.robots {
+        anyhow::ensure!(n <= 16, "--robots must be at most 16 per team, got {n}");
+        sim.robots_per_team = n;
+    }
+    if let Some(c) = a.cameras {
+        anyhow::ensure!(
+            matches!(c, 1 | 2 | 4),
+            "--cameras must be 1, 2 or 4, got {c}"
+        );
+        sim.cameras = c;
+    }
+    anyhow::ensure!(
+        a.noise.is_finite() && a.noise >= 0.0,
+        "--noise must be >= 0 m, got {}",
+        a.noise
+    );
+    anyhow::ensure!(
+        a.rate.is_finite() && a.rate > 0.0 && a.rate <= 1000.0,
+        "--rate must be in (0, 1000] Hz, got {}",
+        a.rate
+    );
+    if let Some(d) = a.duration {
+        anyhow::ensure!(
+            d.is_finite() && d >= 0.0,
+            "--duration must be >= 0 s, got {d}"
+        );
+    }
+    sim.noise_pos = a.noise;
+    sim.seed = a.seed;
+    let mut cfg = ServeConfig::new(sim);
+    cfg.vision_addr = net::resolve(&a.vision, net::SIM_VISION_ADDR.port())?;
+    cfg.vision_iface = a.iface;
+    cfg.ttl = a.ttl;
+    cfg.bind = a.bind;
+    cfg.control_port = a.control_port;
+    cfg.blue_port = a.blue_port;
+    cfg.yellow_port = a.yellow_port;
+    cfg.grsim_port = (a.grsim_port != 0).then_some(a.grsim_port);
+    cfg.vision_rate = a.rate;
+    cfg.duration = a.duration;
+    let server = Server::bind(cfg).context("starting the simulator")?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    eprintln!(
+        "sim serve: {} robots per team, vision to {} via {} at {} Hz, control {}:{}, blue {}, yellow {}{}",
+        sim.robots_per_team,
+        cfg.vision_addr,
+        cfg.vision_iface,
+        cfg.vision_rate,
+        cfg.bind,
+        cfg.control_port,
+        cfg.blue_port,
+        cfg.yellow_port,
+        cfg.grsim_port
+            .map(|p| format!(", grSim commands {p}"))
+            .unwrap_or_default()
+    );
+    let summary = server.run(&stop);
+    eprintln!(
+        "sim serve: {} frames, {:.1} s simulated, {} packets in ({} rejected), {} contacts, {} crashes",
+        summary.frames,
+        summary.sim_time,
+        summary.packets_received,
+        summary.packets_rejected,
+        summary.contacts.contacts,
+        summary.contacts.crashes
+    );
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    }
+    Ok(())
+}
