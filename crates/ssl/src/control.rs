@@ -103,6 +103,10 @@ pub struct ControlParams {
     pub arrive_distance: f64,
     /// See `arrive_distance`.
     pub arrive_speed: f64,
+    /// Use the priority map (section 2.6): a robot neglects our planner-controlled robots of
+    /// lower priority (robot id). Off (default): every robot avoids every other one; with it
+    /// on, robots of one team crossing another team touched in our closed-loop tests.
+    pub priority_map: bool,
     /// Planner parameters.
     pub planner: PlannerParams,
     /// Ball model for the ball obstacle.
@@ -123,6 +127,7 @@ impl Default for ControlParams {
             orientation_gain: 2.0,
             arrive_distance: 0.05,
             arrive_speed: 0.25,
+            priority_map: false,
             planner: PlannerParams::default(),
             ball: BallModel::default(),
         }
@@ -273,10 +278,14 @@ impl Controller {
                 .find(|s| s.id == r.id && self.targets.contains_key(&s.id))
                 .and_then(|s| s.plan);
             match planned {
-                Some((traj, t0)) => o.push(
-                    OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0))
-                        .with_priority(sslplan_planner::default_priority(r.id)),
-                ),
+                Some((traj, t0)) => {
+                    let ob = OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0));
+                    o.push(if self.params.priority_map {
+                        ob.with_priority(sslplan_planner::default_priority(r.id))
+                    } else {
+                        ob
+                    })
+                }
                 None => o.push(OwnRobotObstacle::standing(r.id, r.pos)),
             }
         }

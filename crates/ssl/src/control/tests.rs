@@ -214,7 +214,6 @@ fn closed_loop(
 }
 
 #[test]
-#[ignore = "work in progress: the two teams still touch when crossing"]
 fn closed_loop_rows_division_b_both_teams_cross_without_crash() {
     let (sim, ctl, world) = closed_loop(Division::DivisionB, &[Team::Blue, Team::Yellow], 8.0);
     for c in &ctl {
@@ -253,6 +252,26 @@ fn closed_loop_rows_division_b_blue_through_standing_yellow_without_crash() {
             (r.pos - t.pos()).length() < 0.05 && r.vel.length() < 0.1,
             "{r:?} vs {t:?}"
         );
+    }
+    assert_eq!(sim.contact_stats().crashes, 0, "{:?}", sim.contact_log);
+}
+
+#[test]
+fn closed_loop_rows_division_a_both_teams_cross_without_crash() {
+    let (sim, ctl, world) = closed_loop(Division::DivisionA, &[Team::Blue, Team::Yellow], 10.0);
+    for c in &ctl {
+        for (&id, t) in c.targets() {
+            let r = sim
+                .robots
+                .iter()
+                .find(|r| r.team == c.team() && r.id == id)
+                .unwrap();
+            assert!(
+                (r.pos - t.pos()).length() < 0.05 && r.vel.length() < 0.1,
+                "{r:?} vs {t:?}"
+            );
+            assert!(c.arrived(&world, id));
+        }
     }
     assert_eq!(sim.contact_stats().crashes, 0, "{:?}", sim.contact_log);
 }
