@@ -107,6 +107,8 @@ pub struct ControlParams {
     /// lower priority (robot id). Off (default): every robot avoids every other one; with it
     /// on, robots of one team crossing another team touched in our closed-loop tests.
     pub priority_map: bool,
+    /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
+    pub parallel: bool,
     /// Planner parameters.
     pub planner: PlannerParams,
     /// Ball model for the ball obstacle.
@@ -128,6 +130,7 @@ impl Default for ControlParams {
             arrive_distance: 0.05,
             arrive_speed: 0.25,
             priority_map: false,
+            parallel: true,
             planner: PlannerParams::default(),
             ball: BallModel::default(),
         }
@@ -347,20 +350,22 @@ impl Controller {
                 })
             })
             .collect();
-        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = jobs
-            .par_iter_mut()
-            .map(|j| {
-                follow(
-                    &params,
-                    &mut j.state.planner,
-                    &j.req,
-                    obstacles,
-                    j.target_orientation,
-                    j.orientation,
-                    j.measured,
-                )
-            })
-            .collect();
+        let plan_one = |j: &mut Job<'_>| {
+            follow(
+                &params,
+                &mut j.state.planner,
+                &j.req,
+                obstacles,
+                j.target_orientation,
+                j.orientation,
+                j.measured,
+            )
+        };
+        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = if params.parallel {
+            jobs.par_iter_mut().map(plan_one).collect()
+        } else {
+            jobs.iter_mut().map(plan_one).collect()
+        };
         for (j, (cmd, plan, verdict)) in jobs.iter_mut().zip(results) {
             j.state.plan = plan.map(|p| (p, now));
             match verdict {

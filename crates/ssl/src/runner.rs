@@ -4,7 +4,7 @@
 //!
 //! Timing: a cycle runs as soon as a detection frame arrives (after the other cameras of the
 //! same capture time, waiting at most [`RunConfig::merge_wait`]), and at the latest one
-//! period after the previous cycle, on the filter's prediction, so commands are streamed
+//! period and a quarter after the previous one, on the filter's prediction, so commands are streamed
 //! at least at the loop rate even when vision is slower or missing. Against a simulator
 //! publishing at 100 Hz the loop therefore runs at 100 Hz in step with vision.
 
@@ -161,6 +161,9 @@ pub struct RunSummary {
     pub loop_jitter: Quantiles,
     /// From the arrival of the first vision packet a cycle used to all its commands sent.
     pub latency: Quantiles,
+    /// Cycle time: cycle start to all commands sent (filter prediction, obstacles, planning
+    /// of every robot, encoding, sending).
+    pub cycle_time: Quantiles,
     /// Vision and referee packets received.
     pub packets_received: u64,
     /// Packets that did not decode (counted, ignored).
@@ -354,7 +357,10 @@ pub fn run(
 
     let period = Duration::from_secs_f64(cfg.period);
     let merge_wait = Duration::from_secs_f64(cfg.merge_wait.clamp(0.0, cfg.period / 2.0));
-    let min_gap = Duration::from_secs_f64(cfg.period * 0.3);
+    // Without vision, a cycle runs this long after the previous one: a period plus a grace,
+    // so that a frame arriving slightly late still triggers its own cycle instead of being
+    // caught up by a prediction cycle just before it.
+    let watchdog = period + Duration::from_secs_f64(cfg.period * 0.25);
     let mut filter = VisionFilter::new(cfg.filter);
     let mut field = Field::DIVISION_A;
     let initial_targets = match &cfg.targets {
@@ -378,10 +384,12 @@ pub fn run(
     let mut cameras_seen: BTreeMap<u32, f64> = BTreeMap::new();
     let mut frame_cams: Vec<u32> = Vec::with_capacity(8);
     let mut frame_t = f64::NEG_INFINITY;
+    let mut cycled_frame_t = f64::NEG_INFINITY;
 
     let mut periods: Vec<f64> = Vec::with_capacity(1 << 14);
     let mut latencies: Vec<f64> = Vec::with_capacity(1 << 14);
     let mut cycle_times: Vec<f64> = Vec::with_capacity(256);
+    let mut busy_all: Vec<f64> = Vec::with_capacity(1 << 14);
     let mut prev_cycle_start: Option<Instant> = None;
     let (mut received, mut rejected, mut misses, mut timeouts, mut halts, mut send_errors) =
         (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
@@ -397,7 +405,7 @@ pub fn run(
             break;
         }
         // Wait for vision until the cycle deadline.
-        let deadline = last_cycle + period;
+        let deadline = last_cycle + watchdog;
         let now = Instant::now();
         let mut trigger = now >= deadline;
         if !trigger {
@@ -483,8 +491,9 @@ pub fn run(
                             break 'outer;
                         }
                     }
-                    trigger =
-                        pending_first.is_some() && arrival.duration_since(last_cycle) >= min_gap;
+                    // A new capture time triggers a cycle; late cameras of a frame already
+                    // used only update the filter.
+                    trigger = pending_first.is_some() && frame_t > cycled_frame_t;
                 }
                 Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
                     trigger = true;
@@ -519,6 +528,7 @@ pub fn run(
         }
         prev_cycle_start = Some(cycle_start);
         last_cycle = cycle_start;
+        cycled_frame_t = frame_t;
         let local_now = cycle_start.duration_since(start).as_secs_f64();
         let vision_now = local_now + clock_offset.unwrap_or(0.0);
         filter.world_at(vision_now, &mut world);
@@ -556,6 +566,7 @@ pub fn run(
         }
         let busy = sent.duration_since(cycle_start).as_secs_f64();
         cycle_times.push(busy);
+        busy_all.push(busy);
         if busy > cfg.period {
             misses += 1;
         }
@@ -616,6 +627,7 @@ pub fn run(
         loop_period: Quantiles::of(&mut periods),
         loop_jitter: Quantiles::of(&mut jitter),
         latency: Quantiles::of(&mut latencies),
+        cycle_time: Quantiles::of(&mut busy_all),
         packets_received: received,
         packets_rejected: rejected,
         deadline_misses: misses,
