@@ -478,7 +478,9 @@ pub fn run(
                         ) {
                             Some(None) => {}
                             Some(Some(t)) => {
-                                last_vision = Some(Instant::now());
+                                let now = Instant::now();
+                                last_vision = Some(now);
+                                pending_first.get_or_insert(now);
                                 if t > frame_t + 1e-4 {
                                     frame_t = t;
                                     frame_cams.clear();

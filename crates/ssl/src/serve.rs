@@ -66,7 +66,7 @@ impl ServeConfig {
 }
 
 /// What `sim serve` did.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct ServeSummary {
     /// Vision frames published (each one packet per camera).
     pub frames: u64,
@@ -82,6 +82,8 @@ pub struct ServeSummary {
     pub sim_time: f64,
     /// Robot-robot contacts and crashes.
     pub contacts: ContactStats,
+    /// Time between the starts of consecutive vision frames (wall clock).
+    pub frame_interval: crate::runner::Quantiles,
 }
 
 /// The bound sockets of a server (bind first, so a caller can start clients right after).
@@ -207,6 +209,8 @@ impl Server {
         let mut buf = vec![0u8; 65_536];
         let mut bytes = Vec::with_capacity(4096);
         let dest = self.cfg.vision_addr;
+        let mut prev_frame: Option<Instant> = None;
+        let mut intervals: Vec<f64> = Vec::with_capacity(1 << 14);
         loop {
             let now = Instant::now();
             let elapsed = now.duration_since(start).as_secs_f64();
@@ -223,6 +227,11 @@ impl Server {
                 out.late_frames += 1;
                 next = Instant::now() + period;
             }
+            let frame_start = Instant::now();
+            if let Some(p) = prev_frame {
+                intervals.push(frame_start.duration_since(p).as_secs_f64());
+            }
+            prev_frame = Some(frame_start);
             self.drain(&mut buf, &mut out);
             let dt = self.sim.speed / rate / f64::from(substeps);
             for _ in 0..substeps {
@@ -247,6 +256,7 @@ impl Server {
         }
         out.sim_time = self.sim.time;
         out.contacts = self.sim.contact_stats();
+        out.frame_interval = crate::runner::Quantiles::of(&mut intervals);
         out
     }
 }
