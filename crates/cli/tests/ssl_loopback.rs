@@ -168,3 +168,29 @@ fn closed_simulator_port_is_a_clear_error() {
         other => panic!("expected Unreachable, got {other:?}"),
     }
 }
+
+#[test]
+fn grsim_legacy_commands_drive_the_robots() {
+    let base = 42_170u16;
+    let mut scfg = serve_cfg(base);
+    scfg.grsim_port = Some(base + 4);
+    scfg.sim.robots_per_team = 3;
+    let server = Server::bind(scfg).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = stop.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let mut cfg = run_cfg(Team::Yellow, base, None);
+    cfg.protocol = runner::Protocol::GrSim;
+    cfg.sim = SocketAddrV4::new(Ipv4Addr::LOCALHOST, base + 4);
+    cfg.duration = Some(5.0);
+    let never = AtomicBool::new(false);
+    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let serve_summary = sim_thread.join().unwrap();
+    assert_eq!(summary.robots_controlled, 3, "{summary:?}");
+    assert_eq!(summary.targets_reached, 3, "{summary:?}");
+    assert!(serve_summary.commands_applied > 300, "{serve_summary:?}");
+    assert_eq!(serve_summary.contacts.crashes, 0);
+}
