@@ -7,6 +7,8 @@ use clap::{Parser, Subcommand};
 mod bench;
 mod run;
 mod serve;
+mod evaluate;
+mod rate;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -29,6 +31,11 @@ enum Command {
     Sim(serve::SimArgs),
     /// The AI: vision and referee in, robot commands out, 100 Hz control loop.
     Run(run::Args),
+    /// The paper's evaluation on the built-in simulator: `random` (1000 crowded
+    /// constellations), `wall`, `rows` (16 vs 16) or a scenario file.
+    Evaluate(evaluate::Args),
+    /// Rate pass targets of a situation (JSON), write ratings (JSON) and heatmaps (PNG).
+    Rate(rate::Args),
 }
 
 fn main() -> Result<()> {
@@ -38,5 +45,7 @@ fn main() -> Result<()> {
         Command::Bench(a) => bench::run(a),
         Command::Sim(a) => serve::run(a),
         Command::Run(a) => run::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
+        Command::Rate(a) => rate::run(a),
     }
 }

@@ -1,0 +1,607 @@
+//! The simulator: 100 Hz ticks; planner-controlled robots follow the trajectory planned in
+//! their tick (exactly, as the paper assumes; with measurement noise the planner may start
+//! from a wrong state, and the robot then drives the same plan from where it really is, see
+//! [`executable`]; optionally one tick late); other robots rest or move with constant
+//! velocity, bouncing off the field lines; the ball moves on the two-phase model. Contacts,
+//! bot crashes, defense area entries and reaching are detected every tick; planning time is
+//! measured around each planning call alone, with a monotonic clock.
+
+use crate::obstacles::{build_obstacles, TeamView};
+use crate::scenario::{Motion, Scenario, Side};
+use glam::DVec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use sslplan_planner::{
+    DebugCandidate, ObstacleSet, PlanError, PlanRequest, PlanResult, Planner, PlannerParams, Safety,
+};
+use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+use sslplan_world::{BallModel, BallTrajectory, ROBOT_RADIUS};
+use std::time::Instant;
+
+/// A robot has reached its destination within this distance (m) ...
+pub const REACH_DISTANCE: f64 = 0.05;
+/// ... at a speed below this (m/s).
+pub const REACH_SPEED: f64 = 0.1;
+/// A contact with a relative speed above this (m/s) is a bot crash (automatic referee).
+pub const CRASH_SPEED: f64 = 1.5;
+
+/// Measurement noise added to what planner-controlled robots see of themselves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Standard deviation of the measured position per axis (m).
+    pub pos_sigma: f64,
+    /// Standard deviation of the measured velocity per axis (m/s).
+    pub vel_sigma: f64,
+}
+
+/// Simulator settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Tick length (s). Default 0.01 (100 Hz).
+    pub dt: f64,
+    /// Parameters of every robot's planner.
+    pub planner: PlannerParams,
+    /// Measurement noise; default none (the paper's assumption: exact execution).
+    pub noise: Option<Noise>,
+    /// Execute each plan one tick late (the command reaches the robot a tick after it was
+    /// planned). Default off.
+    pub execution_delay: bool,
+    /// The ball model.
+    pub ball_model: BallModel,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 0.01,
+            planner: PlannerParams::default(),
+            noise: None,
+            execution_delay: false,
+            ball_model: BallModel::default(),
+        }
+    }
+}
+
+/// One robot's state as the simulator holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Robot id.
+    pub id: u32,
+    /// Team.
+    pub side: Side,
+    /// Position (m).
+    pub pos: DVec2,
+    /// Velocity (m/s).
+    pub vel: DVec2,
+    /// Whether a planner controls it.
+    pub planned: bool,
+}
+
+/// A planner-controlled robot's controller.
+#[derive(Debug, Clone)]
+pub(crate) struct Controller {
+    pub(crate) body: usize,
+    pub(crate) dest: DVec2,
+    pub(crate) limits: Limits,
+    pub(crate) planner: Planner,
+    /// The trajectory being executed and its time at the current tick (s).
+    pub(crate) exec: Composed2d,
+    pub(crate) exec_t: f64,
+    pub(crate) reached_at: Option<f64>,
+    pub(crate) has_plan: bool,
+}
+
+/// Per-call planning statistics of one run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CallStats {
+    /// Planning time of every call (ms), in call order.
+    pub planning_ms: Vec<f64>,
+    /// Trajectories generated per call, in call order.
+    pub trajectories: Vec<u32>,
+    /// Calls that returned an error (the robot kept its previous trajectory).
+    pub errors: u32,
+    /// Calls whose safety verdict was a reduced velocity limit (not applied: robots follow
+    /// the planned trajectory exactly).
+    pub reduce_speed: u32,
+    /// Calls whose safety verdict was the emergency brake (not applied, see above).
+    pub emergency_brakes: u32,
+    /// Calls that reset the planner's assumed state from the measurement.
+    pub state_resets: u32,
+}
+
+/// Event counts of one run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Events {
+    /// Starts of an overlap of two robots' circles, at least one planner-controlled.
+    pub contacts: u32,
+    /// Contacts whose relative speed at the start exceeded [`CRASH_SPEED`].
+    pub bot_crashes: u32,
+    /// Times a planner-controlled robot's circle started to overlap a defense area (when
+    /// defense areas are obstacles).
+    pub defense_area_entries: u32,
+}
+
+/// One tick as seen from outside, for traces and pictures.
+#[derive(Debug, Clone, Copy)]
+pub struct TickView<'a> {
+    /// Simulated time (s).
+    pub t: f64,
+    /// All robots.
+    pub robots: &'a [BodyState],
+    /// Ball position (m), if there is a ball.
+    pub ball: Option<DVec2>,
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// Per planner-controlled robot (in scenario order): when it reached (s), if it did.
+    pub reach_times: Vec<Option<f64>>,
+    /// Per planner-controlled robot: distance to its destination at the end (m).
+    pub final_distance: Vec<f64>,
+    /// Per planner-controlled robot: executed path, one point per tick from the start.
+    pub paths: Vec<Vec<DVec2>>,
+    /// Simulated time at the end (s).
+    pub end_time: f64,
+    /// Planning calls.
+    pub calls: CallStats,
+    /// Collisions and rule events.
+    pub events: Events,
+}
+
+impl RunResult {
+    /// Whether every planner-controlled robot reached.
+    pub fn all_reached(&self) -> bool {
+        self.reach_times.iter().all(|t| t.is_some())
+    }
+
+    /// The latest reach time of all robots, when all reached (s).
+    pub fn reach_time(&self) -> Option<f64> {
+        self.reach_times
+            .iter()
+            .try_fold(0.0f64, |m, t| t.map(|t| m.max(t)))
+    }
+}
+
+/// A running simulation.
+#[derive(Debug)]
+pub struct Sim {
+    scenario: Scenario,
+    config: SimConfig,
+    rng: ChaCha8Rng,
+    bodies: Vec<BodyState>,
+    controllers: Vec<Controller>,
+    ball: Option<(BallTrajectory, f64)>,
+    t: f64,
+    tick: u64,
+    contact: Vec<bool>,
+    in_defense: Vec<bool>,
+    pub(crate) calls: CallStats,
+    events: Events,
+    paths: Vec<Vec<DVec2>>,
+    obstacles: ObstacleSet,
+}
+
+impl Clone for Sim {
+    fn clone(&self) -> Self {
+        Sim {
+            scenario: self.scenario.clone(),
+            config: self.config,
+            rng: self.rng.clone(),
+            bodies: self.bodies.clone(),
+            controllers: self.controllers.clone(),
+            ball: self.ball,
+            t: self.t,
+            tick: self.tick,
+            contact: self.contact.clone(),
+            in_defense: self.in_defense.clone(),
+            calls: self.calls.clone(),
+            events: self.events,
+            paths: self.paths.clone(),
+            // A scratch buffer, rebuilt every tick.
+            obstacles: ObstacleSet::with_capacity(self.bodies.len() + 4),
+        }
+    }
+}
+
+fn stationary(p: DVec2) -> Composed2d {
+    // A trajectory from rest to the same point: stays at p.
+    let l = Limits {
+        vmax: 1.0,
+        amax: 1.0,
+    };
+    let t = Traj2d::new(p, DVec2::ZERO, p, l).unwrap_or_else(|_| {
+        Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::ZERO, l).expect("finite zero trajectory")
+    });
+    Composed2d::single(t)
+}
+
+impl Sim {
+    /// A simulation of `scenario` (validated by the caller) whose noise comes from `seed`.
+    pub fn new(scenario: &Scenario, config: SimConfig, seed: u64) -> Sim {
+        let bodies: Vec<BodyState> = scenario
+            .robots
+            .iter()
+            .map(|r| BodyState {
+                id: r.id,
+                side: r.side,
+                pos: r.start,
+                vel: r.start_vel,
+                planned: r.is_planned(),
+            })
+            .collect();
+        let controllers: Vec<Controller> = scenario
+            .robots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| match r.motion {
+                Motion::Planned { dest, limits } => Some(Controller {
+                    body: i,
+                    dest,
+                    limits,
+                    planner: Planner::new(config.planner),
+                    exec: stationary(r.start),
+                    exec_t: 0.0,
+                    reached_at: None,
+                    has_plan: false,
+                }),
+                Motion::ConstantVelocity => None,
+            })
+            .collect();
+        let ball = scenario
+            .ball
+            .map(|b| (config.ball_model.trajectory(b.pos, b.vel), 0.0));
+        let n = bodies.len();
+        let paths = controllers
+            .iter()
+            .map(|c| vec![bodies[c.body].pos])
+            .collect();
+        Sim {
+            scenario: scenario.clone(),
+            config,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            bodies,
+            controllers,
+            ball,
+            t: 0.0,
+            tick: 0,
+            contact: vec![false; n * n],
+            in_defense: vec![false; n],
+            calls: CallStats::default(),
+            events: Events::default(),
+            paths,
+            obstacles: ObstacleSet::with_capacity(n + 4),
+        }
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The robots now.
+    pub fn bodies(&self) -> &[BodyState] {
+        &self.bodies
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The ball position now (m).
+    pub fn ball_pos(&self) -> Option<DVec2> {
+        self.ball.map(|(b, t)| b.position(t))
+    }
+
+    /// The ball's trajectory from now on.
+    pub fn ball_trajectory(&self) -> Option<BallTrajectory> {
+        self.ball.map(|(b, t)| {
+            self.config
+                .ball_model
+                .trajectory(b.position(t), b.velocity(t))
+        })
+    }
+
+    /// The current view for traces.
+    pub fn view(&self) -> TickView<'_> {
+        TickView {
+            t: self.t,
+            robots: &self.bodies,
+            ball: self.ball_pos(),
+        }
+    }
+
+    /// Whether every planner-controlled robot has reached.
+    pub fn all_reached(&self) -> bool {
+        self.controllers.iter().all(|c| c.reached_at.is_some())
+    }
+
+    /// Whether the run is over: all reached or the time limit passed.
+    pub fn finished(&self) -> bool {
+        self.all_reached() || self.t >= self.scenario.time_limit_s - 1e-9
+    }
+
+    /// What the team `side` knows for planning.
+    pub(crate) fn team_view(&self, side: Side) -> TeamView<'_> {
+        TeamView {
+            side,
+            field: &self.scenario.field,
+            defense_areas: self.scenario.defense_areas,
+            bodies: &self.bodies,
+            executing: self
+                .controllers
+                .iter()
+                .map(|c| (c.body, c.exec, c.exec_t))
+                .collect(),
+            ball: self.ball_trajectory(),
+        }
+    }
+
+    /// The plan request a controller would make now, with noise drawn if configured.
+    fn request(&mut self, k: usize) -> PlanRequest {
+        let c = &self.controllers[k];
+        let b = &self.bodies[c.body];
+        let (mut pos, mut vel) = (b.pos, b.vel);
+        let (dest, limits) = (c.dest, c.limits);
+        if let Some(n) = self.config.noise {
+            pos += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.pos_sigma;
+            vel += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.vel_sigma;
+        }
+        PlanRequest::new(b.id, pos, vel, dest, limits).at_time(self.t)
+    }
+
+    /// One planning call of controller `k` against the current world with the debug record
+    /// on, without changing the simulation (the planner state is cloned). For pictures.
+    pub fn debug_plan(
+        &self,
+        planned_index: usize,
+    ) -> Option<(PlanResult, Vec<DebugCandidate>, ObstacleSet)> {
+        let c = self.controllers.get(planned_index)?;
+        let b = &self.bodies[c.body];
+        let view = self.team_view(b.side);
+        let mut obstacles = ObstacleSet::new();
+        build_obstacles(&view, &mut obstacles);
+        let mut planner = c.planner.clone();
+        let req = PlanRequest::new(b.id, b.pos, b.vel, c.dest, c.limits)
+            .at_time(self.t)
+            .with_debug(true);
+        let result = planner.plan(&req, &obstacles).ok()?;
+        Some((result, planner.debug_candidates().to_vec(), obstacles))
+    }
+
+    /// Advances one tick.
+    pub fn step(&mut self) {
+        let dt = self.config.dt;
+        // 1. Every team plans, all its robots in parallel, against one snapshot of the world.
+        let mut outcomes: Vec<(usize, Result<PlanResult, PlanError>, f64)> =
+            Vec::with_capacity(self.controllers.len());
+        for side in [Side::Own, Side::Opponent] {
+            let ks: Vec<usize> = (0..self.controllers.len())
+                .filter(|&k| self.bodies[self.controllers[k].body].side == side)
+                .collect();
+            if ks.is_empty() {
+                continue;
+            }
+            let requests: Vec<PlanRequest> = ks.iter().map(|&k| self.request(k)).collect();
+            let mut set = std::mem::take(&mut self.obstacles);
+            build_obstacles(&self.team_view(side), &mut set);
+            let bodies = &self.bodies;
+            let mut mine: Vec<(usize, &mut Controller)> = self
+                .controllers
+                .iter_mut()
+                .enumerate()
+                .filter(|(_, c)| bodies[c.body].side == side)
+                .collect();
+            let obs = &set;
+            let plan_one = |((k, c), req): (&mut (usize, &mut Controller), &PlanRequest)| {
+                let start = Instant::now();
+                let res = c.planner.plan(req, obs);
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                (*k, res, ms)
+            };
+            if mine.len() == 1 {
+                outcomes.extend(mine.iter_mut().zip(requests.iter()).map(plan_one));
+            } else {
+                let par: Vec<_> = mine
+                    .par_iter_mut()
+                    .zip(requests.par_iter())
+                    .map(plan_one)
+                    .collect();
+                outcomes.extend(par);
+            }
+            drop(mine);
+            self.obstacles = set;
+        }
+        // 2. Planner-controlled robots follow their trajectories.
+        for (k, res, ms) in outcomes {
+            let c = &mut self.controllers[k];
+            self.calls.planning_ms.push(ms);
+            match res {
+                Ok(r) => {
+                    self.calls
+                        .trajectories
+                        .push(r.counters.trajectories_generated);
+                    match r.safety {
+                        Safety::Free => {}
+                        Safety::ReduceSpeed { .. } => self.calls.reduce_speed += 1,
+                        Safety::EmergencyBrake { .. } => self.calls.emergency_brakes += 1,
+                    }
+                    if r.state_reset {
+                        self.calls.state_resets += 1;
+                    }
+                    let b = &mut self.bodies[c.body];
+                    if self.config.execution_delay && c.has_plan {
+                        // The command reaches the robot a tick late: this tick it still
+                        // follows the previous one; the new one from the next tick on,
+                        // from where the robot then really is.
+                        let s = c.exec.state(c.exec_t + dt);
+                        b.pos = s.pos;
+                        b.vel = s.vel;
+                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        c.exec_t = 0.0;
+                    } else {
+                        c.exec = executable(&r, b.pos, b.vel, c.limits);
+                        let s = c.exec.state(dt);
+                        b.pos = s.pos;
+                        b.vel = s.vel;
+                        c.exec_t = dt;
+                    }
+                    c.has_plan = true;
+                }
+                Err(_) => {
+                    self.calls.trajectories.push(0);
+                    self.calls.errors += 1;
+                    let s = c.exec.state(c.exec_t + dt);
+                    c.exec_t += dt;
+                    let b = &mut self.bodies[c.body];
+                    b.pos = s.pos;
+                    b.vel = s.vel;
+                }
+            }
+        }
+        // 3. Robots without a planner.
+        let play = self.scenario.field.playing_area().grown(-ROBOT_RADIUS);
+        for b in self.bodies.iter_mut().filter(|b| !b.planned) {
+            if b.vel == DVec2::ZERO {
+                continue;
+            }
+            b.pos += b.vel * dt;
+            // Bounce off the field lines (reflect position and velocity).
+            if b.pos.x < play.min.x {
+                b.pos.x = 2.0 * play.min.x - b.pos.x;
+                b.vel.x = b.vel.x.abs();
+            } else if b.pos.x > play.max.x {
+                b.pos.x = 2.0 * play.max.x - b.pos.x;
+                b.vel.x = -b.vel.x.abs();
+            }
+            if b.pos.y < play.min.y {
+                b.pos.y = 2.0 * play.min.y - b.pos.y;
+                b.vel.y = b.vel.y.abs();
+            } else if b.pos.y > play.max.y {
+                b.pos.y = 2.0 * play.max.y - b.pos.y;
+                b.vel.y = -b.vel.y.abs();
+            }
+            b.pos = b.pos.clamp(play.min, play.max);
+        }
+        // 4. The ball; it stops at the boundary wall.
+        if let Some((traj, t)) = &mut self.ball {
+            *t += dt;
+            let wall = self.scenario.field.boundary();
+            let p = traj.position(*t);
+            if !wall.contains(p) {
+                *traj = self
+                    .config
+                    .ball_model
+                    .trajectory(wall.clamp(p), DVec2::ZERO);
+                *t = 0.0;
+            }
+        }
+        self.t = (self.tick + 1) as f64 * dt;
+        self.tick += 1;
+        // 5. Events and reaching.
+        self.detect_events();
+        for (k, c) in self.controllers.iter_mut().enumerate() {
+            let b = &self.bodies[c.body];
+            self.paths[k].push(b.pos);
+            if c.reached_at.is_none()
+                && (b.pos - c.dest).length() < REACH_DISTANCE
+                && b.vel.length() < REACH_SPEED
+            {
+                c.reached_at = Some(self.t);
+            }
+        }
+    }
+
+    fn detect_events(&mut self) {
+        let n = self.bodies.len();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let (a, b) = (&self.bodies[i], &self.bodies[j]);
+                if !(a.planned || b.planned) {
+                    continue;
+                }
+                let overlap = (a.pos - b.pos).length() < 2.0 * ROBOT_RADIUS;
+                let was = self.contact[i * n + j];
+                if overlap && !was {
+                    self.events.contacts += 1;
+                    if (a.vel - b.vel).length() > CRASH_SPEED {
+                        self.events.bot_crashes += 1;
+                    }
+                }
+                self.contact[i * n + j] = overlap;
+            }
+        }
+        if self.scenario.defense_areas {
+            let das = [
+                self.scenario.field.own_defense_area(),
+                self.scenario.field.opponent_defense_area(),
+            ];
+            for (i, b) in self.bodies.iter().enumerate() {
+                if !b.planned {
+                    continue;
+                }
+                let inside = das
+                    .iter()
+                    .any(|da| da.signed_distance(b.pos) < ROBOT_RADIUS);
+                if inside && !self.in_defense[i] {
+                    self.events.defense_area_entries += 1;
+                }
+                self.in_defense[i] = inside;
+            }
+        }
+    }
+
+    /// Runs to the end, calling `on_tick` with the start and after every tick.
+    pub fn run(mut self, mut on_tick: impl FnMut(&TickView<'_>)) -> RunResult {
+        on_tick(&self.view());
+        while !self.finished() {
+            self.step();
+            on_tick(&self.view());
+        }
+        self.result()
+    }
+
+    /// The result so far.
+    pub fn result(&self) -> RunResult {
+        RunResult {
+            reach_times: self.controllers.iter().map(|c| c.reached_at).collect(),
+            final_distance: self
+                .controllers
+                .iter()
+                .map(|c| (self.bodies[c.body].pos - c.dest).length())
+                .collect(),
+            paths: self.paths.clone(),
+            end_time: self.t,
+            calls: self.calls.clone(),
+            events: self.events,
+        }
+    }
+}
+
+/// The trajectory a robot at `pos` (m) with `vel` (m/s) executes for a plan: the planned
+/// trajectory itself when it starts there (the noise-free case, executed exactly as the
+/// paper assumes); otherwise, when the planner started from a measured or assumed state that
+/// differs from the true one, the same plan (intermediate destination, switch time,
+/// destination) generated from the true state, as the robot's own trajectory generation
+/// would do. The robot's motion thus never jumps.
+pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Composed2d {
+    const SAME: f64 = 1e-6;
+    if (plan.start_pos - pos).length() < SAME && (plan.start_vel - vel).length() < SAME {
+        return plan.trajectory;
+    }
+    let rebuilt = match plan.intermediate_destination {
+        None => Traj2d::new(pos, vel, plan.dest, limits).map(Composed2d::single),
+        Some(idest) => Traj2d::new(pos, vel, idest, limits)
+            .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits)),
+    };
+    rebuilt.unwrap_or(plan.trajectory)
+}
+
+/// A standard normal sample (Box-Muller).
+fn gauss(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
