@@ -5,10 +5,10 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 mod bench;
-mod run;
-mod serve;
 mod evaluate;
 mod rate;
+mod run;
+mod serve;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the

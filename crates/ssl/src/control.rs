@@ -107,6 +107,15 @@ pub struct ControlParams {
     /// lower priority (robot id). Off (default): every robot avoids every other one; with it
     /// on, robots of one team crossing another team touched in our closed-loop tests.
     pub priority_map: bool,
+    /// Margin (m) added to two robot radii around an opponent. Opponents are driven by
+    /// someone else and seen through noisy, delayed vision: default 0.03.
+    pub opponent_margin: f64,
+    /// Acceleration of the opponents' motion model (m/s^2), default 2.
+    pub opponent_acc: f64,
+    /// Horizon of the opponents' motion model (s), default 0.5.
+    pub opponent_horizon: f64,
+    /// Constant margin (m) around our own robots' trajectories, default 0.03.
+    pub own_margin: f64,
     /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
     pub parallel: bool,
     /// Planner parameters.
@@ -130,6 +139,10 @@ impl Default for ControlParams {
             arrive_distance: 0.05,
             arrive_speed: 0.25,
             priority_map: false,
+            opponent_margin: 0.03,
+            opponent_acc: 2.0,
+            opponent_horizon: 0.5,
+            own_margin: 0.03,
             parallel: true,
             planner: PlannerParams::default(),
             ball: BallModel::default(),
@@ -271,7 +284,11 @@ impl Controller {
         }
         for r in &world.robots {
             if r.team != self.team {
-                o.push(OpponentObstacle::new(r.pos, r.vel));
+                let mut ob = OpponentObstacle::new(r.pos, r.vel);
+                ob.radius = 2.0 * sslplan_world::ROBOT_RADIUS + self.params.opponent_margin;
+                ob.acc = self.params.opponent_acc;
+                ob.horizon = self.params.opponent_horizon;
+                o.push(ob);
                 continue;
             }
             // Our robots: by their planned trajectory where we have one, else standing.
@@ -282,14 +299,19 @@ impl Controller {
                 .and_then(|s| s.plan);
             match planned {
                 Some((traj, t0)) => {
-                    let ob = OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0));
+                    let mut ob = OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0));
+                    ob.margin_base = self.params.own_margin;
                     o.push(if self.params.priority_map {
                         ob.with_priority(sslplan_planner::default_priority(r.id))
                     } else {
                         ob
                     })
                 }
-                None => o.push(OwnRobotObstacle::standing(r.id, r.pos)),
+                None => {
+                    let mut ob = OwnRobotObstacle::standing(r.id, r.pos);
+                    ob.margin_base = self.params.own_margin;
+                    o.push(ob)
+                }
             }
         }
     }
