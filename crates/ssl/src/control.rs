@@ -103,6 +103,21 @@ pub struct ControlParams {
     pub arrive_distance: f64,
     /// See `arrive_distance`.
     pub arrive_speed: f64,
+    /// Use the priority map (section 2.6): a robot neglects our planner-controlled robots of
+    /// lower priority (robot id). Off (default): every robot avoids every other one; with it
+    /// on, robots of one team crossing another team touched in our closed-loop tests.
+    pub priority_map: bool,
+    /// Margin (m) added to two robot radii around an opponent. Opponents are driven by
+    /// someone else and seen through noisy, delayed vision: default 0.03.
+    pub opponent_margin: f64,
+    /// Acceleration of the opponents' motion model (m/s^2), default 2.
+    pub opponent_acc: f64,
+    /// Horizon of the opponents' motion model (s), default 0.5.
+    pub opponent_horizon: f64,
+    /// Constant margin (m) around our own robots' trajectories, default 0.03.
+    pub own_margin: f64,
+    /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
+    pub parallel: bool,
     /// Planner parameters.
     pub planner: PlannerParams,
     /// Ball model for the ball obstacle.
@@ -123,6 +138,12 @@ impl Default for ControlParams {
             orientation_gain: 2.0,
             arrive_distance: 0.05,
             arrive_speed: 0.25,
+            priority_map: false,
+            opponent_margin: 0.03,
+            opponent_acc: 2.0,
+            opponent_horizon: 0.5,
+            own_margin: 0.03,
+            parallel: true,
             planner: PlannerParams::default(),
             ball: BallModel::default(),
         }
@@ -263,7 +284,11 @@ impl Controller {
         }
         for r in &world.robots {
             if r.team != self.team {
-                o.push(OpponentObstacle::new(r.pos, r.vel));
+                let mut ob = OpponentObstacle::new(r.pos, r.vel);
+                ob.radius = 2.0 * sslplan_world::ROBOT_RADIUS + self.params.opponent_margin;
+                ob.acc = self.params.opponent_acc;
+                ob.horizon = self.params.opponent_horizon;
+                o.push(ob);
                 continue;
             }
             // Our robots: by their planned trajectory where we have one, else standing.
@@ -273,11 +298,20 @@ impl Controller {
                 .find(|s| s.id == r.id && self.targets.contains_key(&s.id))
                 .and_then(|s| s.plan);
             match planned {
-                Some((traj, t0)) => o.push(
-                    OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0))
-                        .with_priority(sslplan_planner::default_priority(r.id)),
-                ),
-                None => o.push(OwnRobotObstacle::standing(r.id, r.pos)),
+                Some((traj, t0)) => {
+                    let mut ob = OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0));
+                    ob.margin_base = self.params.own_margin;
+                    o.push(if self.params.priority_map {
+                        ob.with_priority(sslplan_planner::default_priority(r.id))
+                    } else {
+                        ob
+                    })
+                }
+                None => {
+                    let mut ob = OwnRobotObstacle::standing(r.id, r.pos);
+                    ob.margin_base = self.params.own_margin;
+                    o.push(ob)
+                }
             }
         }
     }
@@ -338,20 +372,22 @@ impl Controller {
                 })
             })
             .collect();
-        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = jobs
-            .par_iter_mut()
-            .map(|j| {
-                follow(
-                    &params,
-                    &mut j.state.planner,
-                    &j.req,
-                    obstacles,
-                    j.target_orientation,
-                    j.orientation,
-                    j.measured,
-                )
-            })
-            .collect();
+        let plan_one = |j: &mut Job<'_>| {
+            follow(
+                &params,
+                &mut j.state.planner,
+                &j.req,
+                obstacles,
+                j.target_orientation,
+                j.orientation,
+                j.measured,
+            )
+        };
+        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = if params.parallel {
+            jobs.par_iter_mut().map(plan_one).collect()
+        } else {
+            jobs.iter_mut().map(plan_one).collect()
+        };
         for (j, (cmd, plan, verdict)) in jobs.iter_mut().zip(results) {
             j.state.plan = plan.map(|p| (p, now));
             match verdict {
