@@ -67,6 +67,10 @@ struct Report {
     trajectories_per_second: f64,
     ns_per_sample: f64,
     ns_per_composition: f64,
+    /// Median over single 2D generations (TSC-timed; robust to preemption), if available.
+    ns_per_2d_median_single: Option<f64>,
+    /// Median over single 1D generations, likewise.
+    ns_per_1d_median_single: Option<f64>,
     /// Baseline in the same run: 2D by plain 60-step bisection over alpha.
     ns_per_2d_bisection: f64,
     bisection_requests: usize,
@@ -158,6 +162,43 @@ impl Stopwatch {
     }
 }
 
+/// Median time of single calls (ns): each call of `f(i)` for `i` in `0..n` is timed alone
+/// with the time-stamp counter, minus the median overhead of timing nothing, and the
+/// counter is calibrated against the wall clock. Preemption hits few single calls, so the
+/// median is robust on a busy machine. `None` where there is no invariant TSC (non-x86_64).
+#[cfg(target_arch = "x86_64")]
+fn median_single_ns(n: usize, mut f: impl FnMut(usize)) -> Option<f64> {
+    use std::arch::x86_64::{__rdtscp, _rdtsc};
+    let ticks = |f: &mut dyn FnMut()| {
+        let mut aux = 0u32;
+        // SAFETY: rdtsc/rdtscp only read the time-stamp counter (x86_64 always has it).
+        let t0 = unsafe { _rdtsc() };
+        f();
+        // SAFETY: as above; rdtscp waits for the call's instructions to finish.
+        let t1 = unsafe { __rdtscp(&mut aux) };
+        t1.wrapping_sub(t0)
+    };
+    let median_of = |mut v: Vec<u64>| {
+        v.sort_unstable();
+        v[v.len() / 2]
+    };
+    let overhead = median_of((0..n.min(10_000)).map(|_| ticks(&mut || ())).collect());
+    let wall = Instant::now();
+    // SAFETY: reads the time-stamp counter.
+    let tsc0 = unsafe { _rdtsc() };
+    let per_call: Vec<u64> = (0..n).map(|i| ticks(&mut || f(i))).collect();
+    // SAFETY: reads the time-stamp counter.
+    let tsc1 = unsafe { _rdtsc() };
+    let ns_per_tick = wall.elapsed().as_secs_f64() * 1e9 / tsc1.wrapping_sub(tsc0) as f64;
+    let median = median_of(per_call).saturating_sub(overhead);
+    Some(median as f64 * ns_per_tick)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn median_single_ns(_n: usize, _f: impl FnMut(usize)) -> Option<f64> {
+    None
+}
+
 fn ns_per(ops: usize, start: Stopwatch) -> f64 {
     start.elapsed_ns() / ops as f64
 }
@@ -245,6 +286,14 @@ fn traj(a: TrajArgs) -> Result<()> {
         }
         ns_per(n, start)
     });
+    let ns_per_2d_median_single = median_single_ns(n, |i| {
+        let r = &reqs[i];
+        black_box(Traj2d::new(black_box(r.s0), r.v0, r.s1, limits)).ok();
+    });
+    let ns_per_1d_median_single = median_single_ns(n, |i| {
+        let r = &reqs[i];
+        black_box(Traj1d::new(black_box(r.s0.x), r.v0.x, r.s1.x, limits)).ok();
+    });
     let nb = (n / 20).clamp(1, n);
     let ns_per_2d_bisection = median(a.reps, || {
         let start = Stopwatch::start();
@@ -282,6 +331,8 @@ fn traj(a: TrajArgs) -> Result<()> {
         trajectories_per_second: 1e9 / ns_per_2d,
         ns_per_sample,
         ns_per_composition,
+        ns_per_2d_median_single,
+        ns_per_1d_median_single,
         ns_per_2d_bisection,
         bisection_requests: nb,
         max_sync_error_s,
@@ -305,6 +356,14 @@ fn traj(a: TrajArgs) -> Result<()> {
             report.bisection_requests,
             report.ns_per_2d_bisection / report.ns_per_2d
         );
+        if let (Some(m2), Some(m1)) = (
+            report.ns_per_2d_median_single,
+            report.ns_per_1d_median_single,
+        ) {
+            println!(
+                "  median single call       {m2:8.1} ns 2D, {m1:.1} ns 1D (time-stamp counter)"
+            );
+        }
         println!("  sample (2D state)        {:8.1} ns", report.ns_per_sample);
         println!(
             "  composition              {:8.1} ns",
