@@ -29,7 +29,19 @@ impl Composed2d {
     /// [`crate::OVERSPEED_CLAMP`] is scaled down to `vmax` (then the velocity jumps by that
     /// much at `t_switch`; the position is always continuous).
     ///
-    /// Errors: `t_switch` or `dest` NaN or infinite, invalid limits, or overflow.
+    /// Errors: `t_switch` or `dest` NaN or infinite, `dest` beyond
+    /// [`crate::MAX_MAGNITUDE`], or invalid limits.
+    ///
+    /// ```
+    /// use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj2d};
+    /// let l = Limits::new(3.0, 3.0)?;
+    /// let a = Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::new(4.0, 0.0), l)?;
+    /// // Follow A for 0.8 s, then head for (2, 2) from A's state at that time.
+    /// let c = Composed2d::new(a, 0.8, DVec2::new(2.0, 2.0), l)?;
+    /// assert_eq!(c.position(0.8), a.position(0.8));
+    /// assert_eq!(c.position(c.total_time()), DVec2::new(2.0, 2.0));
+    /// # Ok::<(), sslplan_trajectory::TrajError>(())
+    /// ```
     pub fn new(
         first: Traj2d,
         t_switch: f64,

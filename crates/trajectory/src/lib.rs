@@ -9,6 +9,9 @@
 //!   the first one's state at `t_switch`.
 //!
 //! Everything is in SI units (m, s, rad, f64), allocation-free and `no_std` (math via `libm`).
+//! Bad input (NaN, infinities, limits not > 0, magnitudes beyond [`MAX_MAGNITUDE`] or limits
+//! outside [[`MIN_LIMIT`], [`MAX_LIMIT`]], where the arithmetic could overflow) gives a
+//! [`TrajError`]; nothing panics and no trajectory holds a NaN.
 //!
 //! ```
 //! use sslplan_trajectory::{Limits, Traj2d};

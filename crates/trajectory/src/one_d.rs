@@ -50,7 +50,7 @@ impl Traj1d {
     /// `s1` (m). An initial speed above `vmax` by less than [`OVERSPEED_CLAMP`] is clamped to
     /// `vmax`; a larger one is braked down at `amax` first.
     ///
-    /// Errors: any input NaN or infinite, or invalid limits.
+    /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new(s0: f64, v0: f64, s1: f64, limits: Limits) -> Result<Self, TrajError> {
         check_finite("s0", s0)?;
         check_finite("v0", v0)?;
@@ -66,7 +66,7 @@ impl Traj1d {
     /// down at `amax` first. This is what each axis of a [`crate::Traj2d`] does with its
     /// share of the limits.
     ///
-    /// Errors: any input NaN or infinite, or invalid limits.
+    /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new_unclamped(s0: f64, v0: f64, s1: f64, limits: Limits) -> Result<Self, TrajError> {
         check_finite("s0", s0)?;
         check_finite("v0", v0)?;

@@ -28,7 +28,17 @@ pub struct TrajOrientation {
 
 impl TrajOrientation {
     /// From orientation `s0` (rad) and angular velocity `v0` (rad/s) to rest at `s1` (rad),
-    /// the short way round, with angular limits (rad/s, rad/s^2).
+    /// the short way round, with angular limits (rad/s, rad/s^2). The angles may be any
+    /// finite number; `v0` is limited like a 1D velocity.
+    ///
+    /// ```
+    /// use sslplan_trajectory::{Limits, TrajOrientation};
+    /// // From 3 rad to -3 rad: 0.28 rad forwards through pi, not 6 rad backwards.
+    /// let t = TrajOrientation::new(3.0, 0.0, -3.0, Limits::new(10.0, 20.0)?)?;
+    /// assert!(t.velocity(0.5 * t.total_time()) > 0.0);
+    /// assert!((t.position(t.total_time()) + 3.0).abs() < 1e-12);
+    /// # Ok::<(), sslplan_trajectory::TrajError>(())
+    /// ```
     pub fn new(s0: f64, v0: f64, s1: f64, limits: Limits) -> Result<Self, TrajError> {
         check_finite_any("s0", s0)?;
         check_finite_any("s1", s1)?;

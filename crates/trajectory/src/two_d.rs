@@ -96,8 +96,7 @@ impl Traj2d {
     /// An initial speed above `vmax` by less than [`OVERSPEED_CLAMP`] is scaled down to
     /// `vmax`.
     ///
-    /// Errors: any input NaN or infinite, invalid limits, or numbers so extreme that the
-    /// trajectory overflows.
+    /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new(s0: DVec2, v0: DVec2, s1: DVec2, limits: Limits) -> Result<Self, TrajError> {
         check_finite("s0.x", s0.x)?;
         check_finite("s0.y", s0.y)?;
