@@ -499,6 +499,10 @@ impl Sync {
             let mid = libm::sqrt(l.tan * r.tan);
             let x_falls = inside(x_dip, mid);
             let y_rises = inside(y_dip, mid);
+            if x_falls == y_rises && known.is_some_and(|k| k.tan >= l.tan && k.tan <= r.tan) {
+                // A monotone piece has one root at most: the known one, already counted.
+                continue;
+            }
             let found = if x_falls == y_rises {
                 // Monotone: increasing when neither dips, decreasing when both do.
                 let rising = !x_falls;
@@ -512,7 +516,15 @@ impl Sync {
                 } else if gr.abs() <= SYNC_TOL {
                     Some(r)
                 } else if gl < 0.0 && gr > 0.0 {
-                    Some(self.solve_monotone(l.tan, r.tan, guess, rising, false))
+                    // Start at the guess if it lies here, else one Newton step from the
+                    // end nearer to the root.
+                    let start = if guess > l.tan && guess < r.tan {
+                        guess
+                    } else {
+                        let e = if gl.abs() <= gr.abs() { &l } else { &r };
+                        e.tan * exp_step(e.nz, e.nd)
+                    };
+                    Some(self.solve_monotone(l.tan, r.tan, start, rising, false))
                 } else {
                     None
                 }
