@@ -159,6 +159,56 @@ fn bisection_2d(s0: DVec2, v0: DVec2, s1: DVec2, l: Limits) -> f64 {
     tx.max(ty)
 }
 
+/// The fastest synchronized split by brute force: the time difference on a dense grid of
+/// alpha, every sign change refined by bisection, the root with the shortest total time.
+/// Returns that total time, or None when there is no sign change.
+fn fastest_root_2d(s0: DVec2, v0: DVec2, s1: DVec2, l: Limits, grid: usize) -> Option<f64> {
+    let axis = |s0: f64, v0: f64, s1: f64, share: f64| {
+        let share = share.max(1e-12);
+        Traj1d::new_unclamped(
+            s0,
+            v0,
+            s1,
+            Limits::new(l.vmax * share, l.amax * share).unwrap(),
+        )
+        .unwrap()
+        .total_time()
+    };
+    let times = |alpha: f64| {
+        (
+            axis(s0.x, v0.x, s1.x, alpha.cos()),
+            axis(s0.y, v0.y, s1.y, alpha.sin()),
+        )
+    };
+    let diff = |alpha: f64| {
+        let (tx, ty) = times(alpha);
+        tx - ty
+    };
+    let mut best: Option<f64> = None;
+    let mut prev = (0.0, diff(0.0));
+    for i in 1..=grid {
+        let a = FRAC_PI_2 * i as f64 / grid as f64;
+        let d = diff(a);
+        if (prev.1 <= 0.0) != (d <= 0.0) {
+            let (mut lo, mut hi) = (prev.0, a);
+            let rising = prev.1 < d;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if (diff(mid) > 0.0) == rising {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let (tx, ty) = times(0.5 * (lo + hi));
+            let total = tx.max(ty);
+            best = Some(best.map_or(total, |b: f64| b.min(total)));
+        }
+        prev = (a, d);
+    }
+    best
+}
+
 fn clamp_2d(v0: DVec2, vmax: f64) -> DVec2 {
     let s = v0.length();
     if s > vmax && s < vmax + OVERSPEED_CLAMP {
@@ -251,6 +301,19 @@ proptest! {
             let fy = common::min_time_1d(s1.y - s0.y, v.y, l.vmax, l.amax);
             prop_assert!(t.total_time() >= fx.max(fy) - 1e-7 * (1.0 + fx.max(fy)),
                 "total {} below single-axis {} / {}", t.total_time(), fx, fy);
+        }
+    }
+
+    /// Several roots: never slower than the fastest root a dense scan finds.
+    #[test]
+    fn two_d_fastest_root(
+        sx in coord(), sy in coord(), vx in vel(), vy in vel(), tx in coord(), ty in coord(),
+        l in limits(),
+    ) {
+        let (s0, v0, s1) = (DVec2::new(sx, sy), DVec2::new(vx, vy), DVec2::new(tx, ty));
+        let t = Traj2d::new(s0, v0, s1, l).unwrap();
+        if let Some(best) = fastest_root_2d(s0, clamp_2d(v0, l.vmax), s1, l, 400) {
+            prop_assert!(t.total_time() <= best + 1e-6, "total {} > fastest root {}", t.total_time(), best);
         }
     }
 
@@ -401,6 +464,28 @@ fn bad_input_is_an_error() {
     ));
     assert!(Limits::new(1e300, 1.0).is_err());
     assert!(Limits::new(1.0, 1e-300).is_err());
+}
+
+/// A case with two roots found by the benchmark: the Newton root at tan alpha ~ 14.1
+/// (4.1805 s) and a faster one past the x axis's dip at tan alpha ~ 27.5 (4.1740 s).
+#[test]
+fn two_roots_the_faster_wins() {
+    let l = Limits::new(3.0, 3.0).unwrap();
+    let (s0, v0, s1) = (
+        DVec2::new(-0.18853528015592858, -2.019652607916864),
+        DVec2::new(-0.44489585719819175, -2.600140576941484),
+        DVec2::new(-1.0957539691709428, 3.7682391636109003),
+    );
+    let t = Traj2d::new(s0, v0, s1, l).unwrap();
+    let best = fastest_root_2d(s0, v0, s1, l, 4000).unwrap();
+    assert!(
+        (t.total_time() - best).abs() < 1e-6,
+        "{} vs {}",
+        t.total_time(),
+        best
+    );
+    assert!(t.total_time() < 4.178, "{}", t.total_time());
+    assert!((t.x().total_time() - t.y().total_time()).abs() < 1e-6);
 }
 
 #[test]
