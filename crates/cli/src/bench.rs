@@ -264,11 +264,21 @@ fn traj(a: TrajArgs) -> Result<()> {
         }
         ns_per(n, start)
     });
+    // Sampling reads one time fraction per sample from a table that stays in cache (like a
+    // planner stepping through trajectories it holds), not from the 56-byte requests, which
+    // would make this a memory bandwidth test.
+    const FRACS: usize = 1 << 16;
+    let fracs: Vec<f64> = reqs
+        .iter()
+        .cycle()
+        .take(FRACS)
+        .map(|r| r.frac * 1.1)
+        .collect();
     let ns_per_sample = median(a.reps, || {
         let start = Stopwatch::start();
-        for (i, r) in reqs.iter().enumerate() {
+        for i in 0..n {
             let t = &pool[i % POOL];
-            black_box(t.state(black_box(r.frac * 1.1 * t.total_time())));
+            black_box(t.state(black_box(fracs[i % FRACS] * t.total_time())));
         }
         ns_per(n, start)
     });
