@@ -118,6 +118,8 @@ mod tests {
         #[test]
         fn time_1d_matches_a_simulation(s0 in -3.0..3.0f64, v0 in -2.0..2.0f64,
                                         s1 in -3.0..3.0f64) {
+            // Away from the target: near it the simulation's stopping test is ambiguous.
+            prop_assume!((s1 - s0).abs() > 0.2);
             let (vmax, amax) = (2.5, 3.0);
             let sim = simulated_time(s0, v0, s1, vmax, amax);
             prop_assert!((time_1d(s0, v0, s1, vmax, amax) - sim).abs() < 0.02,
