@@ -21,7 +21,10 @@ pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
         ROBOT_RADIUS,
     ));
     if let Some(d) = c.defense_area {
-        set.push(DefenseAreaObstacle::new(d));
+        set.push(DefenseAreaObstacle::with_margin(
+            d,
+            env("DEF_MARGIN", DefenseAreaObstacle::DEFAULT_MARGIN),
+        ));
     }
     for r in c.robots.iter().skip(1) {
         match r.side {
