@@ -7,6 +7,8 @@ use clap::{Parser, Subcommand};
 mod bench;
 mod evaluate;
 mod rate;
+mod run;
+mod serve;
 mod traj;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
@@ -24,6 +26,11 @@ enum Command {
     Traj(traj::Args),
     /// Benchmarks (`sslplan bench traj`).
     Bench(bench::Args),
+    /// The built-in simulator (`sslplan sim serve`: a network peer speaking the league's
+    /// protocols).
+    Sim(serve::SimArgs),
+    /// The AI: vision and referee in, robot commands out, 100 Hz control loop.
+    Run(run::Args),
     /// The paper's evaluation on the built-in simulator: `random` (1000 crowded
     /// constellations), `wall`, `rows` (16 vs 16) or a scenario file.
     Evaluate(evaluate::Args),
@@ -36,6 +43,8 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Traj(a) => traj::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Sim(a) => serve::run(a),
+        Command::Run(a) => run::run(a),
         Command::Evaluate(a) => evaluate::run(a),
         Command::Rate(a) => rate::run(a),
     }
