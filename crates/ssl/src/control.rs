@@ -110,7 +110,8 @@ pub struct ControlParams {
     /// Margin (m) added to two robot radii around an opponent. Opponents are driven by
     /// someone else and seen through noisy, delayed vision: default 0.03.
     pub opponent_margin: f64,
-    /// Acceleration of the opponents' motion model (m/s^2), default 2.
+    /// Acceleration of the opponents' motion model (m/s^2), default 1 (2 gave more crashes
+    /// when both teams cross: the grown circles swallow the robot and hide the real one).
     pub opponent_acc: f64,
     /// Horizon of the opponents' motion model (s), default 0.5.
     pub opponent_horizon: f64,
@@ -133,14 +134,14 @@ impl Default for ControlParams {
                 vmax: 6.0,
                 amax: 15.0,
             },
-            lookahead: 0.02,
+            lookahead: 0.03,
             position_gain: 2.0,
             orientation_gain: 2.0,
             arrive_distance: 0.05,
             arrive_speed: 0.25,
             priority_map: false,
             opponent_margin: 0.03,
-            opponent_acc: 2.0,
+            opponent_acc: 1.0,
             opponent_horizon: 0.5,
             own_margin: 0.03,
             parallel: true,

@@ -285,8 +285,8 @@ fn probe(sock: &UdpSocket, target: SocketAddrV4, protocol: Protocol) -> Result<(
     }
 }
 
-/// Contacts in the filtered world: pairs closer than two robot radii (minus 1 cm for
-/// noise), counted once per contact, a crash when they close faster than 1.5 m/s.
+/// Contacts in the filtered world: pairs closer than two robot radii, counted once per
+/// contact, a crash when they close faster than 1.5 m/s.
 #[derive(Debug, Default)]
 struct ContactWatch {
     in_contact: Vec<((Team, RobotId), (Team, RobotId))>,
@@ -302,7 +302,7 @@ impl ContactWatch {
             for b in &w.robots[i + 1..] {
                 let d = b.pos - a.pos;
                 let dist = d.length();
-                if dist >= 2.0 * ROBOT_RADIUS - 0.01 {
+                if dist >= 2.0 * ROBOT_RADIUS {
                     continue;
                 }
                 let key = ((a.team, a.id), (b.team, b.id));

@@ -82,6 +82,8 @@ pub struct ServeSummary {
     pub sim_time: f64,
     /// Robot-robot contacts and crashes.
     pub contacts: ContactStats,
+    /// The first contacts (at most 256).
+    pub contact_log: Vec<crate::peer_sim::ContactEvent>,
     /// Time between the starts of consecutive vision frames (wall clock).
     pub frame_interval: crate::runner::Quantiles,
 }
@@ -256,6 +258,7 @@ impl Server {
         }
         out.sim_time = self.sim.time;
         out.contacts = self.sim.contact_stats();
+        out.contact_log = self.sim.contact_log.clone();
         out.frame_interval = crate::runner::Quantiles::of(&mut intervals);
         out
     }

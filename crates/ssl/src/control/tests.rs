@@ -162,25 +162,48 @@ fn stop_limits_speed_and_keeps_away_from_the_ball() {
 }
 
 /// Runs both teams against the in-process peer simulator for `seconds`; returns the sim.
+/// Test-only overrides for the parameter study [`tune_crossing`] (unset in CI).
+fn envf(k: &str) -> Option<f64> {
+    std::env::var(k).ok().and_then(|d| d.parse().ok())
+}
+
+fn test_params() -> ControlParams {
+    let mut p = ControlParams::default();
+    if let Some(v) = envf("LA") {
+        p.lookahead = v;
+    }
+    if let Some(v) = envf("OH") {
+        p.opponent_horizon = v;
+    }
+    if let Some(v) = envf("OA") {
+        p.opponent_acc = v;
+    }
+    if let Some(v) = envf("OM") {
+        p.opponent_margin = v;
+    }
+    if let Some(v) = envf("VMAX") {
+        p.limits.vmax = v;
+    }
+    p
+}
+
+/// `delay`: commands reach the simulator this many 10 ms frames late (0: at once), as over
+/// the network.
 fn closed_loop(
     div: Division,
     teams: &[Team],
     seconds: f64,
+    delay: usize,
 ) -> (PeerSim, Vec<Controller>, WorldState) {
-    let cfg = PeerSimConfig::new(div);
+    let mut queue: std::collections::VecDeque<(Team, Vec<RobotCmd>)> = Default::default();
+    let mut cfg = PeerSimConfig::new(div);
+    cfg.seed = envf("SEED").map(|s| s as u64).unwrap_or(1);
     let mut sim = PeerSim::new(cfg);
     let field = *sim.field();
     let ids: Vec<RobotId> = (0..cfg.robots_per_team).collect();
     let mut ctl: Vec<Controller> = teams
         .iter()
-        .map(|&t| {
-            Controller::new(
-                t,
-                field,
-                ControlParams::default(),
-                rows_targets(t, &field, &ids),
-            )
-        })
+        .map(|&t| Controller::new(t, field, test_params(), rows_targets(t, &field, &ids)))
         .collect();
     let mut filter = VisionFilter::new(FilterParams::default());
     let mut world = WorldState::default();
@@ -194,16 +217,21 @@ fn closed_loop(
                 .unwrap();
             filter.add_frame(&d);
         }
-        filter.world_at(sim.time, &mut world);
+        let comp = envf("COMP").unwrap_or(0.0);
+        filter.world_at(sim.time + comp, &mut world);
         for c in &mut ctl {
             c.cycle(
                 &world,
-                sim.time,
+                sim.time + comp,
                 RefCommand::Play(3),
                 Override::None,
                 &mut out,
             );
-            sim.apply_commands(c.team(), &out);
+            queue.push_back((c.team(), out.clone()));
+        }
+        while queue.len() > delay * teams.len() {
+            let (team, cmds) = queue.pop_front().unwrap();
+            sim.apply_commands(team, &cmds);
         }
         for _ in 0..5 {
             sim.step(0.002);
@@ -215,7 +243,7 @@ fn closed_loop(
 
 #[test]
 fn closed_loop_rows_division_b_both_teams_cross_without_crash() {
-    let (sim, ctl, world) = closed_loop(Division::DivisionB, &[Team::Blue, Team::Yellow], 8.0);
+    let (sim, ctl, world) = closed_loop(Division::DivisionB, &[Team::Blue, Team::Yellow], 8.0, 0);
     for c in &ctl {
         for (&id, t) in c.targets() {
             // Judged on the simulator's true state, and on the filtered world.
@@ -241,7 +269,7 @@ fn closed_loop_rows_division_b_both_teams_cross_without_crash() {
 
 #[test]
 fn closed_loop_rows_division_b_blue_through_standing_yellow_without_crash() {
-    let (sim, ctl, _world) = closed_loop(Division::DivisionB, &[Team::Blue], 8.0);
+    let (sim, ctl, _world) = closed_loop(Division::DivisionB, &[Team::Blue], 8.0, 0);
     for (&id, t) in ctl[0].targets() {
         let r = sim
             .robots
@@ -258,7 +286,7 @@ fn closed_loop_rows_division_b_blue_through_standing_yellow_without_crash() {
 
 #[test]
 fn closed_loop_rows_division_a_both_teams_cross_without_crash() {
-    let (sim, ctl, world) = closed_loop(Division::DivisionA, &[Team::Blue, Team::Yellow], 10.0);
+    let (sim, ctl, world) = closed_loop(Division::DivisionA, &[Team::Blue, Team::Yellow], 10.0, 1);
     for c in &ctl {
         for (&id, t) in c.targets() {
             let r = sim
@@ -274,4 +302,38 @@ fn closed_loop_rows_division_a_both_teams_cross_without_crash() {
         }
     }
     assert_eq!(sim.contact_stats().crashes, 0, "{:?}", sim.contact_log);
+}
+
+#[test]
+#[ignore = "parameter study, prints crash counts"]
+fn tune_crossing() {
+    let mut crashes = 0;
+    let mut contacts = 0;
+    let mut unreached = 0;
+    for delay in [1, 2] {
+        for seed in 1..=3 {
+            std::env::set_var("SEED", seed.to_string());
+            let (sim, ctl, _) = closed_loop(
+                Division::DivisionA,
+                &[Team::Blue, Team::Yellow],
+                10.0,
+                delay,
+            );
+            crashes += sim.contact_stats().crashes;
+            contacts += sim.contact_stats().contacts;
+            for c in &ctl {
+                for (&id, t) in c.targets() {
+                    let r = sim
+                        .robots
+                        .iter()
+                        .find(|r| r.team == c.team() && r.id == id)
+                        .unwrap();
+                    if (r.pos - t.pos()).length() > 0.05 {
+                        unreached += 1;
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("TUNE crashes {crashes} contacts {contacts} unreached {unreached}");
 }
