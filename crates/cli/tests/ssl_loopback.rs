@@ -194,3 +194,25 @@ fn grsim_legacy_commands_drive_the_robots() {
     assert!(serve_summary.commands_applied > 300, "{serve_summary:?}");
     assert_eq!(serve_summary.contacts.crashes, 0);
 }
+
+#[test]
+fn vision_loss_brakes_every_robot() {
+    let base = 42_190u16;
+    let mut scfg = serve_cfg(base);
+    // The simulator stops publishing after 1.5 s; the AI runs on for another second.
+    scfg.duration = Some(1.5);
+    let server = Server::bind(scfg).unwrap();
+    let never_sim = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = never_sim.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let mut cfg = run_cfg(Team::Blue, base, None);
+    cfg.duration = Some(2.5);
+    let never = AtomicBool::new(false);
+    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
+    sim_thread.join().unwrap();
+    // About 0.8 s of cycles without vision after the 0.2 s timeout, one per 12.5 ms.
+    assert!(summary.vision_timeout_cycles >= 30, "{summary:?}");
+    assert!(summary.cycles > summary.vision_timeout_cycles);
+}

@@ -677,3 +677,50 @@ fn handle_vision(
     filter.add_frame(&d);
     Some(Some(d.t_capture))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_by_nearest_rank() {
+        // 1..=200 ms: median rank 100, p99 rank 198.
+        let mut v: Vec<f64> = (1..=200).rev().map(|k| k as f64 / 1000.0).collect();
+        let q = Quantiles::of(&mut v);
+        assert_eq!(q.count, 200);
+        assert!((q.median_ms - 100.0).abs() < 1e-9);
+        assert!((q.p99_ms - 198.0).abs() < 1e-9);
+        assert!((q.max_ms - 200.0).abs() < 1e-9);
+        assert_eq!(Quantiles::of(&mut []), Quantiles::default());
+    }
+
+    #[test]
+    fn filtered_contacts_counted_once_and_crash_by_closing_speed() {
+        let robot = |team, id, x: f64, vx: f64| crate::filter::TrackedRobot {
+            team,
+            id,
+            pos: glam::DVec2::new(x, 0.0),
+            vel: glam::DVec2::new(vx, 0.0),
+            orientation: 0.0,
+            angular_vel: 0.0,
+            last_seen: 0.0,
+        };
+        let mut w = ContactWatch::default();
+        let mut world = WorldState::default();
+        // 0.17 m apart (< 0.18), closing at 2 m/s: one contact, one crash.
+        world.robots = vec![
+            robot(Team::Blue, 1, 0.0, 1.0),
+            robot(Team::Yellow, 2, 0.17, -1.0),
+        ];
+        w.observe(&world);
+        w.observe(&world);
+        assert_eq!((w.contacts, w.crashes), (1, 1));
+        // Apart, then touching again slowly: a second contact, no crash.
+        world.robots[1].pos.x = 0.5;
+        w.observe(&world);
+        world.robots[1] = robot(Team::Yellow, 2, 0.175, 0.0);
+        world.robots[0].vel.x = 0.2;
+        w.observe(&world);
+        assert_eq!((w.contacts, w.crashes), (2, 1));
+    }
+}
