@@ -706,12 +706,14 @@ mod tests {
             last_seen: 0.0,
         };
         let mut w = ContactWatch::default();
-        let mut world = WorldState::default();
         // 0.17 m apart (< 0.18), closing at 2 m/s: one contact, one crash.
-        world.robots = vec![
-            robot(Team::Blue, 1, 0.0, 1.0),
-            robot(Team::Yellow, 2, 0.17, -1.0),
-        ];
+        let mut world = WorldState {
+            robots: vec![
+                robot(Team::Blue, 1, 0.0, 1.0),
+                robot(Team::Yellow, 2, 0.17, -1.0),
+            ],
+            ..Default::default()
+        };
         w.observe(&world);
         w.observe(&world);
         assert_eq!((w.contacts, w.crashes), (1, 1));
