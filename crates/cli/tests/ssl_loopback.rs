@@ -216,3 +216,38 @@ fn vision_loss_brakes_every_robot() {
     assert!(summary.vision_timeout_cycles >= 30, "{summary:?}");
     assert!(summary.cycles > summary.vision_timeout_cycles);
 }
+
+#[test]
+fn ctrl_c_stops_run_cleanly_with_a_summary() {
+    let base = 42_210u16;
+    let server = Server::bind(serve_cfg(base)).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = stop.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let json = std::env::temp_dir().join(format!("sslplan-ctrlc-{}.json", std::process::id()));
+    let child = Command::new(env!("CARGO_BIN_EXE_sslplan"))
+        .args(["run", "--team", "blue", "--quiet", "--referee", "none"])
+        .args(["--vision", &format!("224.5.23.2:{base}")])
+        .args(["--sim", &format!("127.0.0.1:{}", base + 2)])
+        .args(["--json", json.to_str().unwrap()])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let serve_summary = sim_thread.join().unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(r["cycles"].as_u64().unwrap() > 50, "{r}");
+    assert!(r["duration_s"].as_f64().unwrap() < 5.0, "{r}");
+    assert!(serve_summary.commands_applied > 0);
+    let _ = std::fs::remove_file(&json);
+}
