@@ -251,3 +251,66 @@ fn ctrl_c_stops_run_cleanly_with_a_summary() {
     assert!(serve_summary.commands_applied > 0);
     let _ = std::fs::remove_file(&json);
 }
+
+#[test]
+fn simulator_control_teleports_over_udp() {
+    let base = 42_230u16;
+    let scfg = serve_cfg(base);
+    let server = Server::bind(scfg).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = stop.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let rx = net::receiver(
+        SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base),
+        Ipv4Addr::LOCALHOST,
+        Some(Duration::from_millis(200)),
+    )
+    .unwrap();
+    let ctl = net::client(SocketAddrV4::new(Ipv4Addr::LOCALHOST, base + 1)).unwrap();
+    ctl.set_read_timeout(Some(Duration::from_millis(500)))
+        .unwrap();
+    let cmd = sslplan_ssl::wire::encode_simulator_command(&sslplan_ssl::wire::SimControl {
+        robots: vec![sslplan_ssl::wire::TeleportRobot {
+            team: Team::Yellow,
+            id: 2,
+            pos: Some(sslplan_world::DVec2::new(-1.25, 0.75)),
+            orientation: Some(1.0),
+            vel: None,
+            angular: None,
+            present: None,
+        }],
+        ..Default::default()
+    });
+    ctl.send(&cmd).unwrap();
+    let mut buf = [0u8; 65_536];
+    // The simulator answers with a SimulatorResponse (no errors).
+    let n = ctl.recv(&mut buf).unwrap();
+    let resp = proto::SimulatorResponse::decode(&buf[..n]).unwrap();
+    assert!(resp.errors.is_empty());
+    // Vision then shows the robot at its new place (mm on the wire, m after decoding).
+    let mut seen = None;
+    for _ in 0..200 {
+        let Ok(n) = rx.recv(&mut buf) else { continue };
+        let Ok(p) = sslplan_ssl::wire::decode_vision(&buf[..n]) else {
+            continue;
+        };
+        if let Some(d) = p.detection {
+            if let Some(r) = d
+                .robots
+                .iter()
+                .find(|r| r.team == Team::Yellow && r.id == 2)
+            {
+                if (r.pos - sslplan_world::DVec2::new(-1.25, 0.75)).length() < 0.02 {
+                    seen = Some(*r);
+                    break;
+                }
+            }
+        }
+    }
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    sim_thread.join().unwrap();
+    let r = seen.expect("teleported robot seen by vision");
+    assert!((r.orientation.unwrap() - 1.0).abs() < 0.05);
+}
