@@ -21,7 +21,10 @@ pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
         ROBOT_RADIUS,
     ));
     if let Some(d) = c.defense_area {
-        set.push(DefenseAreaObstacle::new(d));
+        set.push(DefenseAreaObstacle::with_margin(
+            d,
+            env("DEF_MARGIN", DefenseAreaObstacle::DEFAULT_MARGIN),
+        ));
     }
     for r in c.robots.iter().skip(1) {
         match r.side {
@@ -212,12 +215,18 @@ fn main() {
             None => println!("run {run}: not reached, at {pos:?}"),
         }
     }
-    println!(
-        "{scenario}: {runs} runs, reached {reached}, reach min/avg/max {:.2}/{:.2}/{:.2} s, contacts {contacts}, defense entries {defense_entries}",
-        reach_min,
-        reach_sum / reached.max(1) as f64,
-        reach_max
-    );
+    if reached > 0 {
+        println!(
+            "{scenario}: {runs} runs, reached {reached}, reach min/avg/max {:.2}/{:.2}/{:.2} s, contacts {contacts}, defense entries {defense_entries}",
+            reach_min,
+            reach_sum / reached as f64,
+            reach_max
+        );
+    } else {
+        println!(
+            "{scenario}: {runs} runs, reached 0, contacts {contacts}, defense entries {defense_entries}"
+        );
+    }
     println!(
         "planning per call ({}): avg {:.4} ms, avg of run max {:.3} ms, worst {:.3} ms over {calls} calls; trajectories/call avg {:.1} max {max_trajs}",
         if use_wall { "wall clock" } else { "thread CPU time" },
