@@ -194,3 +194,123 @@ fn grsim_legacy_commands_drive_the_robots() {
     assert!(serve_summary.commands_applied > 300, "{serve_summary:?}");
     assert_eq!(serve_summary.contacts.crashes, 0);
 }
+
+#[test]
+fn vision_loss_brakes_every_robot() {
+    let base = 42_190u16;
+    let mut scfg = serve_cfg(base);
+    // The simulator stops publishing after 1.5 s; the AI runs on for another second.
+    scfg.duration = Some(1.5);
+    let server = Server::bind(scfg).unwrap();
+    let never_sim = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = never_sim.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let mut cfg = run_cfg(Team::Blue, base, None);
+    cfg.duration = Some(2.5);
+    let never = AtomicBool::new(false);
+    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
+    sim_thread.join().unwrap();
+    // About 0.8 s of cycles without vision after the 0.2 s timeout, one per 12.5 ms.
+    assert!(summary.vision_timeout_cycles >= 30, "{summary:?}");
+    assert!(summary.cycles > summary.vision_timeout_cycles);
+}
+
+#[test]
+fn ctrl_c_stops_run_cleanly_with_a_summary() {
+    let base = 42_210u16;
+    let server = Server::bind(serve_cfg(base)).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = stop.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let json = std::env::temp_dir().join(format!("sslplan-ctrlc-{}.json", std::process::id()));
+    let child = Command::new(env!("CARGO_BIN_EXE_sslplan"))
+        .args(["run", "--team", "blue", "--quiet", "--referee", "none"])
+        .args(["--vision", &format!("224.5.23.2:{base}")])
+        .args(["--sim", &format!("127.0.0.1:{}", base + 2)])
+        .args(["--json", json.to_str().unwrap()])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let serve_summary = sim_thread.join().unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(r["cycles"].as_u64().unwrap() > 50, "{r}");
+    assert!(r["duration_s"].as_f64().unwrap() < 5.0, "{r}");
+    assert!(serve_summary.commands_applied > 0);
+    let _ = std::fs::remove_file(&json);
+}
+
+#[test]
+fn simulator_control_teleports_over_udp() {
+    let base = 42_230u16;
+    let scfg = serve_cfg(base);
+    let server = Server::bind(scfg).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let sim_thread = {
+        let stop = stop.clone();
+        std::thread::spawn(move || server.run(&stop))
+    };
+    let rx = net::receiver(
+        SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base),
+        Ipv4Addr::LOCALHOST,
+        Some(Duration::from_millis(200)),
+    )
+    .unwrap();
+    let ctl = net::client(SocketAddrV4::new(Ipv4Addr::LOCALHOST, base + 1)).unwrap();
+    ctl.set_read_timeout(Some(Duration::from_millis(500)))
+        .unwrap();
+    let cmd = sslplan_ssl::wire::encode_simulator_command(&sslplan_ssl::wire::SimControl {
+        robots: vec![sslplan_ssl::wire::TeleportRobot {
+            team: Team::Yellow,
+            id: 2,
+            pos: Some(sslplan_world::DVec2::new(-1.25, 0.75)),
+            orientation: Some(1.0),
+            vel: None,
+            angular: None,
+            present: None,
+        }],
+        ..Default::default()
+    });
+    ctl.send(&cmd).unwrap();
+    let mut buf = [0u8; 65_536];
+    // The simulator answers with a SimulatorResponse (no errors).
+    let n = ctl.recv(&mut buf).unwrap();
+    let resp = proto::SimulatorResponse::decode(&buf[..n]).unwrap();
+    assert!(resp.errors.is_empty());
+    // Vision then shows the robot at its new place (mm on the wire, m after decoding).
+    let mut seen = None;
+    for _ in 0..200 {
+        let Ok(n) = rx.recv(&mut buf) else { continue };
+        let Ok(p) = sslplan_ssl::wire::decode_vision(&buf[..n]) else {
+            continue;
+        };
+        if let Some(d) = p.detection {
+            if let Some(r) = d
+                .robots
+                .iter()
+                .find(|r| r.team == Team::Yellow && r.id == 2)
+            {
+                if (r.pos - sslplan_world::DVec2::new(-1.25, 0.75)).length() < 0.02 {
+                    seen = Some(*r);
+                    break;
+                }
+            }
+        }
+    }
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    sim_thread.join().unwrap();
+    let r = seen.expect("teleported robot seen by vision");
+    assert!((r.orientation.unwrap() - 1.0).abs() < 0.05);
+}
