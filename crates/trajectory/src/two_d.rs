@@ -327,7 +327,7 @@ struct Sync {
 }
 
 impl Sync {
-    #[inline]
+    #[inline(always)]
     fn eval(&self, tan: f64) -> Eval {
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
         let t2 = 1.0 + tan * tan;
@@ -363,6 +363,54 @@ impl Sync {
     fn ty_at(&self, tan: f64) -> f64 {
         let (_, s, _, inv_s) = shares_and_inverses(tan);
         self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l).0
+    }
+
+    /// [`Sync::solve_monotone`] over `[TAN_MIN, TAN_MAX]`, rising, with `fast`, returning
+    /// only `tan`: the same iterates and the same result, without the bookkeeping of full
+    /// evaluations that the verified search needs.
+    #[inline(always)]
+    fn solve_fast(&self, guess: f64) -> f64 {
+        let (mut lo, mut hi) = (TAN_MIN, TAN_MAX);
+        let mut tan = if guess > lo && guess < hi {
+            guess
+        } else {
+            libm::sqrt(lo * hi)
+        };
+        // The evaluation with the smallest |f| so far (the first one to begin with).
+        let (mut best_f, mut best_tan) = (f64::INFINITY, tan);
+        let mut f_old = f64::INFINITY;
+        for it in 0..MAX_ITER {
+            let e = self.eval(tan);
+            let f = e.f();
+            let f_abs = f.abs();
+            if it == 0 || f_abs < best_f {
+                best_f = f_abs;
+                best_tan = tan;
+            }
+            if f_abs <= SYNC_TOL {
+                return tan;
+            }
+            if f < 0.0 {
+                lo = tan;
+            } else {
+                hi = tan;
+            }
+            if hi - lo <= TAN_REL * hi {
+                break;
+            }
+            let newton = tan * exp_step(e.nz, e.nd);
+            let newton_ok = newton > lo && newton < hi && f_abs <= 0.5 * f_old;
+            if newton_ok && f_abs <= SYNC_ACCEPT {
+                return newton;
+            }
+            f_old = f_abs;
+            tan = if newton_ok {
+                newton
+            } else {
+                libm::sqrt(lo * hi)
+            };
+        }
+        best_tan
     }
 
     /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
@@ -659,7 +707,7 @@ fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
         l: InvLimits::new(vmax, amax),
     };
     let guess = first_guess(x, y, &sync.l);
-    sync.solve_monotone(TAN_MIN, TAN_MAX, guess, true, true).tan
+    sync.solve_fast(guess)
 }
 
 /// Where a root's share `k` of one axis lies relative to that axis's dip (module docs).
