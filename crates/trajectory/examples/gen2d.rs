@@ -6,12 +6,13 @@
 //!   compositions inside `run_compose`. Count instructions with
 //!   `valgrind --tool=callgrind --toggle-collect='*run_2d*' target/release/examples/gen2d run`.
 //! * `gen2d dump [N] [wide]`: prints one line per request (total time, both axis times and
-//!   alpha, round-trip exact) to compare two builds; `wide` draws from a wider distribution
+//!   alpha, round-trip exact, and a hash of every part) to compare two builds; `wide` draws from a wider distribution
 //!   (positions in 40 x 40 m, start speed up to 6 m/s, random limits).
+//! * `gen2d dump1d [N] [wide]`: the same for 1D trajectories (the x axes, full limits).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj2d};
+use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d};
 use std::hint::black_box;
 
 #[derive(Clone, Copy)]
@@ -87,8 +88,15 @@ fn main() {
         }
         "dump" => {
             for t in &out {
+                // Every bit of both axes' parts, folded into one number.
+                let mut h: u64 = 0;
+                for p in t.x().parts().iter().chain(t.y().parts()) {
+                    for v in [p.t_start, p.s, p.v, p.a] {
+                        h = (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
+                    }
+                }
                 println!(
-                    "{:?} {:?} {:?} {:?}",
+                    "{:?} {:?} {:?} {:?} {h:016x}",
                     t.total_time(),
                     t.x().total_time(),
                     t.y().total_time(),
@@ -96,6 +104,19 @@ fn main() {
                 );
             }
         }
-        _ => panic!("mode: run or dump"),
+        "dump1d" => {
+            // The x axis of each request as a 1D trajectory with the full limits.
+            for r in &reqs {
+                let t = Traj1d::new(r.s0.x, r.v0.x, r.s1.x, r.limits).unwrap();
+                let mut h: u64 = 0;
+                for p in t.parts() {
+                    for v in [p.t_start, p.s, p.v, p.a] {
+                        h = (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
+                    }
+                }
+                println!("{:?} {h:016x}", t.total_time());
+            }
+        }
+        _ => panic!("mode: run, dump or dump1d"),
     }
 }

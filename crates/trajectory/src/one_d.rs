@@ -102,13 +102,14 @@ impl Traj1d {
     /// [`Traj1d::generate`] writing into `self` (no copy of the parts).
     #[inline]
     pub(crate) fn generate_into(&mut self, s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) {
-        self.n = 0;
         let mut b = Builder {
             traj: self,
             t: 0.0,
             s: s0,
             v: v0,
             inv_amax: 1.0 / amax,
+            n: 0,
+            last_a: 0.0,
         };
         b.solve(s1, vmax, amax);
         b.finish(s1);
@@ -219,7 +220,7 @@ impl Axis {
 
     /// Total time `T(k)` of [`Traj1d::generate`] with the share `k` (> 0) of the limits,
     /// `vmax_k = k vmax`, `amax_k = k amax`, and its derivative `dT/dk`, in closed form
-    /// (same case split as [`Builder::ahead`]). `inv_k = 1 / k`. Returns `(T, dT/dk)` (s).
+    /// (same case split as [`Builder::solve`]). `inv_k = 1 / k`. Returns `(T, dT/dk)` (s).
     #[inline(always)]
     pub(crate) fn time_and_slope(&self, k: f64, inv_k: f64, l: &InvLimits) -> (f64, f64) {
         let vm = k * l.vmax;
@@ -310,24 +311,30 @@ fn rest_to_rest(e: f64, de: f64, inv_k: f64, vm: f64, inv_vm: f64, inv_am: f64) 
     }
 }
 
+/// Builds the parts of a [`Traj1d`]: the state (`t`, `s`, `v`), the number of parts and
+/// the last part's acceleration live in registers until [`Builder::finish`] stores them.
 struct Builder<'a> {
     traj: &'a mut Traj1d,
     t: f64,
     s: f64,
     v: f64,
     inv_amax: f64,
+    /// Parts written so far.
+    n: usize,
+    /// Acceleration of part `n - 1` (unused while `n == 0`).
+    last_a: f64,
 }
 
 impl Builder<'_> {
     /// Appends a part of duration `dt` with acceleration `a`, merging with the previous part
     /// when the acceleration is the same.
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, dt: f64, a: f64) {
         if dt.is_nan() || dt <= 0.0 {
             return;
         }
-        let n = self.traj.n as usize;
-        let merge = n > 0 && self.traj.parts[n - 1].a == a;
+        let n = self.n;
+        let merge = n > 0 && self.last_a == a;
         if !merge {
             // n < MAX_PARTS by construction (see MAX_PARTS); the min() only keeps a
             // violated invariant from panicking.
@@ -339,13 +346,18 @@ impl Builder<'_> {
                 v: self.v,
                 a,
             };
-            self.traj.n = (idx + 1) as u8;
+            self.n = idx + 1;
+            self.last_a = a;
         }
         self.s += self.v * dt + 0.5 * a * dt * dt;
         self.v += a * dt;
         self.t += dt;
     }
 
+    /// Braking from above `vmax`, then the case split of [`Axis::time_and_slope`] in
+    /// mirrored coordinates (`dir` = +-1): moving away or too fast to stop in time first
+    /// brake to rest (and turn round), then a triangle or a trapezoid from that state.
+    #[inline(always)]
     fn solve(&mut self, s1: f64, vmax: f64, amax: f64) {
         if self.v.abs() > vmax {
             let v0 = self.v;
@@ -358,27 +370,26 @@ impl Builder<'_> {
         }
         let d = s1 - self.s;
         // dir: +1 when the target lies ahead in +s.
-        let dir = if d < 0.0 { -1.0 } else { 1.0 };
-        let d = d * dir;
-        let v = self.v * dir;
-        self.ahead(d, v, dir, vmax, amax);
-    }
-
-    /// Same case split as [`Axis::time_and_slope`], in mirrored coordinates (`dir` = +-1).
-    fn ahead(&mut self, d: f64, v: f64, dir: f64, vmax: f64, amax: f64) {
+        let mut dir = if d < 0.0 { -1.0 } else { 1.0 };
+        let mut d = d * dir;
+        let mut v = self.v * dir;
         let ia = self.inv_amax;
         if v < 0.0 {
             // Moving away: brake to rest, then from rest.
             self.push(-v * ia, amax * dir);
             self.v = 0.0;
-            return self.ahead(d + 0.5 * v * v * ia, 0.0, dir, vmax, amax);
-        }
-        let d_stop = 0.5 * v * v * ia;
-        if d_stop > d {
-            // Too fast to stop in time: brake to rest beyond the target, then come back.
-            self.push(v * ia, -amax * dir);
-            self.v = 0.0;
-            return self.ahead(d_stop - d, 0.0, -dir, vmax, amax);
+            d += 0.5 * v * v * ia;
+            v = 0.0;
+        } else {
+            let d_stop = 0.5 * v * v * ia;
+            if d_stop > d {
+                // Too fast to stop in time: brake to rest beyond the target, then come back.
+                self.push(v * ia, -amax * dir);
+                self.v = 0.0;
+                d = d_stop - d;
+                dir = -dir;
+                v = 0.0;
+            }
         }
         // Accelerate to the peak speed vp (eq. of the triangle: amax d = vp^2 - v^2 / 2).
         let vp = libm::sqrt(amax * d + 0.5 * v * v);
@@ -393,6 +404,7 @@ impl Builder<'_> {
         }
     }
 
+    #[inline(always)]
     fn finish(self, s1: f64) {
         let rest = Part {
             t_start: self.t,
@@ -400,13 +412,12 @@ impl Builder<'_> {
             v: 0.0,
             a: 0.0,
         };
-        if self.traj.n == 0 {
-            // Already at rest on the target.
-            self.traj.parts[0] = rest;
-            self.traj.n = 1;
-        }
-        for p in &mut self.traj.parts[self.traj.n as usize..] {
-            *p = rest;
+        // Already at rest on the target (no part): one part, at rest.
+        self.traj.n = self.n.max(1) as u8;
+        for (i, p) in self.traj.parts.iter_mut().enumerate() {
+            if i >= self.n {
+                *p = rest;
+            }
         }
     }
 }
