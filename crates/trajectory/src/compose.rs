@@ -56,13 +56,23 @@ impl Composed2d {
         let s = first.state(t_switch);
         // Replanning from a state slightly above the new vmax clamps, like Traj2d::new.
         let v = clamp_overspeed_2d(s.vel, limits.vmax);
-        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax);
-        second.check()?;
-        Ok(Composed2d {
+        // Built in place in the result (no copy of the trajectories).
+        let mut out = Ok(Composed2d {
             first,
-            second: Some(second),
+            second: Some(Traj2d::EMPTY),
             t_switch,
-        })
+        });
+        if let Ok(Composed2d {
+            second: Some(second),
+            ..
+        }) = &mut out
+        {
+            second.generate_into(s.pos, v, dest, limits.vmax, limits.amax);
+            if let Err(e) = second.check() {
+                out = Err(e);
+            }
+        }
+        out
     }
 
     /// The first trajectory.

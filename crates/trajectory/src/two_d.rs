@@ -106,21 +106,31 @@ impl Traj2d {
         check_finite("s1.y", s1.y)?;
         limits.validate()?;
         let v0 = clamp_overspeed_2d(v0, limits.vmax);
-        let t = Self::generate(s0, v0, s1, limits.vmax, limits.amax);
-        t.check()?;
-        Ok(t)
+        // Built in place in the result (no copy of the 280-byte trajectory).
+        let mut out = Ok(Self::EMPTY);
+        if let Ok(t) = &mut out {
+            t.generate_into(s0, v0, s1, limits.vmax, limits.amax);
+            if let Err(e) = t.check() {
+                out = Err(e);
+            }
+        }
+        out
     }
 
-    /// Generation without checks or clamping (finite inputs, limits > 0).
-    #[inline]
-    pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
+    /// A placeholder to generate into.
+    pub(crate) const EMPTY: Traj2d = Traj2d {
+        x: Traj1d::EMPTY,
+        y: Traj1d::EMPTY,
+        tan: 0.0,
+    };
+
+    /// Generation without checks or clamping (finite inputs, limits > 0), into `self`.
+    #[inline(always)]
+    pub(crate) fn generate_into(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) {
         let x = Axis::new(s0.x, v0.x, s1.x);
         let y = Axis::new(s0.y, v0.y, s1.y);
-        let mut t = Traj2d {
-            x: Traj1d::EMPTY,
-            y: Traj1d::EMPTY,
-            tan: fast_tan(&x, &y, vmax, amax),
-        };
+        let t = self;
+        t.tan = fast_tan(&x, &y, vmax, amax);
         let (c, s) = t.build(s0, v0, s1, vmax, amax);
         if t.tan > 0.0 && t.tan < f64::INFINITY {
             // The fast search takes its last Newton step unverified and assumes a single
@@ -145,7 +155,6 @@ impl Traj2d {
                 }
             }
         }
-        t
     }
 
     /// Generates both axes for `self.tan`; returns the shares `(cos, sin)` used.
