@@ -62,7 +62,7 @@
 //! by construction at most 1e-7 s).
 
 use crate::one_d::{Axis, InvLimits, Traj1d};
-use crate::{check_finite, Limits, TrajError, OVERSPEED_CLAMP};
+use crate::{check_finite, Limits, TrajError, MAX_MAGNITUDE, OVERSPEED_CLAMP};
 use glam::DVec2;
 
 /// Position, velocity and acceleration in the plane at one time (m, m/s, m/s^2).
@@ -98,12 +98,23 @@ impl Traj2d {
     ///
     /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new(s0: DVec2, v0: DVec2, s1: DVec2, limits: Limits) -> Result<Self, TrajError> {
-        check_finite("s0.x", s0.x)?;
-        check_finite("s0.y", s0.y)?;
-        check_finite("v0.x", v0.x)?;
-        check_finite("v0.y", v0.y)?;
-        check_finite("s1.x", s1.x)?;
-        check_finite("s1.y", s1.y)?;
+        // One branch for the common case (NaN fails every comparison); the checks in order
+        // only to name the first bad value.
+        let m = MAX_MAGNITUDE;
+        let ok = (s0.x.abs() <= m)
+            & (s0.y.abs() <= m)
+            & (v0.x.abs() <= m)
+            & (v0.y.abs() <= m)
+            & (s1.x.abs() <= m)
+            & (s1.y.abs() <= m);
+        if !ok {
+            check_finite("s0.x", s0.x)?;
+            check_finite("s0.y", s0.y)?;
+            check_finite("v0.x", v0.x)?;
+            check_finite("v0.y", v0.y)?;
+            check_finite("s1.x", s1.x)?;
+            check_finite("s1.y", s1.y)?;
+        }
         limits.validate()?;
         let v0 = clamp_overspeed_2d(v0, limits.vmax);
         // Built in place in the result (no copy of the 280-byte trajectory).
