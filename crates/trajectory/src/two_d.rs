@@ -62,7 +62,7 @@
 //! by construction at most 1e-7 s).
 
 use crate::one_d::{Axis, InvLimits, Traj1d};
-use crate::{check_finite, Limits, TrajError, OVERSPEED_CLAMP};
+use crate::{check_finite, Limits, TrajError, MAX_MAGNITUDE, OVERSPEED_CLAMP};
 use glam::DVec2;
 
 /// Position, velocity and acceleration in the plane at one time (m, m/s, m/s^2).
@@ -98,29 +98,50 @@ impl Traj2d {
     ///
     /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new(s0: DVec2, v0: DVec2, s1: DVec2, limits: Limits) -> Result<Self, TrajError> {
-        check_finite("s0.x", s0.x)?;
-        check_finite("s0.y", s0.y)?;
-        check_finite("v0.x", v0.x)?;
-        check_finite("v0.y", v0.y)?;
-        check_finite("s1.x", s1.x)?;
-        check_finite("s1.y", s1.y)?;
+        // One branch for the common case (NaN fails every comparison); the checks in order
+        // only to name the first bad value.
+        let m = MAX_MAGNITUDE;
+        let ok = (s0.x.abs() <= m)
+            & (s0.y.abs() <= m)
+            & (v0.x.abs() <= m)
+            & (v0.y.abs() <= m)
+            & (s1.x.abs() <= m)
+            & (s1.y.abs() <= m);
+        if !ok {
+            check_finite("s0.x", s0.x)?;
+            check_finite("s0.y", s0.y)?;
+            check_finite("v0.x", v0.x)?;
+            check_finite("v0.y", v0.y)?;
+            check_finite("s1.x", s1.x)?;
+            check_finite("s1.y", s1.y)?;
+        }
         limits.validate()?;
         let v0 = clamp_overspeed_2d(v0, limits.vmax);
-        let t = Self::generate(s0, v0, s1, limits.vmax, limits.amax);
-        t.check()?;
-        Ok(t)
+        // Built in place in the result (no copy of the 280-byte trajectory).
+        let mut out = Ok(Self::EMPTY);
+        if let Ok(t) = &mut out {
+            t.generate_into(s0, v0, s1, limits.vmax, limits.amax);
+            if let Err(e) = t.check() {
+                out = Err(e);
+            }
+        }
+        out
     }
 
-    /// Generation without checks or clamping (finite inputs, limits > 0).
-    #[inline]
-    pub(crate) fn generate(s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) -> Self {
+    /// A placeholder to generate into.
+    pub(crate) const EMPTY: Traj2d = Traj2d {
+        x: Traj1d::EMPTY,
+        y: Traj1d::EMPTY,
+        tan: 0.0,
+    };
+
+    /// Generation without checks or clamping (finite inputs, limits > 0), into `self`.
+    #[inline(always)]
+    pub(crate) fn generate_into(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) {
         let x = Axis::new(s0.x, v0.x, s1.x);
         let y = Axis::new(s0.y, v0.y, s1.y);
-        let mut t = Traj2d {
-            x: Traj1d::EMPTY,
-            y: Traj1d::EMPTY,
-            tan: fast_tan(&x, &y, vmax, amax),
-        };
+        let t = self;
+        t.tan = fast_tan(&x, &y, vmax, amax);
         let (c, s) = t.build(s0, v0, s1, vmax, amax);
         if t.tan > 0.0 && t.tan < f64::INFINITY {
             // The fast search takes its last Newton step unverified and assumes a single
@@ -145,7 +166,6 @@ impl Traj2d {
                 }
             }
         }
-        t
     }
 
     /// Generates both axes for `self.tan`; returns the shares `(cos, sin)` used.
@@ -327,7 +347,7 @@ struct Sync {
 }
 
 impl Sync {
-    #[inline]
+    #[inline(always)]
     fn eval(&self, tan: f64) -> Eval {
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
         let t2 = 1.0 + tan * tan;
@@ -363,6 +383,54 @@ impl Sync {
     fn ty_at(&self, tan: f64) -> f64 {
         let (_, s, _, inv_s) = shares_and_inverses(tan);
         self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l).0
+    }
+
+    /// [`Sync::solve_monotone`] over `[TAN_MIN, TAN_MAX]`, rising, with `fast`, returning
+    /// only `tan`: the same iterates and the same result, without the bookkeeping of full
+    /// evaluations that the verified search needs.
+    #[inline(always)]
+    fn solve_fast(&self, guess: f64) -> f64 {
+        let (mut lo, mut hi) = (TAN_MIN, TAN_MAX);
+        let mut tan = if guess > lo && guess < hi {
+            guess
+        } else {
+            libm::sqrt(lo * hi)
+        };
+        // The evaluation with the smallest |f| so far (the first one to begin with).
+        let (mut best_f, mut best_tan) = (f64::INFINITY, tan);
+        let mut f_old = f64::INFINITY;
+        for it in 0..MAX_ITER {
+            let e = self.eval(tan);
+            let f = e.f();
+            let f_abs = f.abs();
+            if it == 0 || f_abs < best_f {
+                best_f = f_abs;
+                best_tan = tan;
+            }
+            if f_abs <= SYNC_TOL {
+                return tan;
+            }
+            if f < 0.0 {
+                lo = tan;
+            } else {
+                hi = tan;
+            }
+            if hi - lo <= TAN_REL * hi {
+                break;
+            }
+            let newton = tan * exp_step(e.nz, e.nd);
+            let newton_ok = newton > lo && newton < hi && f_abs <= 0.5 * f_old;
+            if newton_ok && f_abs <= SYNC_ACCEPT {
+                return newton;
+            }
+            f_old = f_abs;
+            tan = if newton_ok {
+                newton
+            } else {
+                libm::sqrt(lo * hi)
+            };
+        }
+        best_tan
     }
 
     /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
@@ -659,7 +727,7 @@ fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
         l: InvLimits::new(vmax, amax),
     };
     let guess = first_guess(x, y, &sync.l);
-    sync.solve_monotone(TAN_MIN, TAN_MAX, guess, true, true).tan
+    sync.solve_fast(guess)
 }
 
 /// Where a root's share `k` of one axis lies relative to that axis's dip (module docs).
