@@ -282,7 +282,11 @@ proptest! {
             let err = (t.x().total_time() - t.y().total_time()).abs();
             prop_assert!(err <= 1e-6, "sync error {err}");
         }
-        if x_rest {
+        if x_rest && y_rest {
+            // Already at rest on the target: nothing to do, whatever the split.
+            prop_assert_eq!(t.total_time(), 0.0);
+        }
+        if x_rest && !y_rest {
             prop_assert_eq!(alpha, FRAC_PI_2);
             prop_assert!(t.x().parts().iter().all(|p| p.s == s0.x && p.v == 0.0 && p.a == 0.0));
         }
@@ -511,4 +515,16 @@ fn composition_without_switch_is_the_first() {
     // t_switch beyond the end is clamped to the end: the second starts at rest on A's target.
     let c = Composed2d::new(first, 1e9, DVec2::ZERO, l).unwrap();
     assert_eq!(c.t_switch(), first.total_time());
+}
+
+/// Both axes at rest on the target: zero time and a finite split (was a test/code mismatch
+/// found with many proptest cases).
+#[test]
+fn at_rest_on_target_is_zero_time() {
+    let l = sslplan_trajectory::Limits::new(3.0, 3.0).unwrap();
+    let p = sslplan_trajectory::DVec2::new(1.5, -2.0);
+    let t = sslplan_trajectory::Traj2d::new(p, sslplan_trajectory::DVec2::ZERO, p, l).unwrap();
+    assert_eq!(t.total_time(), 0.0);
+    assert!(t.alpha().is_finite());
+    assert_eq!(t.position(0.7), p);
 }
