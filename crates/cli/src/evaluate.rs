@@ -55,6 +55,13 @@ pub struct Args {
     /// by default robots follow the planned trajectory exactly, as in the paper.
     #[arg(long)]
     pub apply_safety: bool,
+    /// Opponents' motion model: acceleration (m/s^2); default the planner's.
+    #[arg(long)]
+    pub opponent_acc: Option<f64>,
+    /// Opponents' motion model: horizon after which the predicted circle stops moving and
+    /// growing (s); default the planner's.
+    #[arg(long)]
+    pub opponent_horizon: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -192,10 +199,18 @@ pub fn table(s: &Summary) -> String {
         s.runs,
         s.seed,
         s.threads,
-        if s.safety_applied {
-            ", safety verdicts applied"
-        } else {
-            ""
+        {
+            let mut extra = String::new();
+            if s.safety_applied {
+                extra.push_str(", safety verdicts applied");
+            }
+            if let Some(a) = s.opponent_acc {
+                extra.push_str(&format!(", opponent acc {a} m/s^2"));
+            }
+            if let Some(h) = s.opponent_horizon {
+                extra.push_str(&format!(", opponent horizon {h} s"));
+            }
+            extra
         }
     ));
     let w0 = 58;
@@ -251,6 +266,16 @@ pub fn run(args: Args) -> Result<()> {
             bail!("{n} must be a finite number >= 0, got {v}");
         }
     }
+    for (n, v) in [
+        ("--opponent-acc", args.opponent_acc),
+        ("--opponent-horizon", args.opponent_horizon),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v >= 0.0) {
+                bail!("{n} must be a finite number >= 0, got {v}");
+            }
+        }
+    }
     let mut params = PlannerParams::default();
     params.sampling = match args.sampling.as_str() {
         "systematic" => Sampling::Systematic,
@@ -265,6 +290,10 @@ pub fn run(args: Args) -> Result<()> {
         }),
         execution_delay: args.delay,
         apply_safety: args.apply_safety,
+        opponent_model: sslplan_sim::obstacles::OpponentModel {
+            acc: args.opponent_acc,
+            horizon: args.opponent_horizon,
+        },
         ..SimConfig::default()
     };
     let time_limit = args.time_limit;

@@ -132,6 +132,10 @@ pub struct Summary {
     pub threads: usize,
     /// Whether robots applied the planner's safety verdicts (`--apply-safety`).
     pub safety_applied: bool,
+    /// Overridden opponent motion model acceleration (m/s^2), null for the planner's default.
+    pub opponent_acc: Option<f64>,
+    /// Overridden opponent motion model horizon (s), null for the planner's default.
+    pub opponent_horizon: Option<f64>,
     /// Runs in which every planner-controlled robot reached.
     pub reached: usize,
     /// Planner-controlled robots over all runs, and how many of them reached.
@@ -412,6 +416,8 @@ pub fn summarize(
         seed: ev.seed,
         threads,
         safety_applied: ev.config.apply_safety,
+        opponent_acc: ev.config.opponent_model.acc,
+        opponent_horizon: ev.config.opponent_model.horizon,
         reached: results.iter().filter(|r| r.all_reached()).count(),
         robots: results.iter().map(|r| r.reach_times.len()).sum(),
         robots_reached: robot_reach.len(),

@@ -33,6 +33,32 @@ pub struct TeamView<'a> {
     pub executing: Vec<(usize, Composed2d, f64)>,
     /// The ball's trajectory from now on.
     pub ball: Option<BallTrajectory>,
+    /// The opponents' motion model.
+    pub opponent_model: OpponentModel,
+}
+
+/// Overrides of the opponents' motion model (section 2.5); `None` keeps the planner's
+/// default ([`OpponentObstacle::new`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OpponentModel {
+    /// Acceleration of the motion model (m/s^2).
+    pub acc: Option<f64>,
+    /// Time after which the predicted circle stops moving and growing (s).
+    pub horizon: Option<f64>,
+}
+
+impl OpponentModel {
+    /// The obstacle of an opponent at `pos` (m) moving with `vel` (m/s).
+    pub fn obstacle(&self, pos: glam::DVec2, vel: glam::DVec2) -> OpponentObstacle {
+        let mut o = OpponentObstacle::new(pos, vel);
+        if let Some(a) = self.acc {
+            o.acc = a;
+        }
+        if let Some(h) = self.horizon {
+            o.horizon = h;
+        }
+        o
+    }
 }
 
 /// Fills `set` (cleared first) with the obstacles of the view's team. The set is shared by
@@ -58,10 +84,10 @@ pub fn build_obstacles(view: &TeamView<'_>, set: &mut ObstacleSet) {
                     set.push(OwnRobotObstacle::standing(b.id, b.pos))
                 }
                 // An own robot that moves without a planner: the opponents' motion model.
-                None => set.push(OpponentObstacle::new(b.pos, b.vel)),
+                None => set.push(view.opponent_model.obstacle(b.pos, b.vel)),
             }
         } else {
-            set.push(OpponentObstacle::new(b.pos, b.vel));
+            set.push(view.opponent_model.obstacle(b.pos, b.vel));
         }
     }
     if let Some(ball) = view.ball {

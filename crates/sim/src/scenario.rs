@@ -341,8 +341,10 @@ pub fn wall() -> Scenario {
 /// planner-controlled robots on a Division A field. Each team starts spread over its own
 /// half on a jittered 4 x 4 grid drawn from `seed`, and every robot is sent to a slot of a row on
 /// the other side of the half-way line (own team to x = +1.0 m, opponents to x = -1.0 m,
-/// slots 0.5 m apart), so all robots cross each other. The ball lies at the center.
+/// slots 0.5 m apart, dealt in a random order per team), so all robots cross each other. The
+/// ball lies at the center.
 pub fn rows(seed: u64, per_team: usize) -> Scenario {
+    use rand::seq::SliceRandom;
     use rand::{Rng, SeedableRng};
     let per_team = per_team.clamp(1, 16);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -351,13 +353,16 @@ pub fn rows(seed: u64, per_team: usize) -> Scenario {
     for side in [Side::Own, Side::Opponent] {
         let sign = if side == Side::Own { -1.0 } else { 1.0 };
         // A 4 x 4 grid over x in [0.5, 3.8] m from the half-way line (clear of the defense
-        // area), y in [-3.6, 3.6] m; each cell's robot jittered by up to 0.2 m.
-        for k in 0..per_team {
+        // area), y in [-3.6, 3.6] m; each cell's robot jittered by up to 0.2 m. Slots are
+        // dealt in a random order per team, so that no robot meets its mirror image head-on.
+        let mut slots: Vec<usize> = (0..per_team).collect();
+        slots.shuffle(&mut rng);
+        for (k, slot) in slots.iter().enumerate() {
             let (gx, gy) = ((k / 4) as f64, (k % 4) as f64);
             let jitter = DVec2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
             let start = DVec2::new(sign * (0.5 + 1.1 * gx), -3.6 + 2.4 * gy) + jitter;
             // Row slots: 0.5 m apart along y, centered, on the other side.
-            let slot_y = (k as f64 - (per_team as f64 - 1.0) / 2.0) * 0.5;
+            let slot_y = (*slot as f64 - (per_team as f64 - 1.0) / 2.0) * 0.5;
             let dest = DVec2::new(-sign * 1.0, slot_y);
             robots.push(RobotSetup {
                 id: k as u32,

@@ -6,7 +6,7 @@
 //! bot crashes, defense area entries and reaching are detected every tick; planning time is
 //! measured around each planning call alone, with a monotonic clock.
 
-use crate::obstacles::{build_obstacles, TeamView};
+use crate::obstacles::{build_obstacles, OpponentModel, TeamView};
 use crate::scenario::{Motion, Scenario, Side};
 use glam::DVec2;
 use rand::{Rng, SeedableRng};
@@ -54,6 +54,8 @@ pub struct SimConfig {
     /// Default off: robots follow the planned trajectory exactly, as the paper's evaluation
     /// assumes.
     pub apply_safety: bool,
+    /// The motion model the planners assume for opponents (defaults: the planner's).
+    pub opponent_model: OpponentModel,
 }
 
 impl Default for SimConfig {
@@ -65,6 +67,7 @@ impl Default for SimConfig {
             execution_delay: false,
             ball_model: BallModel::default(),
             apply_safety: false,
+            opponent_model: OpponentModel::default(),
         }
     }
 }
@@ -353,6 +356,7 @@ impl Sim {
                 .map(|c| (c.body, c.exec, c.exec_t))
                 .collect(),
             ball: self.ball_trajectory(),
+            opponent_model: self.config.opponent_model,
         }
     }
 
