@@ -44,7 +44,8 @@ impl Composed2d {
         let s = first.state(t_switch);
         // Replanning from a state slightly above the new vmax clamps, like Traj2d::new.
         let v = clamp_overspeed_2d(s.vel, limits.vmax);
-        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax).checked()?;
+        let second = Traj2d::generate(s.pos, v, dest, limits.vmax, limits.amax);
+        second.check()?;
         Ok(Composed2d {
             first,
             second: Some(second),
@@ -112,6 +113,15 @@ impl Composed2d {
         match &self.second {
             Some(s) if t >= self.t_switch => s.velocity(t - self.t_switch),
             _ => self.first.velocity(t),
+        }
+    }
+
+    /// Acceleration at `t` (m/s^2).
+    #[inline]
+    pub fn acceleration(&self, t: f64) -> DVec2 {
+        match &self.second {
+            Some(s) if t >= self.t_switch => s.acceleration(t - self.t_switch),
+            _ => self.first.acceleration(t),
         }
     }
 }
