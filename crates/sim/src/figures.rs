@@ -211,9 +211,10 @@ fn figure2(
     res: &PlanResult,
     cands: &[DebugCandidate],
 ) -> Result<(), DrawError> {
-    let mut c = Canvas::new(half_view(), PX_PER_M, 150)?;
-    draw_world(&mut c, sim, None);
     let start = res.start_pos;
+    let view = Rect::from_corners(start - DVec2::splat(3.8), start + DVec2::splat(3.8));
+    let mut c = Canvas::new(view, 80.0, 150)?;
+    draw_world(&mut c, sim, None);
     c.line(start, res.dest, with_alpha(colors::WHITE, 0.6), 1.5);
     destination_marker(&mut c, res.dest);
     let dests = destinations(cands);
@@ -226,8 +227,10 @@ fn figure2(
     c.title("Fig. 2: systematic intermediate destinations");
     let n_free = dests.iter().filter(|d| d.2).count();
     c.band_text(&format!(
-        "{} intermediate destinations around robot 0 (yellow 0), oriented towards the destination:",
-        dests.len()
+        "{} intermediate destinations around robot 0 (yellow 0, t = {:.2} s), oriented towards \
+         the destination (line):",
+        dests.len(),
+        sim.time()
     ));
     c.band_text("angles 0, +-0.4, +-0.8 ... rad, distances 0.1, 1.1, 2.1, 3.1 m (to scale).");
     c.band_text(&format!(
@@ -472,7 +475,20 @@ pub fn write_figures(
         let _ = sim;
         v.contains(res.start_pos)
     };
-    if let Some((sim, res, cands, set)) = find_call(&s, config, 1500, open_field) {
+    // The constellation of the seed first, then the following ones, until a call searches in
+    // open field; else the first searching call of the seed's constellation.
+    let mut call = None;
+    for k in 0..40u64 {
+        let sk = scenario::random(seed.wrapping_add(k));
+        if let Some(c) = find_call(&sk, config, 1500, open_field) {
+            if open_field(&c.0, &c.1) && c.1.kind != CandidateKind::Direct {
+                call = Some(c);
+                break;
+            }
+        }
+    }
+    let call = call.or_else(|| find_call(&s, config, 1500, open_field));
+    if let Some((sim, res, cands, set)) = call {
         figure2(&out(FIGURE_FILES[0]), &sim, &res, &cands)?;
         files.push(out(FIGURE_FILES[0]));
         figure3(
