@@ -264,6 +264,14 @@ impl PlannerParams {
                 value: self.collision_lookahead / self.collision_step,
             });
         }
+        let r_max =
+            self.distance_offset + self.num_distances.saturating_sub(1) as f64 * self.distance_step;
+        if r_max.is_nan() || r_max > sslplan_trajectory::MAX_MAGNITUDE {
+            return Err(PlanError::InvalidParam {
+                name: "distance_offset + (num_distances - 1) * distance_step",
+                value: r_max,
+            });
+        }
         if self.num_angles as usize * self.num_distances as usize > MAX_INTERMEDIATES {
             return Err(PlanError::InvalidParam {
                 name: "num_angles * num_distances",
@@ -283,6 +291,11 @@ impl PlannerParams {
 pub const MAX_STEPS: usize = 1000;
 /// Most intermediate destinations per call.
 pub const MAX_INTERMEDIATES: usize = 4096;
+/// Most switch times rated along one intermediate destination: later ones are not
+/// considered. Only reached with absurd limits or steps (a first trajectory of more than
+/// 200 s at the default 0.2 s step, 64 s at the hysteresis step), where it keeps a call
+/// bounded instead of looping for ages.
+pub const MAX_SWITCH_TIMES: usize = 1024;
 
 /// The default priority of a robot by its id (section 2.6): the id itself, higher is more
 /// important. Callers set priorities from roles instead where they have them.

@@ -21,7 +21,7 @@
 //! its capacity, so rebuilding it every frame with built-in obstacles allocates nothing.
 
 use glam::DVec2;
-use sslplan_trajectory::Composed2d;
+use sslplan_trajectory::{Composed2d, MAX_MAGNITUDE};
 use sslplan_world::{BallModel, BallTrajectory, Rect, RobotId, BALL_RADIUS, ROBOT_RADIUS};
 
 /// What kind of thing an obstacle is; the safety verdict (section 2.6) depends on it.
@@ -347,7 +347,8 @@ impl OwnRobotObstacle {
         }
     }
 
-    /// A robot standing at `pos` (m), never neglected.
+    /// A robot standing at `pos` (m), never neglected. A non-finite coordinate is taken as 0
+    /// and one beyond [`MAX_MAGNITUDE`] (1e6 m) as that magnitude, so this never fails.
     pub fn standing(id: RobotId, pos: DVec2) -> Self {
         Self::new(id, Composed2d::single(rest_at(pos)), 0.0)
     }
@@ -360,9 +361,17 @@ impl OwnRobotObstacle {
     }
 }
 
-/// A trajectory resting at `pos`.
+/// A trajectory resting at `pos`: non-finite coordinates are 0, the others are clamped to
+/// `±MAX_MAGNITUDE` (what the trajectory generator accepts), so this cannot fail.
 fn rest_at(pos: DVec2) -> sslplan_trajectory::Traj2d {
-    let pos = if pos.is_finite() { pos } else { DVec2::ZERO };
+    let coord = |v: f64| {
+        if v.is_finite() {
+            v.clamp(-MAX_MAGNITUDE, MAX_MAGNITUDE)
+        } else {
+            0.0
+        }
+    };
+    let pos = DVec2::new(coord(pos.x), coord(pos.y));
     sslplan_trajectory::Traj2d::new(
         pos,
         DVec2::ZERO,
@@ -372,7 +381,7 @@ fn rest_at(pos: DVec2) -> sslplan_trajectory::Traj2d {
             amax: 1.0,
         },
     )
-    .expect("finite inputs and positive limits")
+    .expect("positions within MAX_MAGNITUDE and positive limits are valid input")
 }
 
 /// An opponent robot under a fixed-acceleration motion model (section 2.5): at time `t` a

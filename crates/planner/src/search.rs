@@ -583,11 +583,17 @@ impl Ctx<'_> {
         loop {
             let t_s = offset + j as f64 * switch_step;
             j += 1;
-            if t_s > t1 + 1e-9 {
+            if t_s > t1 + 1e-9 || j > crate::MAX_SWITCH_TIMES {
                 break;
             }
             let th = threshold(best);
             if self.prune {
+                // Every later switch time has a penalty of at least its switch time, so none
+                // of them can be chosen, nor can a pending one (only rated before a later
+                // candidate that is rated): the rest of this destination is pruned.
+                if t_s - PRUNE_EPS >= th {
+                    break;
+                }
                 let (lb, known_colliding) = self.penalty_bound(&first, t_s, kind);
                 if lb - PRUNE_EPS >= th {
                     self.counters.candidates_pruned += 1;

@@ -322,3 +322,133 @@ fn a_measurement_far_off_the_previous_plan_resets_the_state() {
     assert!(r2.state_reset);
     assert_eq!(r2.start_pos, off.pos);
 }
+
+/// Huge, NaN and infinite values everywhere the public API takes numbers: request, obstacle
+/// constructors and fields, limits, parameters. Every call returns (an error or a finite
+/// trajectory), none panics or hangs.
+#[test]
+fn huge_nan_and_infinite_values_never_panic() {
+    use sslplan_planner::{BallObstacle, BallRestrictionObstacle, CircleObstacle, RectObstacle};
+    use sslplan_world::{BallModel, Rect};
+    let bad = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e300,
+        -1e300,
+        2e6,
+        1e6,
+        -1e6 + 0.5,
+        0.0,
+    ];
+    // Obstacles built from bad values, next to sane ones.
+    let mut set = constellation_set();
+    for &v in &bad {
+        let p = DVec2::new(v, 0.5);
+        set.push(OwnRobotObstacle::standing(7, p));
+        set.push(OwnRobotObstacle::standing(8, DVec2::new(-1.0, v)).with_priority(1));
+        let mut o = OpponentObstacle::new(p, DVec2::new(v, v));
+        o.acc = v;
+        o.horizon = v;
+        o.radius = v;
+        set.push(o);
+        let m = BallModel {
+            acc_slide: v,
+            acc_roll: v,
+            k_switch: v,
+        };
+        set.push(BallObstacle::new(&m, p, DVec2::new(v, -v)));
+        set.push(CircleObstacle::new(p, v));
+        set.push(BallRestrictionObstacle::new(p, v));
+        set.push(RectObstacle::new(Rect::from_corners(p, DVec2::new(v, v))));
+        set.push(DefenseAreaObstacle::with_margin(
+            Rect::from_corners(DVec2::new(v, -1.0), DVec2::new(4.0, v)),
+            v,
+        ));
+        let mut own = OwnRobotObstacle::standing(9, DVec2::new(0.3, 0.3));
+        own.time_offset = v;
+        own.margin_base = v;
+        own.margin_per_speed = v;
+        own.radius = v;
+        set.push(own);
+    }
+    // Each planner sees the bad obstacles; a second set adds a bad field border.
+    let mut with_border = constellation_set();
+    for &v in &bad {
+        with_border.push(FieldBorderObstacle::new(
+            Rect::from_corners(DVec2::new(-v, -5.0), DVec2::new(v, 5.0)),
+            v,
+        ));
+    }
+    let check = |r: Result<sslplan_planner::PlanResult, PlanError>| {
+        if let Ok(r) = r {
+            let t = &r.trajectory;
+            assert!(t.total_time().is_finite());
+            for k in 0..=20 {
+                let s = t.state(t.total_time() * k as f64 / 20.0);
+                assert!(s.pos.is_finite() && s.vel.is_finite(), "{r:?}");
+            }
+            assert!(r.penalty.total.is_finite() && r.dest.is_finite());
+        }
+    };
+    let base = PlanRequest::new(
+        0,
+        DVec2::new(-2.0, 0.0),
+        DVec2::ZERO,
+        DVec2::new(2.0, 0.3),
+        lim(),
+    );
+    for obstacles in [&set, &with_border] {
+        let mut planner = Planner::default();
+        check(planner.plan(&base.at_time(0.0), obstacles));
+        for &v in &bad {
+            let mut time = 0.01;
+            for field in 0..7 {
+                let mut r = base;
+                match field {
+                    0 => r.pos.x = v,
+                    1 => r.vel.y = v,
+                    2 => r.dest.x = v,
+                    3 => r.dest = DVec2::new(v, v),
+                    4 => r.limits.vmax = v,
+                    5 => r.limits.amax = v,
+                    _ => time = v,
+                }
+                check(planner.plan(&r.at_time(time), obstacles));
+                check(planner.plan(&r.at_time(time).with_debug(true), obstacles));
+                check(planner.plan(&r, obstacles));
+            }
+        }
+    }
+    // Tiny limits (a first trajectory of ages) and tiny steps terminate.
+    let mut r = base;
+    r.limits = Limits {
+        vmax: 1e-12,
+        amax: 1e-12,
+    };
+    check(Planner::default().plan(&r, &set));
+    for v in bad.iter().copied().chain([1e-300, 1e-9]) {
+        let mut p = PlannerParams::default();
+        p.switch_step = v;
+        p.hysteresis_step = v;
+        check(Planner::new(p).plan(&base.at_time(0.0), &set));
+        let mut p = PlannerParams::default();
+        p.distance_offset = v;
+        p.distance_step = v;
+        p.sampling = sslplan_planner::Sampling::Random;
+        check(Planner::new(p).plan(&base, &set));
+        let mut p = PlannerParams::default();
+        p.collision_lookahead = v;
+        p.hysteresis_bonus = v;
+        p.collision_penalty = v;
+        check(Planner::new(p).plan(&base, &set));
+    }
+}
+
+/// A crowded constellation's obstacles (so that planning searches).
+fn constellation_set() -> ObstacleSet {
+    let mut set = ObstacleSet::new();
+    constellation_obstacles(&random(3), &mut set);
+    set.push(OpponentObstacle::new(DVec2::new(0.0, 0.1), DVec2::ZERO));
+    set
+}

@@ -29,22 +29,52 @@ impl Default for BallModel {
 
 impl BallModel {
     /// The ball's trajectory from `pos` (m) with velocity `vel` (m/s) under this model.
-    /// Non-finite inputs give a ball at rest at the origin-clamped finite position.
+    ///
+    /// Bad input never panics: a non-finite position is the origin, a non-finite velocity
+    /// (or one so large that the model's times or distances overflow) leaves the ball at
+    /// rest, a NaN `k_switch` is the default 5/7 and decelerations are taken by magnitude,
+    /// within 1e-9 to 1e9 m/s^2 (NaN is 1e-9).
     pub fn trajectory(&self, pos: DVec2, vel: DVec2) -> BallTrajectory {
         let pos = if pos.is_finite() { pos } else { DVec2::ZERO };
         let vel = if vel.is_finite() { vel } else { DVec2::ZERO };
-        let speed = vel.length();
-        let dir = if speed > 0.0 {
-            vel / speed
-        } else {
-            DVec2::ZERO
+        let deceleration = |a: f64| {
+            if a.is_nan() {
+                1e-9
+            } else {
+                a.abs().clamp(1e-9, 1e9)
+            }
         };
-        let a_s = self.acc_slide.abs().max(1e-9);
-        let a_r = self.acc_roll.abs().max(1e-9);
-        let v_switch = speed * self.k_switch.clamp(0.0, 1.0);
+        let a_s = deceleration(self.acc_slide);
+        let a_r = deceleration(self.acc_roll);
+        let k = if self.k_switch.is_nan() {
+            BallModel::default().k_switch
+        } else {
+            self.k_switch.clamp(0.0, 1.0)
+        };
+        let at_rest = BallTrajectory {
+            pos,
+            dir: DVec2::ZERO,
+            speed: 0.0,
+            a_s,
+            a_r,
+            v_switch: 0.0,
+            t_switch: 0.0,
+            d_switch: 0.0,
+            t_stop: 0.0,
+        };
+        let speed = vel.length();
+        if !(speed > 0.0 && speed.is_finite()) {
+            return at_rest;
+        }
+        let dir = vel / speed;
+        let v_switch = speed * k;
         let t_switch = (speed - v_switch) / a_s;
         let d_switch = (speed * speed - v_switch * v_switch) / (2.0 * a_s);
         let t_stop = t_switch + v_switch / a_r;
+        let d_stop = d_switch + v_switch * v_switch / (2.0 * a_r);
+        if !(t_stop.is_finite() && d_stop.is_finite() && (pos + dir * d_stop).is_finite()) {
+            return at_rest;
+        }
         BallTrajectory {
             pos,
             dir,
@@ -182,6 +212,55 @@ impl BallTrajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bad_input_gives_a_finite_ball_and_never_panics() {
+        let bad = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e300,
+            -1e300,
+            0.0,
+        ];
+        for &a in &bad {
+            for &k in &bad {
+                let m = BallModel {
+                    acc_slide: a,
+                    acc_roll: a,
+                    k_switch: k,
+                };
+                for &v in &bad {
+                    for &p in &bad {
+                        let b = m.trajectory(DVec2::new(p, 1.0), DVec2::new(v, -v));
+                        for t in [f64::NAN, -1.0, 0.0, 0.5, 1e300, f64::INFINITY] {
+                            // NaN time is the caller's NaN; every other time is finite.
+                            let q = b.position(t);
+                            assert!(t.is_nan() || q.is_finite(), "{m:?} {v} {p} {t}: {q:?}");
+                            assert!(t.is_nan() || b.velocity(t).is_finite());
+                        }
+                        assert!(b.stop_time().is_finite() && b.stop_time() >= 0.0);
+                        assert!(b.stop_position().is_finite());
+                        let _ = b.time_for_distance(f64::NAN);
+                        let _ = b.time_for_distance(1e300);
+                        let _ = m.kick_speed_for(v, p);
+                    }
+                }
+            }
+        }
+        // A model with a NaN switch fraction behaves as the default one.
+        let m = BallModel {
+            k_switch: f64::NAN,
+            ..BallModel::default()
+        };
+        let v = DVec2::new(4.0, 0.0);
+        assert_eq!(
+            m.trajectory(DVec2::ZERO, v).stop_position(),
+            BallModel::default()
+                .trajectory(DVec2::ZERO, v)
+                .stop_position()
+        );
+    }
 
     #[test]
     fn phases_match_kinematics_by_hand() {
