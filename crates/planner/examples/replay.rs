@@ -98,6 +98,10 @@ fn main() {
         params.hysteresis_bonus = env("BONUS", params.hysteresis_bonus);
         params.previous_collision_grace = env("GRACE", params.previous_collision_grace);
         params.collision_penalty = env("COLLISION_PENALTY", params.collision_penalty);
+        params.direct_continuation_grace = env(
+            "DIRECT_GRACE",
+            params.direct_continuation_grace as u8 as f64,
+        ) != 0.0;
         let mut planner = Planner::new(params);
         let mut checker = Planner::new(PlannerParams::default());
         let check = std::env::var("CHECK").is_ok();

@@ -54,7 +54,13 @@
 //!   and on its whole grid (no stop at the first collision-free one). It is kept unless the
 //!   best new candidate's penalty is lower by more than the bonus (0.15 s). A collision of
 //!   the previous destination's candidate in the last 0.2 s of the lookahead does not
-//!   count in that comparison ([`PlannerParams::previous_collision_grace`], ours).
+//!   count in that comparison ([`PlannerParams::previous_collision_grace`], ours). The
+//!   direct trajectory gets the same grace when it is the continuation of the previous plan
+//!   (that plan was direct, or its switch time has passed;
+//!   [`PlannerParams::direct_continuation_grace`], ours): otherwise the kept plan loses the
+//!   grace exactly when its second part takes over, and the robot brakes towards
+//!   intermediate destinations beside it frame after frame. A grace of 0 or `false` gives
+//!   the paper's comparison.
 //! * State (section 2.6): with [`PlanRequest::time`] set, the start state is the previous
 //!   trajectory's state at the elapsed time, unless the measurement is more than 0.1 m or
 //!   0.3 m/s off.
@@ -146,6 +152,16 @@ pub struct PlannerParams {
     /// obstacle, and stalls in crowds. After the paper's remark (section 2.3) that a
     /// collision far ahead is acceptable. 0 turns it off. Default 0.2.
     pub previous_collision_grace: f64,
+    /// Hysteresis (ours): the direct trajectory, when it continues the previous plan (that
+    /// plan was direct, or its switch time has passed and the state was not reset), is
+    /// compared with the same grace as the previous intermediate destination's candidates
+    /// ([`Self::previous_collision_grace`]). Without it, once the switch time of the kept
+    /// plan has passed its continuation loses 5 s for a collision just uncovered at the end
+    /// of the lookahead while the previous destination's candidates, which now have to turn
+    /// back to a point beside the robot, keep the grace: the robot then brakes towards
+    /// intermediate destinations right next to it frame after frame and crawls. `false` (or
+    /// a grace of 0) gives the paper's comparison. Default true.
+    pub direct_continuation_grace: bool,
     /// Penalty of a present collision, eq. (2) (s). Default 5.0.
     pub collision_penalty: f64,
     /// Factor of the front collision duration, eq. (5). Default 3.0.
@@ -196,6 +212,7 @@ impl Default for PlannerParams {
             hysteresis_step: 0.0625,
             hysteresis_bonus: 0.15,
             previous_collision_grace: 0.2,
+            direct_continuation_grace: true,
             collision_penalty: 5.0,
             front_collision_factor: 3.0,
             sampling: Sampling::Systematic,

@@ -211,6 +211,23 @@ impl Rated {
     }
 }
 
+/// What a continuation of the previous plan is compared by: its penalty, without eq. (2)
+/// and (4) when its only collision lies in the last `previous_collision_grace` seconds of
+/// the lookahead (hysteresis grace, ours).
+fn continuation_rank(p: &PlannerParams, penalty: &Penalty, collision: &CollisionInfo) -> f64 {
+    let grace = p.collision_lookahead - p.previous_collision_grace;
+    match collision.first_collision_time {
+        Some(t_fc)
+            if t_fc >= grace
+                && collision.front_collision_duration == 0.0
+                && !collision.always_colliding =>
+        {
+            penalty.total - penalty.collision - penalty.first_collision
+        }
+        _ => penalty.total,
+    }
+}
+
 /// Everything of one call while rating.
 struct Ctx<'a> {
     params: &'a PlannerParams,
@@ -478,18 +495,10 @@ impl Ctx<'_> {
         self.counters.candidates += 1;
         let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
-        // Collisions in the last `previous_collision_grace` seconds of the lookahead.
-        let grace = self.params.collision_lookahead - self.params.previous_collision_grace;
-        let rank = match collision.first_collision_time {
-            Some(t_fc)
-                if kind == CandidateKind::Previous
-                    && t_fc >= grace
-                    && collision.front_collision_duration == 0.0
-                    && !collision.always_colliding =>
-            {
-                penalty.total - penalty.collision - penalty.first_collision
-            }
-            _ => penalty.total,
+        let rank = if kind == CandidateKind::Previous {
+            continuation_rank(self.params, &penalty, &collision)
+        } else {
+            penalty.total
         };
         let r = Rated {
             t_switch: traj.t_switch(),
@@ -1017,9 +1026,31 @@ pub(crate) fn plan(
     ctx.counters.candidates += 1;
     let direct = Composed2d::single(direct_traj);
     let (penalty, collision) = ctx.rate(&direct, 0);
+    // The previous plan as seen from now, when it continues from the assumed state: its
+    // switch time, or `None` once that has passed (then the direct trajectory continues
+    // it) or when there is no plan to continue.
+    let anchor = match (state.previous, req.time) {
+        (Some(prev), Some(now)) if !state_reset => prev
+            .time
+            .map(|then| prev.trajectory.t_switch() - (now - then)),
+        _ => None,
+    };
+    // Ours: the direct trajectory continues the previous plan when that was direct or its
+    // switch time has passed; it then gets the same grace as the previous intermediate
+    // destination's candidates.
+    let direct_continues = params.direct_continuation_grace
+        && !state_reset
+        && match (state.previous, anchor) {
+            (Some(prev), Some(a)) => prev.trajectory.second().is_none() || a <= 1e-9,
+            _ => false,
+        };
     let direct = Rated {
         t_switch: direct.t_switch(),
-        rank: penalty.total,
+        rank: if direct_continues {
+            continuation_rank(params, &penalty, &collision)
+        } else {
+            penalty.total
+        },
         kind: CandidateKind::Direct,
         intermediate: None,
         penalty,
@@ -1044,7 +1075,7 @@ pub(crate) fn plan(
             _ => None,
         };
         if let Some(p) = state.previous_intermediate {
-            let limit = direct.penalty.total + bonus;
+            let limit = direct.rank + bonus;
             ctx.along_intermediate(
                 p,
                 params.hysteresis_step,

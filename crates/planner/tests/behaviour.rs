@@ -452,3 +452,42 @@ fn constellation_set() -> ObstacleSet {
     set.push(OpponentObstacle::new(DVec2::new(0.0, 0.1), DVec2::ZERO));
     set
 }
+
+/// The direct trajectory that continues the previous (direct) plan keeps the hysteresis grace
+/// for a collision just uncovered at the end of the lookahead
+/// (`PlannerParams::direct_continuation_grace`); without it (the paper) it loses eq. (2)
+/// and a detour is taken.
+#[test]
+fn the_direct_continuation_keeps_the_grace_for_a_collision_at_the_lookahead_end() {
+    use sslplan_planner::CircleObstacle;
+    let field = field_only();
+    let start = DVec2::new(-4.0, 0.0);
+    let dest = DVec2::new(4.0, 0.0);
+    for continuation_grace in [true, false] {
+        let mut params = PlannerParams::default();
+        params.direct_continuation_grace = continuation_grace;
+        let mut planner = Planner::new(params);
+        let req = PlanRequest::new(0, start, DVec2::ZERO, dest, lim());
+        let r0 = planner.plan(&req.at_time(0.0), &field).unwrap();
+        assert_eq!(r0.kind, CandidateKind::Direct);
+        // One frame later an obstacle shows up where the plan is 2.9 s from then.
+        let mut set = field_only();
+        set.push(CircleObstacle::new(r0.trajectory.position(0.01 + 2.9), 0.1));
+        let s = r0.trajectory.state(0.01);
+        let req = PlanRequest::new(0, s.pos, s.vel, dest, lim()).at_time(0.01);
+        let r1 = planner.plan(&req, &set).unwrap();
+        if continuation_grace {
+            assert_eq!(r1.kind, CandidateKind::Direct);
+            let t_fc = r1.collision.first_collision_time.expect("collision kept");
+            assert!(
+                t_fc >= 3.0 - params.previous_collision_grace - 1e-9,
+                "{t_fc}"
+            );
+            // The reported penalty is still eq. (6), with eq. (2).
+            assert_eq!(r1.penalty.collision, params.collision_penalty);
+        } else {
+            assert_ne!(r1.kind, CandidateKind::Direct);
+            assert!(r1.collision.first_collision_time.is_none());
+        }
+    }
+}
