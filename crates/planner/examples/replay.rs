@@ -98,6 +98,7 @@ fn main() {
         params.hysteresis_bonus = env("BONUS", params.hysteresis_bonus);
         params.previous_collision_grace = env("GRACE", params.previous_collision_grace);
         params.collision_penalty = env("COLLISION_PENALTY", params.collision_penalty);
+        params.committed_collision_time = env("COMMIT", params.committed_collision_time);
         params.direct_continuation_grace = env(
             "DIRECT_GRACE",
             params.direct_continuation_grace as u8 as f64,
@@ -183,6 +184,7 @@ fn main() {
                 .any(|r| r.pos.distance(pos) < 2.0 * ROBOT_RADIUS);
             if touching && !in_contact {
                 contacts += 1;
+                println!("run {run}: contact at t {t:.2} pos {pos:?}");
             }
             in_contact = touching;
             if let Some(d) = c.defense_area {

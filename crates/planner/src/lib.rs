@@ -60,7 +60,11 @@
 //!   [`PlannerParams::direct_continuation_grace`], ours): otherwise the kept plan loses the
 //!   grace exactly when its second part takes over, and the robot brakes towards
 //!   intermediate destinations beside it frame after frame. A grace of 0 or `false` gives
-//!   the paper's comparison.
+//!   the paper's comparison. Once a continuation with a graced collision has been chosen,
+//!   the grace (without eq. (2), with eq. (4)) extends to collisions from 2.5 s on
+//!   ([`PlannerParams::committed_collision_time`], ours), so the robot does not delay its
+//!   plan frame after frame to keep a collision in the last 0.2 s of the lookahead (the
+//!   "wait just short of an obstacle" fixed point, the cause of the slow random runs).
 //! * State (section 2.6): with [`PlanRequest::time`] set, the start state is the previous
 //!   trajectory's state at the elapsed time, unless the measurement is more than 0.1 m or
 //!   0.3 m/s off.
@@ -162,6 +166,18 @@ pub struct PlannerParams {
     /// intermediate destinations right next to it frame after frame and crawls. `false` (or
     /// a grace of 0) gives the paper's comparison. Default true.
     pub direct_continuation_grace: bool,
+    /// Hysteresis (ours): once a call has chosen a continuation of the previous plan whose
+    /// collision was graced, the continuation keeps being compared without eq. (2) while its
+    /// collision is at least this far ahead (s; eq. (4) then counts, so that the collision
+    /// coming closer hands over smoothly to a collision-free alternative). Without it the
+    /// grace only covers the last [`Self::previous_collision_grace`] seconds of the
+    /// lookahead, and the robot delays its plan frame after frame to keep the collision
+    /// there: it crawls towards a gap it could pass at speed. After the paper's remark that
+    /// a collision far ahead is fine (section 2.3). A value at least
+    /// `collision_lookahead - previous_collision_grace` turns it off. Default 2.5 (measured:
+    /// 1.0 or 2.0 let one of the 1000 random runs commit to a plan grazing an obstacle at
+    /// speed, which the next frame's direct trajectory, generated anew, no longer cleared).
+    pub committed_collision_time: f64,
     /// Penalty of a present collision, eq. (2) (s). Default 5.0.
     pub collision_penalty: f64,
     /// Factor of the front collision duration, eq. (5). Default 3.0.
@@ -213,6 +229,7 @@ impl Default for PlannerParams {
             hysteresis_bonus: 0.15,
             previous_collision_grace: 0.2,
             direct_continuation_grace: true,
+            committed_collision_time: 2.5,
             collision_penalty: 5.0,
             front_collision_factor: 3.0,
             sampling: Sampling::Systematic,
@@ -257,6 +274,7 @@ impl PlannerParams {
         }
         let non_negative = [
             ("hysteresis_bonus", self.hysteresis_bonus),
+            ("committed_collision_time", self.committed_collision_time),
             ("collision_penalty", self.collision_penalty),
             ("front_collision_factor", self.front_collision_factor),
             ("angle_step", self.angle_step),

@@ -157,6 +157,8 @@ pub(crate) struct State {
     sampled: Sampled,
     scratch: Scratch,
     calls: u64,
+    /// The previous call chose a continuation whose collision was graced (committed).
+    previous_graced: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -169,6 +171,7 @@ impl State {
     pub(crate) fn reset(&mut self) {
         self.previous = None;
         self.previous_intermediate = None;
+        self.previous_graced = false;
     }
     pub(crate) fn previous_intermediate(&self) -> Option<DVec2> {
         self.previous_intermediate
@@ -211,18 +214,40 @@ impl Rated {
     }
 }
 
+/// Where the grace of the previous plan's continuation starts (s from now): the last
+/// `previous_collision_grace` seconds of the lookahead, or from `committed_collision_time`
+/// on when the previous call already chose a continuation with a graced collision.
+fn grace_start(p: &PlannerParams, committed: bool) -> f64 {
+    let late = p.collision_lookahead - p.previous_collision_grace;
+    if committed && p.previous_collision_grace > 0.0 {
+        late.min(p.committed_collision_time)
+    } else {
+        late
+    }
+}
+
 /// What a continuation of the previous plan is compared by: its penalty, without eq. (2)
 /// and (4) when its only collision lies in the last `previous_collision_grace` seconds of
-/// the lookahead (hysteresis grace, ours).
-fn continuation_rank(p: &PlannerParams, penalty: &Penalty, collision: &CollisionInfo) -> f64 {
-    let grace = p.collision_lookahead - p.previous_collision_grace;
+/// the lookahead, and without eq. (2) when it lies from `start` on (hysteresis grace,
+/// ours).
+fn continuation_rank(
+    p: &PlannerParams,
+    start: f64,
+    penalty: &Penalty,
+    collision: &CollisionInfo,
+) -> f64 {
+    let late = p.collision_lookahead - p.previous_collision_grace;
     match collision.first_collision_time {
         Some(t_fc)
-            if t_fc >= grace
+            if t_fc >= start.min(late)
                 && collision.front_collision_duration == 0.0
                 && !collision.always_colliding =>
         {
-            penalty.total - penalty.collision - penalty.first_collision
+            if t_fc >= late {
+                penalty.total - penalty.collision - penalty.first_collision
+            } else {
+                penalty.total - penalty.collision
+            }
         }
         _ => penalty.total,
     }
@@ -247,6 +272,8 @@ struct Ctx<'a> {
     /// No obstacle comes near the destination at any step, so no candidate has a back
     /// collision.
     dest_clear: bool,
+    /// Where the continuation's grace starts ([`grace_start`]).
+    grace_start: f64,
     counters: PlanCounters,
 }
 
@@ -496,7 +523,7 @@ impl Ctx<'_> {
         let prefix_steps = self.prefix_steps(traj.t_switch());
         let (penalty, collision) = self.rate(&traj, prefix_steps);
         let rank = if kind == CandidateKind::Previous {
-            continuation_rank(self.params, &penalty, &collision)
+            continuation_rank(self.params, self.grace_start, &penalty, &collision)
         } else {
             penalty.total
         };
@@ -533,9 +560,7 @@ impl Ctx<'_> {
             (Some(kf), Some(kc))
                 if kc < ps
                     && self.dest_clear
-                    && (kind != CandidateKind::Previous
-                        || (kc as f64 * dt)
-                            < p.collision_lookahead - p.previous_collision_grace) =>
+                    && (kind != CandidateKind::Previous || (kc as f64 * dt) < self.grace_start) =>
             {
                 lb += p.collision_penalty
                     + (p.collision_lookahead - (kc - kf) as f64 * dt).max(0.0)
@@ -1015,6 +1040,7 @@ pub(crate) fn plan(
         prune,
         bound_valid: start_vel.length() <= req.limits.vmax,
         dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
+        grace_start: grace_start(params, state.previous_graced && !state_reset),
         counters: PlanCounters::default(),
     };
 
@@ -1047,7 +1073,7 @@ pub(crate) fn plan(
     let direct = Rated {
         t_switch: direct.t_switch(),
         rank: if direct_continues {
-            continuation_rank(params, &penalty, &collision)
+            continuation_rank(params, ctx.grace_start, &penalty, &collision)
         } else {
             penalty.total
         },
@@ -1145,6 +1171,7 @@ pub(crate) fn plan(
     };
     let safety = safety_verdict(params, &chosen, start_vel, req.limits);
     state.previous_intermediate = chosen.intermediate;
+    state.previous_graced = chosen.rank < chosen.penalty.total;
     state.previous = Some(Previous {
         trajectory,
         time: req.time,

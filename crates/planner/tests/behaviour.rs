@@ -491,3 +491,47 @@ fn the_direct_continuation_keeps_the_grace_for_a_collision_at_the_lookahead_end(
         }
     }
 }
+
+/// Once a continuation with a graced collision is chosen, it is kept while the collision
+/// comes closer down to `committed_collision_time` (ours); with that turned off the grace
+/// ends with the last `previous_collision_grace` seconds of the lookahead.
+#[test]
+fn a_graced_continuation_stays_committed_while_its_collision_comes_closer() {
+    use sslplan_planner::CircleObstacle;
+    let start = DVec2::new(-5.5, 0.0);
+    let dest = DVec2::new(5.5, 0.0);
+    for commit in [true, false] {
+        let mut params = PlannerParams::default();
+        if !commit {
+            params.committed_collision_time = 3.0;
+        }
+        let mut planner = Planner::new(params);
+        let req = PlanRequest::new(0, start, DVec2::ZERO, dest, lim());
+        let r0 = planner.plan(&req.at_time(0.0), &field_only()).unwrap();
+        let mut set = field_only();
+        // A large circle (a costly detour) entered 2.9 s after the next frame.
+        let entry = r0.trajectory.position(0.01 + 2.9);
+        set.push(CircleObstacle::new(entry + DVec2::new(0.75, 0.0), 0.8));
+        // Follow the plans frame by frame; note the collision times of graced plans.
+        let mut traj = r0.trajectory;
+        let mut graced = Vec::new();
+        for k in 1..=40 {
+            let s = traj.state(0.01);
+            let req = PlanRequest::new(0, s.pos, s.vel, dest, lim()).at_time(0.01 * k as f64);
+            let r = planner.plan(&req, &set).unwrap();
+            if let Some(t_fc) = r.collision.first_collision_time {
+                graced.push(t_fc);
+            }
+            traj = r.trajectory;
+        }
+        let late = 3.0 - params.previous_collision_grace - 1e-9;
+        assert!(!graced.is_empty());
+        if commit {
+            // Kept below the last 0.2 s, but never below the committed time.
+            assert!(graced.iter().any(|&t| t < late), "{graced:?}");
+            assert!(graced.iter().all(|&t| t >= 2.5 - 1e-9), "{graced:?}");
+        } else {
+            assert!(graced.iter().all(|&t| t >= late), "{graced:?}");
+        }
+    }
+}
