@@ -51,17 +51,35 @@ pub struct Args {
     /// Override the time limit of every run (s).
     #[arg(long)]
     pub time_limit: Option<f64>,
-    /// Apply the planner's safety verdict (reduced speed, emergency brake) as a robot would;
-    /// by default robots follow the planned trajectory exactly, as in the paper.
-    #[arg(long)]
+    /// Apply the planner's safety verdict (reduced speed, emergency brake) as a robot would.
+    /// This is the default now; the flag is kept for older command lines.
+    #[arg(long, conflicts_with = "no_safety")]
     pub apply_safety: bool,
-    /// Opponents' motion model: acceleration (m/s^2); default the planner's.
+    /// Ignore the planner's safety verdict: robots follow the planned trajectory exactly,
+    /// as the paper's evaluation assumes.
+    #[arg(long)]
+    pub no_safety: bool,
+    /// Use the priority map (section 2.6): robots neglect our robots of lower id. Off by
+    /// default (every robot avoids every other one).
+    #[arg(long)]
+    pub priority_map: bool,
+    /// Opponents' motion model: acceleration (m/s^2); default the planner's (1).
     #[arg(long)]
     pub opponent_acc: Option<f64>,
     /// Opponents' motion model: horizon after which the predicted circle stops moving and
-    /// growing (s); default the planner's.
+    /// growing for a resting opponent (s); default the planner's (0.1).
     #[arg(long)]
     pub opponent_horizon: Option<f64>,
+    /// Opponents' motion model: horizon of an opponent moving at 1 m/s or faster (s; slower
+    /// ones in proportion between this and --opponent-horizon); default 0.5.
+    #[arg(long)]
+    pub opponent_moving_horizon: Option<f64>,
+    /// Opponents' motion model: extra radius per speed of the opponent (m per m/s); default 0.
+    #[arg(long)]
+    pub opponent_speed_margin: Option<f64>,
+    /// Constant margin around our planner-controlled robots' trajectories (m); default 0.03.
+    #[arg(long)]
+    pub own_margin: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -201,14 +219,23 @@ pub fn table(s: &Summary) -> String {
         s.threads,
         {
             let mut extra = String::new();
-            if s.safety_applied {
-                extra.push_str(", safety verdicts applied");
+            if !s.safety_applied {
+                extra.push_str(", safety verdicts ignored");
             }
             if let Some(a) = s.opponent_acc {
                 extra.push_str(&format!(", opponent acc {a} m/s^2"));
             }
             if let Some(h) = s.opponent_horizon {
                 extra.push_str(&format!(", opponent horizon {h} s"));
+            }
+            if let Some(h) = s.opponent_moving_horizon {
+                extra.push_str(&format!(", moving opponent horizon {h} s"));
+            }
+            if let Some(m) = s.own_margin {
+                extra.push_str(&format!(", own margin {m} m"));
+            }
+            if s.priority_map {
+                extra.push_str(", priority map");
             }
             extra
         }
@@ -269,6 +296,9 @@ pub fn run(args: Args) -> Result<()> {
     for (n, v) in [
         ("--opponent-acc", args.opponent_acc),
         ("--opponent-horizon", args.opponent_horizon),
+        ("--opponent-moving-horizon", args.opponent_moving_horizon),
+        ("--opponent-speed-margin", args.opponent_speed_margin),
+        ("--own-margin", args.own_margin),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v >= 0.0) {
@@ -289,11 +319,20 @@ pub fn run(args: Args) -> Result<()> {
             vel_sigma: args.noise_vel,
         }),
         execution_delay: args.delay,
-        apply_safety: args.apply_safety,
-        opponent_model: sslplan_sim::obstacles::OpponentModel {
-            acc: args.opponent_acc,
-            horizon: args.opponent_horizon,
+        apply_safety: !args.no_safety,
+        opponent_model: {
+            let d = sslplan_sim::sim::DEFAULT_OPPONENT_MODEL;
+            sslplan_sim::obstacles::OpponentModel {
+                acc: args.opponent_acc.or(d.acc),
+                horizon: args.opponent_horizon.or(d.horizon),
+                moving_horizon: args.opponent_moving_horizon.or(d.moving_horizon),
+                speed_margin: args.opponent_speed_margin.or(d.speed_margin),
+            }
         },
+        own_margin: args
+            .own_margin
+            .or(Some(sslplan_sim::sim::DEFAULT_OWN_MARGIN)),
+        priority_map: args.priority_map,
         ..SimConfig::default()
     };
     let time_limit = args.time_limit;

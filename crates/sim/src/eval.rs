@@ -136,6 +136,12 @@ pub struct Summary {
     pub opponent_acc: Option<f64>,
     /// Overridden opponent motion model horizon (s), null for the planner's default.
     pub opponent_horizon: Option<f64>,
+    /// Opponent motion model horizon at 1 m/s and faster (s), null for the resting one's.
+    pub opponent_moving_horizon: Option<f64>,
+    /// Margin around planner-controlled own robots (m), null for the planner's default.
+    pub own_margin: Option<f64>,
+    /// Whether the priority map was used.
+    pub priority_map: bool,
     /// Runs in which every planner-controlled robot reached.
     pub reached: usize,
     /// Planner-controlled robots over all runs, and how many of them reached.
@@ -418,6 +424,9 @@ pub fn summarize(
         safety_applied: ev.config.apply_safety,
         opponent_acc: ev.config.opponent_model.acc,
         opponent_horizon: ev.config.opponent_model.horizon,
+        opponent_moving_horizon: ev.config.opponent_model.moving_horizon,
+        own_margin: ev.config.own_margin,
+        priority_map: ev.config.priority_map,
         reached: results.iter().filter(|r| r.all_reached()).count(),
         robots: results.iter().map(|r| r.reach_times.len()).sum(),
         robots_reached: robot_reach.len(),

@@ -13,7 +13,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use sslplan_planner::{
-    DebugCandidate, ObstacleSet, PlanError, PlanRequest, PlanResult, Planner, PlannerParams, Safety,
+    DebugCandidate, ObstacleEntry, ObstacleSet, PlanError, PlanRequest, PlanResult, Planner,
+    PlannerParams, Safety,
 };
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::{BallModel, BallTrajectory, ROBOT_RADIUS};
@@ -51,12 +52,40 @@ pub struct SimConfig {
     pub ball_model: BallModel,
     /// Apply the planner's safety verdict (section 2.6) as a robot would: drive the plan with
     /// the reduced velocity limit, or brake at full deceleration on an emergency brake.
-    /// Default off: robots follow the planned trajectory exactly, as the paper's evaluation
-    /// assumes.
+    /// Default on (a robot's firmware acts on it); off, robots follow the planned trajectory
+    /// exactly, as the paper's evaluation assumes. Measured on `rows` seeds 0-9 together
+    /// with the margins below: 0 bot crashes with it, 4 without.
     pub apply_safety: bool,
-    /// The motion model the planners assume for opponents (defaults: the planner's).
+    /// The motion model the planners assume for opponents; default
+    /// [`DEFAULT_OPPONENT_MODEL`].
     pub opponent_model: OpponentModel,
+    /// Constant margin around planner-controlled own robots (m), `None`: the planner's
+    /// (0.01 m). Default [`DEFAULT_OWN_MARGIN`].
+    pub own_margin: Option<f64>,
+    /// Use the priority map (section 2.6): a planner-controlled robot neglects our
+    /// planner-controlled robots of lower priority (robot id). Default off: every robot
+    /// avoids every other one; with it on, `rows` seeds 0-9 gave 9 bot crashes where off
+    /// gives 0 (a neglected robot, often one standing at its slot, does not get out of the
+    /// way in time).
+    pub priority_map: bool,
 }
+
+/// The opponents' motion model the simulator's teams use by default: the planner's
+/// acceleration (1 m/s^2) and horizon (0.1 s) for a resting opponent, a horizon of 0.5 s
+/// for one moving at 1 m/s or faster (in proportion below), no speed margin. Chosen on
+/// `rows` seeds 0-9 (bot crashes with safety verdicts and own margin 0.03 m: moving
+/// horizon 0.4 s: 1, 0.5 s: 0, 0.7 s: 7; seeds 0-29: 0.4 s: 18, 0.5 s: 5, 0.6 s: 13). The
+/// static opponents of `random` and `wall` are modelled as by the planner's defaults.
+pub const DEFAULT_OPPONENT_MODEL: OpponentModel = OpponentModel {
+    acc: None,
+    horizon: None,
+    moving_horizon: Some(0.5),
+    speed_margin: None,
+};
+
+/// The margin around planner-controlled own robots by default (m): 0.03, as the SSL
+/// control loop uses (`rows` seeds 0-9: 0.01 m gave 3 bot crashes, 0.03 m 0, 0.05 m 2).
+pub const DEFAULT_OWN_MARGIN: f64 = 0.03;
 
 impl Default for SimConfig {
     fn default() -> Self {
@@ -66,8 +95,10 @@ impl Default for SimConfig {
             noise: None,
             execution_delay: false,
             ball_model: BallModel::default(),
-            apply_safety: false,
-            opponent_model: OpponentModel::default(),
+            apply_safety: true,
+            opponent_model: DEFAULT_OPPONENT_MODEL,
+            own_margin: Some(DEFAULT_OWN_MARGIN),
+            priority_map: false,
         }
     }
 }
@@ -100,6 +131,10 @@ pub(crate) struct Controller {
     pub(crate) reached_at: Option<f64>,
     pub(crate) has_plan: bool,
 }
+
+/// One planning call's outcome: controller index, result, clock and CPU time (ms), and
+/// whether acting on its slow-down is safe ([`slow_down_is_safe`]).
+type Outcome = (usize, Result<PlanResult, PlanError>, f64, f64, bool);
 
 /// Per-call planning statistics of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -357,6 +392,8 @@ impl Sim {
                 .collect(),
             ball: self.ball_trajectory(),
             opponent_model: self.config.opponent_model,
+            own_margin: self.config.own_margin,
+            priority_map: self.config.priority_map,
         }
     }
 
@@ -396,8 +433,7 @@ impl Sim {
     pub fn step(&mut self) {
         let dt = self.config.dt;
         // 1. Every team plans, all its robots in parallel, against one snapshot of the world.
-        let mut outcomes: Vec<(usize, Result<PlanResult, PlanError>, f64, f64)> =
-            Vec::with_capacity(self.controllers.len());
+        let mut outcomes: Vec<Outcome> = Vec::with_capacity(self.controllers.len());
         for side in [Side::Own, Side::Opponent] {
             let ks: Vec<usize> = (0..self.controllers.len())
                 .filter(|&k| self.bodies[self.controllers[k].body].side == side)
@@ -422,7 +458,11 @@ impl Sim {
                 let res = c.planner.plan(req, obs);
                 let ms = start.elapsed().as_secs_f64() * 1e3;
                 let cpu_ms = (thread_cpu_time() - cpu) * 1e3;
-                (*k, res, ms, cpu_ms)
+                let slow_ok = match &res {
+                    Ok(r) => slow_down_is_safe(obs, req, r),
+                    Err(_) => false,
+                };
+                (*k, res, ms, cpu_ms, slow_ok)
             };
             if mine.len() == 1 {
                 outcomes.extend(mine.iter_mut().zip(requests.iter()).map(plan_one));
@@ -439,7 +479,7 @@ impl Sim {
         }
         // 2. Planner-controlled robots follow their trajectories.
         let apply_safety = self.config.apply_safety;
-        for (k, res, ms, cpu_ms) in outcomes {
+        for (k, res, ms, cpu_ms, slow_ok) in outcomes {
             let c = &mut self.controllers[k];
             self.calls.planning_ms.push(ms);
             self.calls.planning_cpu_ms.push(cpu_ms);
@@ -455,6 +495,12 @@ impl Sim {
                     }
                     if r.state_reset {
                         self.calls.state_resets += 1;
+                    }
+                    // A slow-down is acted on only when it is no less safe than the plan
+                    // (see `slow_down_is_safe`).
+                    let mut r = r;
+                    if matches!(r.safety, Safety::ReduceSpeed { .. }) && !slow_ok {
+                        r.safety = Safety::Free;
                     }
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
@@ -642,6 +688,58 @@ fn rebuild(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Option<
         Some(idest) => Traj2d::new(pos, vel, idest, limits)
             .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits))
             .ok(),
+    }
+}
+
+/// How far ahead (s) and in which steps (s) [`first_contact`] looks.
+const CONTACT_LOOKAHEAD: f64 = 2.0;
+const CONTACT_STEP: f64 = 0.01;
+
+/// The first time (s, sampled every [`CONTACT_STEP`] up to [`CONTACT_LOOKAHEAD`]) at which
+/// `traj` enters an obstacle of `obs` at rest (static shapes, resting opponents, our robots
+/// other than `id` at the end of their trajectories); infinity when never. Moving robots
+/// are left out: the slow-down is there for them.
+fn first_contact(obs: &ObstacleSet, id: u32, traj: &Composed2d) -> f64 {
+    let steps = (CONTACT_LOOKAHEAD / CONTACT_STEP).round() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * CONTACT_STEP;
+        let p = traj.state(t).pos;
+        let hit = obs.entries().iter().any(|e| {
+            let at_rest = match e {
+                ObstacleEntry::OwnRobot(o) => {
+                    o.id != id && o.time_offset >= o.trajectory.total_time()
+                }
+                ObstacleEntry::Opponent(o) => o.vel == DVec2::ZERO,
+                ObstacleEntry::Ball(_) => false,
+                e => e.is_static(),
+            };
+            at_rest && e.shape_at(t).contains(p)
+        });
+        if hit {
+            return t;
+        }
+    }
+    f64::INFINITY
+}
+
+/// Whether a robot acts on the slow-down `plan` asks for (section 2.6): when the plan
+/// regenerated under the reduced velocity limit (from the planning state) meets an obstacle
+/// at rest no earlier than the plan itself ([`first_contact`]). Regenerating changes the path, not only the speed, and
+/// can lead into an obstacle the planner steered clear of (`random`, seed 499: a graze of a
+/// resting opponent at 3 m/s).
+fn slow_down_is_safe(obs: &ObstacleSet, req: &PlanRequest, plan: &PlanResult) -> bool {
+    let Safety::ReduceSpeed { vmax, .. } = plan.safety else {
+        return false;
+    };
+    let reduced = Limits {
+        vmax: vmax.clamp(1e-3, req.limits.vmax),
+        amax: req.limits.amax,
+    };
+    match rebuild(plan, plan.start_pos, plan.start_vel, reduced) {
+        Some(slow) => {
+            first_contact(obs, req.id, &slow) >= first_contact(obs, req.id, &plan.trajectory)
+        }
+        None => false,
     }
 }
 

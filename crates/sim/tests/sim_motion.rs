@@ -200,12 +200,38 @@ fn two_small_teams_cross_and_reach() {
 }
 
 #[test]
-#[ignore = "fails with the planner of this commit: its opponent motion model (0.1 s horizon) \
-            misses opponents that keep moving; see the evaluation report"]
 fn two_small_teams_cross_without_crashes() {
     for seed in 0..4 {
         let s = sslplan_sim::scenario::rows(seed, 3);
         let r = Sim::new(&s, SimConfig::default(), seed).run(|_| {});
         assert_eq!(r.events.bot_crashes, 0, "seed {seed}");
     }
+}
+
+/// The simulator's team model before the defaults of `SimConfig` (the planner's opponent
+/// model for moving robots too, its own-robot margin, the priority map, safety verdicts
+/// ignored).
+fn planner_default_team_model() -> SimConfig {
+    SimConfig {
+        apply_safety: false,
+        opponent_model: sslplan_sim::obstacles::OpponentModel::default(),
+        own_margin: None,
+        priority_map: true,
+        ..SimConfig::default()
+    }
+}
+
+#[test]
+fn rows_like_crossing_of_eight_per_team_has_no_bot_crash() {
+    let mut crashes_before = 0;
+    for seed in 0..3 {
+        let s = sslplan_sim::scenario::rows(seed, 8);
+        let r = Sim::new(&s, SimConfig::default(), seed).run(|_| {});
+        assert!(r.all_reached(), "seed {seed}: {:?}", r.final_distance);
+        assert_eq!(r.events.bot_crashes, 0, "seed {seed}: {:?}", r.events);
+        let before = Sim::new(&s, planner_default_team_model(), seed).run(|_| {});
+        crashes_before += before.events.bot_crashes;
+    }
+    // The crossing is hard enough to tell the models apart.
+    assert!(crashes_before > 0, "the old team model crashed too");
 }
