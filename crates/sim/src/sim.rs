@@ -64,7 +64,7 @@ pub struct SimConfig {
     pub own_margin: Option<f64>,
     /// Use the priority map (section 2.6): a planner-controlled robot neglects our
     /// planner-controlled robots of lower priority (robot id). Default off: every robot
-    /// avoids every other one; with it on, `rows` seeds 0-9 gave 9 bot crashes where off
+    /// avoids every other one; with it on, `rows` seeds 0-9 gave 18 bot crashes where off
     /// gives 0 (a neglected robot, often one standing at its slot, does not get out of the
     /// way in time).
     pub priority_map: bool,
@@ -73,9 +73,9 @@ pub struct SimConfig {
 /// The opponents' motion model the simulator's teams use by default: the planner's
 /// acceleration (1 m/s^2) and horizon (0.1 s) for a resting opponent, a horizon of 0.5 s
 /// for one moving at 1 m/s or faster (in proportion below), no speed margin. Chosen on
-/// `rows` seeds 0-9 (bot crashes with safety verdicts and own margin 0.03 m: moving
-/// horizon 0.4 s: 1, 0.5 s: 0, 0.7 s: 7; seeds 0-29: 0.4 s: 18, 0.5 s: 5, 0.6 s: 13). The
-/// static opponents of `random` and `wall` are modelled as by the planner's defaults.
+/// `rows` seeds 0-9 with the other defaults (bot crashes for a moving horizon of 0.1 s, the
+/// planner's: 104; 0.4 s: 2; 0.5 s: 0; 0.6 s: 8; seeds 0-29 at 0.5 s: 4). The static
+/// opponents of `random` and `wall` are modelled as by the planner's defaults.
 pub const DEFAULT_OPPONENT_MODEL: OpponentModel = OpponentModel {
     acc: None,
     horizon: None,
