@@ -65,6 +65,9 @@
 //!   ([`PlannerParams::committed_collision_time`], ours), so the robot does not delay its
 //!   plan frame after frame to keep a collision in the last 0.2 s of the lookahead (the
 //!   "wait just short of an obstacle" fixed point, the cause of the slow random runs).
+//!   This extension covers only collisions with obstacles at rest
+//!   ([`PlannerParams::committed_moving_obstacles`], ours): a robot coming the other way
+//!   closes a 2.5 s gap at both speeds (two crossing teams crashed with it).
 //! * State (section 2.6): with [`PlanRequest::time`] set, the start state is the previous
 //!   trajectory's state at the elapsed time, unless the measurement is more than 0.1 m or
 //!   0.3 m/s off.
@@ -178,6 +181,14 @@ pub struct PlannerParams {
     /// 1.0 or 2.0 let one of the 1000 random runs commit to a plan grazing an obstacle at
     /// speed, which the next frame's direct trajectory, generated anew, no longer cleared).
     pub committed_collision_time: f64,
+    /// Whether [`Self::committed_collision_time`] also covers collisions with obstacles
+    /// that move (ours). A collision 2.5 s ahead with a robot at rest stays where it is,
+    /// but one with a robot coming the other way closes in at both speeds, and by
+    /// the time the grace ends there is no room left to avoid it (crossing teams in
+    /// `rows`). `false`: only collisions with obstacles at rest are committed to, and a
+    /// collision with a moving obstacle keeps the grace of the last
+    /// [`Self::previous_collision_grace`] seconds only. Default false.
+    pub committed_moving_obstacles: bool,
     /// Penalty of a present collision, eq. (2) (s). Default 5.0.
     pub collision_penalty: f64,
     /// Factor of the front collision duration, eq. (5). Default 3.0.
@@ -230,6 +241,7 @@ impl Default for PlannerParams {
             previous_collision_grace: 0.2,
             direct_continuation_grace: true,
             committed_collision_time: 2.5,
+            committed_moving_obstacles: false,
             collision_penalty: 5.0,
             front_collision_factor: 3.0,
             sampling: Sampling::Systematic,
@@ -428,6 +440,11 @@ pub struct CollisionInfo {
     pub first_collision_time: Option<f64>,
     /// Kind of the obstacle hit first (front or intermediate collision).
     pub first_collision_kind: Option<ObstacleKind>,
+    /// The obstacle of the first intermediate collision moves (its position at the
+    /// collision differs from its position now by more than 1 cm): a moving robot, the
+    /// rolling ball. Such a collision is never committed to
+    /// ([`PlannerParams::committed_moving_obstacles`]).
+    pub first_collision_moving: bool,
     /// Duration of the collision at the front, while the start lies inside an obstacle (s).
     pub front_collision_duration: f64,
     /// Duration of the collision at the back, while the trajectory ends inside an obstacle

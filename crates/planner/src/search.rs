@@ -239,7 +239,12 @@ fn continuation_rank(
     let late = p.collision_lookahead - p.previous_collision_grace;
     match collision.first_collision_time {
         Some(t_fc)
-            if t_fc >= start.min(late)
+            if t_fc
+                >= if collision.first_collision_moving && !p.committed_moving_obstacles {
+                    late
+                } else {
+                    start.min(late)
+                }
                 && collision.front_collision_duration == 0.0
                 && !collision.always_colliding =>
         {
@@ -463,6 +468,8 @@ impl Ctx<'_> {
         if let Some((kc, kind)) = first_collision {
             info.first_collision_time = Some(kc as f64 * dt);
             info.first_collision_kind = Some(kind);
+            info.first_collision_moving =
+                obstacle_moving(self.sampled, traj.position(kc as f64 * dt), kc, kind);
         } else if always || first_free > 0 {
             info.first_collision_kind = front_kind;
         }
@@ -665,6 +672,39 @@ impl Ctx<'_> {
 /// (default) step `k > 0` tests the motion since step `k - 1` relative to each circle
 /// (exact for motion linear within a step), else only the point.
 #[inline]
+/// Whether the obstacle of `kind` that `p` hits at step `k` (the nearest one, as the swept
+/// check also counts near misses) has moved since step 0 by more than 1 cm.
+fn obstacle_moving(s: &Sampled, p: DVec2, k: usize, kind: ObstacleKind) -> bool {
+    const AT_REST: f64 = 0.01;
+    let mut best = f64::INFINITY;
+    let mut moving = false;
+    let no = s.n_other;
+    for j in 0..no {
+        if s.other_kind[j] != kind {
+            continue;
+        }
+        let shape = s.others[k * no + j];
+        let d = shape.signed_distance(p);
+        if d < best {
+            best = d;
+            moving = shape != s.others[j];
+        }
+    }
+    let nc = s.n_circ;
+    for j in 0..nc {
+        if s.circle_kind[j] != kind {
+            continue;
+        }
+        let c = s.circles[k * nc + j];
+        let d = (p - c.center).length() - c.r2.sqrt();
+        if d < best {
+            best = d;
+            moving = (c.center - s.circles[j].center).length() > AT_REST;
+        }
+    }
+    moving
+}
+
 fn hit(
     params: &PlannerParams,
     s: &Sampled,

@@ -535,3 +535,70 @@ fn a_graced_continuation_stays_committed_while_its_collision_comes_closer() {
         }
     }
 }
+
+/// A circle drifting at constant velocity (m, m/s), given relative to the frame it was
+/// built in.
+#[derive(Debug)]
+struct Drifting {
+    center: DVec2,
+    vel: DVec2,
+    radius: f64,
+}
+
+impl sslplan_planner::Obstacle for Drifting {
+    fn shape_at(&self, t: f64) -> sslplan_planner::Shape {
+        sslplan_planner::Shape::Circle {
+            center: self.center + self.vel * t,
+            radius: self.radius,
+        }
+    }
+    fn kind(&self) -> sslplan_planner::ObstacleKind {
+        sslplan_planner::ObstacleKind::Opponent
+    }
+}
+
+/// The committed grace covers only obstacles at rest (ours): with a moving obstacle the
+/// grace ends with the last `previous_collision_grace` seconds of the lookahead, unless
+/// `committed_moving_obstacles` is set.
+#[test]
+fn a_collision_with_a_moving_obstacle_is_not_committed_to() {
+    let start = DVec2::new(-5.5, 0.0);
+    let dest = DVec2::new(5.5, 0.0);
+    let vel = DVec2::new(0.0, 0.05);
+    for commit_moving in [false, true] {
+        let mut params = PlannerParams::default();
+        params.committed_moving_obstacles = commit_moving;
+        let mut planner = Planner::new(params);
+        let req = PlanRequest::new(0, start, DVec2::ZERO, dest, lim());
+        let r0 = planner.plan(&req.at_time(0.0), &field_only()).unwrap();
+        // A large circle entered 2.9 s after the next frame, drifting sideways slowly.
+        let entry = r0.trajectory.position(0.01 + 2.9);
+        let center0 = entry + DVec2::new(0.75, 0.0) - vel * (0.01 + 2.9);
+        let mut traj = r0.trajectory;
+        let mut graced = Vec::new();
+        for k in 1..=40 {
+            let now = 0.01 * k as f64;
+            let mut set = field_only();
+            set.push(Drifting {
+                center: center0 + vel * now,
+                vel,
+                radius: 0.8,
+            });
+            let s = traj.state(0.01);
+            let req = PlanRequest::new(0, s.pos, s.vel, dest, lim()).at_time(now);
+            let r = planner.plan(&req, &set).unwrap();
+            if let Some(t_fc) = r.collision.first_collision_time {
+                assert!(r.collision.first_collision_moving);
+                graced.push(t_fc);
+            }
+            traj = r.trajectory;
+        }
+        let late = 3.0 - params.previous_collision_grace - 1e-9;
+        assert!(!graced.is_empty());
+        if commit_moving {
+            assert!(graced.iter().any(|&t| t < late), "{graced:?}");
+        } else {
+            assert!(graced.iter().all(|&t| t >= late), "{graced:?}");
+        }
+    }
+}
