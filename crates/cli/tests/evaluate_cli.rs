@@ -141,6 +141,9 @@ fn bad_scenario_files_are_rejected_with_file_place_and_problem() {
         r#"{"robots": [{"start": [0, 0], "dest": [9, 0]}]}"#,
     );
     assert!(e.contains("robots[0].dest") && e.contains("outside"), "{e}");
+    // One clear line: the place is said once, not repeated by the error's cause chain.
+    assert_eq!(e.matches("robots[0].dest").count(), 1, "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
     let e = rejected(
         "overlap",
         r#"{"robots": [{"start": [0, 0], "dest": [1, 0]}], "opponents": [{"pos": [0.05, 0]}]}"#,
