@@ -425,15 +425,7 @@ impl Canvas {
 
     /// A filled disc of `radius_m` metres (to scale).
     pub fn disc(&mut self, c: DVec2, radius_m: f64, color: Color) {
-        if let Some(path) = self.circle_path(c, (radius_m * self.px_per_m) as f32) {
-            self.pixmap.fill_path(
-                &path,
-                &Self::paint(color),
-                FillRule::Winding,
-                Transform::identity(),
-                Some(&self.clip),
-            );
-        }
+        self.dot(c, (radius_m * self.px_per_m) as f32, color);
     }
 
     /// A ring of `radius_m` metres (to scale), `width_px` pixels wide.
