@@ -1,12 +1,9 @@
 //! `sslplan evaluate`: the paper's benchmarks (section 2.7) on the built-in simulator.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use sslplan_planner::{PlannerParams, Sampling};
-use sslplan_sim::eval::{evaluate, Evaluation, Summary};
-use sslplan_sim::scenario::{self, Scenario};
-use sslplan_sim::sim::Noise;
-use sslplan_sim::{ScenarioFile, SimConfig};
+use sslplan_sim::eval::Summary;
+use sslplan_sim::{EvalOptions, ScenarioSource};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
@@ -257,101 +254,27 @@ pub fn table(s: &Summary) -> String {
     out
 }
 
-/// Makes the scenario of one run from its seed.
-type MakeScenario = Box<dyn Fn(u64) -> Scenario + Sync>;
-
-fn load_scenario(name: &str) -> Result<(String, MakeScenario)> {
-    Ok(match name {
-        "random" => ("random".into(), Box::new(scenario::random)),
-        "wall" => ("wall".into(), Box::new(|_| scenario::wall())),
-        "rows" => ("rows".into(), Box::new(|seed| scenario::rows(seed, 16))),
-        path => {
-            let s = ScenarioFile::load(path)?;
-            (path.to_string(), Box::new(move |_| s.clone()))
-        }
-    })
-}
-
 /// Runs `sslplan evaluate`.
 pub fn run(args: Args) -> Result<()> {
-    let (name, make) = load_scenario(&args.scenario)?;
-    let runs = args.runs.unwrap_or(if name == "random" { 1000 } else { 1 });
-    if runs == 0 {
-        bail!("--runs must be at least 1");
-    }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        bail!("--threads must be at least 1");
-    }
-    for (n, v) in [
-        ("--noise-pos", args.noise_pos),
-        ("--noise-vel", args.noise_vel),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            bail!("{n} must be a finite number >= 0, got {v}");
-        }
-    }
-    for (n, v) in [
-        ("--opponent-acc", args.opponent_acc),
-        ("--opponent-horizon", args.opponent_horizon),
-        ("--opponent-moving-horizon", args.opponent_moving_horizon),
-        ("--opponent-speed-margin", args.opponent_speed_margin),
-        ("--own-margin", args.own_margin),
-    ] {
-        if let Some(v) = v {
-            if !(v.is_finite() && v >= 0.0) {
-                bail!("{n} must be a finite number >= 0, got {v}");
-            }
-        }
-    }
-    let mut params = PlannerParams::default();
-    params.sampling = match args.sampling.as_str() {
-        "systematic" => Sampling::Systematic,
-        "random" => Sampling::Random,
-        other => bail!("--sampling must be systematic or random, got {other}"),
-    };
-    let config = SimConfig {
-        planner: params,
-        noise: (args.noise_pos > 0.0 || args.noise_vel > 0.0).then_some(Noise {
-            pos_sigma: args.noise_pos,
-            vel_sigma: args.noise_vel,
-        }),
-        execution_delay: args.delay,
-        apply_safety: !args.no_safety,
-        opponent_model: {
-            let d = sslplan_sim::sim::DEFAULT_OPPONENT_MODEL;
-            sslplan_sim::obstacles::OpponentModel {
-                acc: args.opponent_acc.or(d.acc),
-                horizon: args.opponent_horizon.or(d.horizon),
-                moving_horizon: args.opponent_moving_horizon.or(d.moving_horizon),
-                speed_margin: args.opponent_speed_margin.or(d.speed_margin),
-            }
-        },
-        own_margin: args
-            .own_margin
-            .or(Some(sslplan_sim::sim::DEFAULT_OWN_MARGIN)),
+    let options = EvalOptions {
+        runs: args.runs,
+        seed: args.seed,
+        threads: args.threads,
+        noise_pos: args.noise_pos,
+        noise_vel: args.noise_vel,
+        delay: args.delay,
+        sampling: args.sampling.clone(),
+        time_limit: args.time_limit,
+        no_safety: args.no_safety,
         priority_map: args.priority_map,
-        ..SimConfig::default()
+        opponent_acc: args.opponent_acc,
+        opponent_horizon: args.opponent_horizon,
+        opponent_moving_horizon: args.opponent_moving_horizon,
+        opponent_speed_margin: args.opponent_speed_margin,
+        own_margin: args.own_margin,
     };
-    let time_limit = args.time_limit;
-    if let Some(t) = time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time-limit must be a finite number > 0, got {t}");
-        }
-    }
-    let make_final = move |seed: u64| {
-        let mut s = make(seed);
-        if let Some(t) = time_limit {
-            s.time_limit_s = t;
-        }
-        s
-    };
-    // Check every scenario before anything runs (files are checked on loading).
-    make_final(args.seed)
-        .validate()
-        .map_err(|e| anyhow::anyhow!("scenario {name}: {e}"))?;
+    let prepared = options.prepare(ScenarioSource::load(&args.scenario)?)?;
+    let (name, runs) = (prepared.name.clone(), prepared.runs);
     if let Some(dir) = &args.figures {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create figure directory {}", dir.display()))?;
@@ -378,26 +301,11 @@ pub fn run(args: Args) -> Result<()> {
         b.set_prefix(format!("evaluate {name}"));
         b
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start the worker threads")?;
-    let ev = Evaluation {
-        name: name.clone(),
-        scenario: &make_final,
-        runs,
-        seed: args.seed,
-        config,
-    };
     let tick = || bar.inc(1);
-    let (summary, results) = pool.install(|| {
-        evaluate(
-            &ev,
-            threads,
-            trace_file.as_mut().map(|f| f as &mut (dyn Write + Send)),
-            &tick,
-        )
-    })?;
+    let (summary, results) = prepared.run(
+        trace_file.as_mut().map(|f| f as &mut (dyn Write + Send)),
+        &tick,
+    )?;
     bar.finish_and_clear();
     print!("{}", table(&summary));
     if let Some(p) = &args.json {
@@ -405,8 +313,9 @@ pub fn run(args: Args) -> Result<()> {
         std::fs::write(p, text).with_context(|| format!("cannot write {}", p.display()))?;
     }
     if let Some(dir) = &args.figures {
-        let files = sslplan_sim::figures::write_figures(dir, &name, &ev, &results)
-            .with_context(|| format!("cannot write figures into {}", dir.display()))?;
+        let files =
+            sslplan_sim::figures::write_figures(dir, &name, &prepared.evaluation(), &results)
+                .with_context(|| format!("cannot write figures into {}", dir.display()))?;
         for f in files {
             eprintln!("wrote {}", f.display());
         }

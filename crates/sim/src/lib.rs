@@ -14,3 +14,5 @@ pub use sim::{RunResult, Sim, SimConfig};
 pub mod eval;
 pub use eval::{evaluate, Evaluation, Summary};
 pub mod figures;
+pub mod options;
+pub use options::{EvalOptions, OptionsError, ScenarioSource};

@@ -1,0 +1,24 @@
+//! `sslplan._native`: the Python extension module of sslplan (pyo3). The package `sslplan`
+//! (`python/sslplan/__init__.py`) re-exports every public name; the type stubs
+//! (`_native.pyi`) document them with their units.
+//!
+//! Every invalid input raises `ValueError` (or `TypeError` for a wrong type) with the message
+//! the CLI gives; nothing here panics on input, so no panic reaches the interpreter.
+
+use pyo3::prelude::*;
+
+mod convert;
+mod evaluate;
+mod rate;
+mod traj;
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    traj::register(m)?;
+    rate::register(m)?;
+    evaluate::register(m)?;
+    m.add_function(wrap_pyfunction!(convert::json_default, m)?)?;
+    Ok(())
+}

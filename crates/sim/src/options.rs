@@ -1,0 +1,277 @@
+//! The settings of an evaluation as `sslplan evaluate` takes them, checked and turned into an
+//! [`Evaluation`] in one place, so the CLI and the Python package run the same code path and
+//! give the same errors.
+
+use crate::eval::{evaluate, Evaluation, Summary};
+use crate::file::FileError;
+use crate::obstacles::OpponentModel;
+use crate::scenario::{self, Scenario};
+use crate::sim::{Noise, RunResult, DEFAULT_OPPONENT_MODEL, DEFAULT_OWN_MARGIN};
+use crate::{ScenarioFile, SimConfig};
+use sslplan_planner::{PlannerParams, Sampling};
+use std::io::Write;
+
+/// Makes the scenario of one run from its seed.
+pub type MakeScenario = Box<dyn Fn(u64) -> Scenario + Sync + Send>;
+
+/// Why an evaluation cannot start or could not finish. The messages name the CLI's flags
+/// (the Python package's keyword arguments have the same names without the dashes).
+#[derive(Debug, thiserror::Error)]
+pub enum OptionsError {
+    /// A setting is out of range.
+    #[error("{0}")]
+    Invalid(String),
+    /// The scenario file could not be used.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads: {0}")]
+    Threads(String),
+    /// Writing the trace failed.
+    #[error("cannot write the trace: {0}")]
+    Trace(#[from] std::io::Error),
+}
+
+/// A scenario by name: `random`, `wall`, `rows`, a file path, or scenario-file JSON text.
+pub struct ScenarioSource {
+    /// The name the summary reports.
+    pub name: String,
+    /// The scenario of each run's seed.
+    pub make: MakeScenario,
+}
+
+impl ScenarioSource {
+    /// `random` (the paper's 1000 crowded constellations), `wall`, `rows` (16 vs 16) or the
+    /// path of a scenario JSON file (read and checked now).
+    pub fn load(name: &str) -> Result<ScenarioSource, FileError> {
+        let make: MakeScenario = match name {
+            "random" => Box::new(scenario::random),
+            "wall" => Box::new(|_| scenario::wall()),
+            "rows" => Box::new(|seed| scenario::rows(seed, 16)),
+            path => {
+                let s = ScenarioFile::load(path)?;
+                Box::new(move |_| s.clone())
+            }
+        };
+        Ok(ScenarioSource {
+            name: name.to_string(),
+            make,
+        })
+    }
+
+    /// A scenario given as the JSON text of a scenario file; `name` names it in the summary
+    /// and in errors.
+    pub fn parse(name: &str, json: &str) -> Result<ScenarioSource, FileError> {
+        let s = ScenarioFile::parse(json, name)?;
+        Ok(ScenarioSource {
+            name: name.to_string(),
+            make: Box::new(move |_| s.clone()),
+        })
+    }
+}
+
+/// Every setting of `sslplan evaluate` but the scenario and the outputs; `Default` is the
+/// CLI's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalOptions {
+    /// Number of runs; `None`: 1000 for `random`, 1 otherwise. Run `r` uses seed `seed + r`.
+    pub runs: Option<usize>,
+    /// Base seed.
+    pub seed: u64,
+    /// Worker threads; `None`: all cores.
+    pub threads: Option<usize>,
+    /// Measured position noise per axis (m, standard deviation).
+    pub noise_pos: f64,
+    /// Measured velocity noise per axis (m/s, standard deviation).
+    pub noise_vel: f64,
+    /// Execute every plan one tick late.
+    pub delay: bool,
+    /// Intermediate destinations: `systematic` or `random`.
+    pub sampling: String,
+    /// Time limit of every run (s); `None`: the scenario's.
+    pub time_limit: Option<f64>,
+    /// Ignore the planner's safety verdicts.
+    pub no_safety: bool,
+    /// Use the priority map.
+    pub priority_map: bool,
+    /// Opponents' motion model acceleration (m/s^2).
+    pub opponent_acc: Option<f64>,
+    /// Opponents' motion model horizon for a resting opponent (s).
+    pub opponent_horizon: Option<f64>,
+    /// Opponents' motion model horizon at 1 m/s and faster (s).
+    pub opponent_moving_horizon: Option<f64>,
+    /// Extra opponent radius per speed (m per m/s).
+    pub opponent_speed_margin: Option<f64>,
+    /// Margin around planner-controlled own robots (m).
+    pub own_margin: Option<f64>,
+}
+
+impl Default for EvalOptions {
+    fn default() -> Self {
+        EvalOptions {
+            runs: None,
+            seed: 0,
+            threads: None,
+            noise_pos: 0.0,
+            noise_vel: 0.0,
+            delay: false,
+            sampling: "systematic".into(),
+            time_limit: None,
+            no_safety: false,
+            priority_map: false,
+            opponent_acc: None,
+            opponent_horizon: None,
+            opponent_moving_horizon: None,
+            opponent_speed_margin: None,
+            own_margin: None,
+        }
+    }
+}
+
+/// A checked evaluation, ready to run.
+pub struct Prepared {
+    /// Scenario name.
+    pub name: String,
+    /// Number of runs.
+    pub runs: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Base seed.
+    pub seed: u64,
+    /// Simulator settings.
+    pub config: SimConfig,
+    make: Box<dyn Fn(u64) -> Scenario + Sync + Send>,
+}
+
+fn invalid(msg: String) -> OptionsError {
+    OptionsError::Invalid(msg)
+}
+
+fn check_non_negative(name: &str, v: f64) -> Result<(), OptionsError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(format!(
+            "{name} must be a finite number >= 0, got {v}"
+        )))
+    }
+}
+
+impl EvalOptions {
+    /// Checks every setting and the scenario of the first run.
+    pub fn prepare(&self, source: ScenarioSource) -> Result<Prepared, OptionsError> {
+        let ScenarioSource { name, make } = source;
+        let runs = self.runs.unwrap_or(if name == "random" { 1000 } else { 1 });
+        if runs == 0 {
+            return Err(invalid("--runs must be at least 1".into()));
+        }
+        let threads = self
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        if threads == 0 {
+            return Err(invalid("--threads must be at least 1".into()));
+        }
+        check_non_negative("--noise-pos", self.noise_pos)?;
+        check_non_negative("--noise-vel", self.noise_vel)?;
+        for (n, v) in [
+            ("--opponent-acc", self.opponent_acc),
+            ("--opponent-horizon", self.opponent_horizon),
+            ("--opponent-moving-horizon", self.opponent_moving_horizon),
+            ("--opponent-speed-margin", self.opponent_speed_margin),
+            ("--own-margin", self.own_margin),
+        ] {
+            if let Some(v) = v {
+                check_non_negative(n, v)?;
+            }
+        }
+        let config = self.config()?;
+        let time_limit = self.time_limit;
+        if let Some(t) = time_limit {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(invalid(format!(
+                    "--time-limit must be a finite number > 0, got {t}"
+                )));
+            }
+        }
+        let make = Box::new(move |seed: u64| {
+            let mut s = make(seed);
+            if let Some(t) = time_limit {
+                s.time_limit_s = t;
+            }
+            s
+        });
+        // Check every scenario before anything runs (files are checked on loading).
+        make(self.seed)
+            .validate()
+            .map_err(|e| invalid(format!("scenario {name}: {e}")))?;
+        Ok(Prepared {
+            name,
+            runs,
+            threads,
+            seed: self.seed,
+            config,
+            make,
+        })
+    }
+
+    /// The simulator settings of these options.
+    fn config(&self) -> Result<SimConfig, OptionsError> {
+        let mut planner = PlannerParams::default();
+        planner.sampling = match self.sampling.as_str() {
+            "systematic" => Sampling::Systematic,
+            "random" => Sampling::Random,
+            other => {
+                return Err(invalid(format!(
+                    "--sampling must be systematic or random, got {other}"
+                )))
+            }
+        };
+        let d = DEFAULT_OPPONENT_MODEL;
+        Ok(SimConfig {
+            planner,
+            noise: (self.noise_pos > 0.0 || self.noise_vel > 0.0).then_some(Noise {
+                pos_sigma: self.noise_pos,
+                vel_sigma: self.noise_vel,
+            }),
+            execution_delay: self.delay,
+            apply_safety: !self.no_safety,
+            opponent_model: OpponentModel {
+                acc: self.opponent_acc.or(d.acc),
+                horizon: self.opponent_horizon.or(d.horizon),
+                moving_horizon: self.opponent_moving_horizon.or(d.moving_horizon),
+                speed_margin: self.opponent_speed_margin.or(d.speed_margin),
+            },
+            own_margin: self.own_margin.or(Some(DEFAULT_OWN_MARGIN)),
+            priority_map: self.priority_map,
+            ..SimConfig::default()
+        })
+    }
+}
+
+impl Prepared {
+    /// The evaluation to run (borrows the scenario maker).
+    pub fn evaluation(&self) -> Evaluation<'_> {
+        Evaluation {
+            name: self.name.clone(),
+            scenario: &*self.make,
+            runs: self.runs,
+            seed: self.seed,
+            config: self.config,
+        }
+    }
+
+    /// Runs every run on a pool of [`Prepared::threads`] workers, calling `progress` after
+    /// each run and writing traces to `trace` when given.
+    pub fn run(
+        &self,
+        trace: Option<&mut (dyn Write + Send)>,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<(Summary, Vec<RunResult>), OptionsError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads)
+            .build()
+            .map_err(|e| OptionsError::Threads(e.to_string()))?;
+        let ev = self.evaluation();
+        Ok(pool.install(|| evaluate(&ev, self.threads, trace, progress))?)
+    }
+}
