@@ -49,3 +49,17 @@ pub fn as_path(obj: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     }
     Ok(None)
 }
+
+/// `obj` as JSON text when it is a dict (or another mapping), else `TypeError` naming what
+/// `what` accepts.
+pub fn dict_json(py: Python<'_>, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
+    let mapping = obj.is_instance_of::<PyDict>()
+        || obj.is_instance(&py.import("collections.abc")?.getattr("Mapping")?)?;
+    if !mapping {
+        return Err(PyTypeError::new_err(format!(
+            "{what}, got {}",
+            obj.get_type().name()?
+        )));
+    }
+    to_json(py, obj)
+}

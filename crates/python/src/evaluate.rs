@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use pyo3::prelude::*;
 use sslplan_sim::{EvalOptions, ScenarioSource};
 
-use crate::convert::{as_path, from_json, to_json, value_error};
+use crate::convert::{as_path, dict_json, from_json, value_error};
 
 /// The `scenario` argument: a `str` (name or path) or any other object (a path-like or a
 /// scenario-file dict).
@@ -28,18 +28,62 @@ impl ScenarioArg {
     }
 }
 
+/// A whole number argument: any Python int (a negative or huge one is a `ValueError` naming
+/// the flag, not an `OverflowError`).
+pub(crate) struct Count(i128);
+
+impl Count {
+    const ZERO: Count = Count(0);
+
+    /// The value if it fits the target type and is not negative.
+    fn get<T: TryFrom<i128>>(&self, flag: &str) -> PyResult<T> {
+        T::try_from(self.0)
+            .ok()
+            .filter(|_| self.0 >= 0)
+            .ok_or_else(|| {
+                value_error(format!(
+                    "{flag} must be a whole number >= 0, got {}",
+                    self.0
+                ))
+            })
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Count {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "expected an int, got a bool",
+            ));
+        }
+        let i: i128 = obj.extract().map_err(|e: PyErr| {
+            if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
+                value_error(format!("whole number out of range: {e}"))
+            } else {
+                e
+            }
+        })?;
+        Ok(Count(i))
+    }
+}
+
 /// The scenario: a name (`random`, `wall`, `rows`), a file path or a scenario-file dict.
 pub(crate) fn scenario_source(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<ScenarioSource> {
     match as_path(obj)? {
         Some(name) => ScenarioSource::load(&name).map_err(value_error),
-        None => ScenarioSource::parse("<dict>", &to_json(py, obj)?).map_err(value_error),
+        None => {
+            let text = dict_json(py, obj, "scenario must be a name, a path or a dict")?;
+            ScenarioSource::parse("<dict>", &text).map_err(value_error)
+        }
     }
 }
 
 /// Runs the paper's evaluation on the built-in simulator; see the stubs for the arguments.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario=ScenarioArg::Name("random".to_string()), runs=None, seed=0,
+    scenario=ScenarioArg::Name("random".to_string()), runs=None, seed=Count::ZERO,
     threads=None, *, progress=None, noise_pos=0.0, noise_vel=0.0, delay=false,
     sampling="systematic".to_string(), time_limit=None, apply_safety=true, no_safety=false,
     priority_map=false, opponent_acc=None, opponent_horizon=None,
@@ -49,9 +93,9 @@ pub(crate) fn scenario_source(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResul
 fn evaluate<'py>(
     py: Python<'py>,
     scenario: ScenarioArg,
-    runs: Option<usize>,
-    seed: u64,
-    threads: Option<usize>,
+    runs: Option<Count>,
+    seed: Count,
+    threads: Option<Count>,
     progress: Option<Py<PyAny>>,
     noise_pos: f64,
     noise_vel: f64,
@@ -68,9 +112,9 @@ fn evaluate<'py>(
     own_margin: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let options = EvalOptions {
-        runs,
-        seed,
-        threads,
+        runs: runs.map(|c| c.get("--runs")).transpose()?,
+        seed: seed.get("--seed")?,
+        threads: threads.map(|c| c.get("--threads")).transpose()?,
         noise_pos,
         noise_vel,
         delay,

@@ -8,7 +8,7 @@ use sslplan_passing::grid::Score;
 use sslplan_passing::{best_pass_target, pass_targets, Grid, Rater, Rating, Situation, Strategy};
 use sslplan_world::DVec2;
 
-use crate::convert::{as_path, to_json};
+use crate::convert::{as_path, dict_json};
 
 /// The best pass target (equation 8).
 #[pyclass(frozen, module = "sslplan", name = "BestTarget")]
@@ -96,7 +96,10 @@ fn situation(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<(Situation, Str
             })?,
             path,
         ),
-        None => (to_json(py, obj)?, "situation".to_string()),
+        None => (
+            dict_json(py, obj, "situation must be a dict or a path")?,
+            "situation".to_string(),
+        ),
     };
     let s: Situation = serde_json::from_str(&text)
         .map_err(|e| PyValueError::new_err(format!("{place}: invalid situation: {e}")))?;

@@ -1,0 +1,200 @@
+"""Type stubs of ``sslplan._native``, the Rust extension module (re-exported by ``sslplan``).
+
+SI units throughout: m, s, rad (m/s, m/s^2, rad/s, rad/s^2); the field centre is the origin,
+x runs along the field length towards the opponent goal. Every invalid input raises
+``ValueError`` (``TypeError`` for a wrong type) with the message the CLI gives.
+"""
+
+import os
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Vec2 = Tuple[float, float]
+"""A point or vector ``(x, y)`` (m, m/s or m/s^2)."""
+ArrayLike1 = Union[npt.ArrayLike, Sequence[float]]
+"""A 1-D array of times (s); any numeric dtype, converted to float64."""
+Array = npt.NDArray[np.float64]
+
+class Trajectory2d:
+    """Time-optimal 2D bang-bang trajectory (design paper, section 2.1) from ``s0`` (m) with
+    velocity ``v0`` (m/s) to rest at ``s1`` (m), speed at most ``vmax`` (m/s), acceleration at
+    most ``amax`` (m/s^2); both axes arrive together (the limits split by ``alpha``).
+
+    Raises ``ValueError`` for NaN or infinite values, magnitudes beyond 1e6 and limits not in
+    [1e-15, 1e15]."""
+
+    def __init__(self, s0: Sequence[float], v0: Sequence[float], s1: Sequence[float], vmax: float, amax: float) -> None: ...
+    @property
+    def total_time(self) -> float:
+        """Duration until rest at the target (s)."""
+    @property
+    def alpha(self) -> float:
+        """Angle (rad, in [0, pi/2]) splitting the limits: x gets ``cos(alpha)``, y ``sin(alpha)``."""
+    @property
+    def target(self) -> Vec2:
+        """The target position (m)."""
+    def sample(self, t: float) -> Tuple[Vec2, Vec2, Vec2]:
+        """``(pos, vel, acc)`` at time ``t`` (s) as ``(x, y)`` tuples (m, m/s, m/s^2); before 0 the
+        start, after the end the target at rest. A non-finite ``t`` raises ``ValueError``."""
+    def sample_many(self, ts: ArrayLike1) -> Tuple[Array, Array, Array]:
+        """``(pos, vel, acc)`` at every time of the 1-D array ``ts`` (s): float64 arrays of shape
+        ``(N, 2)`` (m, m/s, m/s^2), computed in Rust without a Python loop."""
+
+class Trajectory1d:
+    """Time-optimal 1D bang-bang trajectory from ``s0`` (m) with velocity ``v0`` (m/s) to rest
+    at ``s1`` (m), ``|v| <= vmax`` (m/s), ``|a| <= amax`` (m/s^2)."""
+
+    def __init__(self, s0: float, v0: float, s1: float, vmax: float, amax: float) -> None: ...
+    @property
+    def total_time(self) -> float:
+        """Duration until rest at the target (s)."""
+    def sample(self, t: float) -> Tuple[float, float, float]:
+        """``(pos, vel, acc)`` at time ``t`` (s) (m, m/s, m/s^2)."""
+    def sample_many(self, ts: ArrayLike1) -> Tuple[Array, Array, Array]:
+        """``(pos, vel, acc)`` at every time of ``ts`` (s): float64 arrays of shape ``(N,)``."""
+
+class TrajectoryOrientation:
+    """Time-optimal trajectory of the orientation from ``s0`` (rad) with angular velocity ``v0``
+    (rad/s) to rest at ``s1`` (rad) the short way round, limits ``vmax`` (rad/s) and ``amax``
+    (rad/s^2). Angles it reports are wrapped to (-pi, pi]."""
+
+    def __init__(self, s0: float, v0: float, s1: float, vmax: float, amax: float) -> None: ...
+    @property
+    def total_time(self) -> float:
+        """Duration until rest at the target (s)."""
+    def sample(self, t: float) -> Tuple[float, float, float]:
+        """``(angle, angular velocity, angular acceleration)`` at ``t`` (s) (rad, rad/s, rad/s^2)."""
+    def sample_many(self, ts: ArrayLike1) -> Tuple[Array, Array, Array]:
+        """The same at every time of ``ts`` (s): float64 arrays of shape ``(N,)``."""
+
+class PlannedTrajectory:
+    """A planner's trajectory: a first trajectory towards an intermediate destination, from
+    ``t_switch`` (s) on a second one to the destination (or a single trajectory)."""
+
+    @property
+    def total_time(self) -> float:
+        """Duration until rest at the destination (s)."""
+    @property
+    def t_switch(self) -> float:
+        """When the second trajectory takes over (s)."""
+    @property
+    def target(self) -> Vec2:
+        """The destination (m)."""
+    def sample(self, t: float) -> Tuple[Vec2, Vec2, Vec2]:
+        """``(pos, vel, acc)`` at time ``t`` (s) as ``(x, y)`` tuples (m, m/s, m/s^2)."""
+    def sample_many(self, ts: ArrayLike1) -> Tuple[Array, Array, Array]:
+        """``(pos, vel, acc)`` at every time of ``ts`` (s): arrays of shape ``(N, 2)``."""
+
+class BestTarget:
+    """The best pass target (design paper, equation 8)."""
+
+    @property
+    def pos(self) -> Vec2:
+        """Where the ball is to be received (m)."""
+    @property
+    def robot_id(self) -> int:
+        """The receiving robot's id."""
+    @property
+    def strategy(self) -> str:
+        """``"redirect_goal"`` or ``"pass"``."""
+    @property
+    def s_rgoal(self) -> float:
+        """Its redirect goal score (equation 12), in [0, 1]."""
+    @property
+    def s_pass(self) -> float:
+        """Its pass score (equation 13), in [0, 1]."""
+
+class Rating:
+    """Every score of every rated point, each in [0, 1]: on the grid arrays of shape
+    ``(ny, nx)`` (cell ``[iy, ix]`` centred at ``(x[ix], y[iy])``), for given targets arrays of
+    shape ``(N,)``."""
+
+    @property
+    def p_angle(self) -> Array:
+        """Redirect angle probability (equation 9)."""
+    @property
+    def p_dist_goal(self) -> Array:
+        """Distance probability over pass plus shot length (equation 10)."""
+    @property
+    def p_dist_pass(self) -> Array:
+        """Distance probability over the pass length (equation 10)."""
+    @property
+    def p_pass(self) -> Array:
+        """Probability that the pass is not intercepted."""
+    @property
+    def p_goal(self) -> Array:
+        """Score chance of a shot from the point."""
+    @property
+    def s_rgoal(self) -> Array:
+        """Redirect goal score (equation 12)."""
+    @property
+    def s_pass(self) -> Array:
+        """Pass score (equation 13)."""
+    @property
+    def x(self) -> Optional[Array]:
+        """Cell centre x coordinates (m, shape ``(nx,)``); ``None`` for given targets."""
+    @property
+    def y(self) -> Optional[Array]:
+        """Cell centre y coordinates (m, shape ``(ny,)``); ``None`` for given targets."""
+    @property
+    def points(self) -> Array:
+        """The rated points (m, shape ``(N, 2)``; grid cells row by row, ``iy * nx + ix``)."""
+    @property
+    def best(self) -> Optional[BestTarget]:
+        """The best pass target among the receivers' candidates; ``None`` without a receiver."""
+
+def rate(
+    situation: Union[Dict[str, Any], str, "os.PathLike[str]"],
+    targets: Optional[npt.ArrayLike] = None,
+    grid: float = 0.05,
+) -> Rating:
+    """Rates pass targets (design paper, section 3), as ``sslplan rate`` does.
+
+    ``situation`` is the dict of ``sslplan rate --situation`` (``field``, ``origin`` (m),
+    ``ours`` (``{"id", "pos"}``), ``opponents`` (``{"pos", "vel"}``, m and m/s), ``params``;
+    numpy arrays allowed) or the path of such a JSON file. ``targets`` is an ``(N, 2)`` array of
+    points (m) to rate; without it every cell of a grid of ``grid`` metres (0.01 to 3) over the
+    playing area is rated (240 x 180 cells on Division A by default). The GIL is released
+    while rating."""
+
+def evaluate(
+    scenario: Union[str, "os.PathLike[str]", Dict[str, Any]] = "random",
+    runs: Optional[int] = None,
+    seed: int = 0,
+    threads: Optional[int] = None,
+    *,
+    progress: Optional[Callable[[int, int], Any]] = None,
+    noise_pos: float = 0.0,
+    noise_vel: float = 0.0,
+    delay: bool = False,
+    sampling: str = "systematic",
+    time_limit: Optional[float] = None,
+    apply_safety: bool = True,
+    no_safety: bool = False,
+    priority_map: bool = False,
+    opponent_acc: Optional[float] = None,
+    opponent_horizon: Optional[float] = None,
+    opponent_moving_horizon: Optional[float] = None,
+    opponent_speed_margin: Optional[float] = None,
+    own_margin: Optional[float] = None,
+) -> Dict[str, Any]:
+    """The paper's evaluation (section 2.7) on the built-in simulator, as ``sslplan evaluate``:
+    returns the same summary as its ``--json`` (same keys, same numbers for the same seed, but
+    the measured times).
+
+    ``scenario``: ``"random"`` (the paper's 1000 crowded constellations), ``"wall"``,
+    ``"rows"`` (16 vs 16), the path of a scenario JSON file, or a dict in the scenario-file
+    format. ``runs``: default 1000 for ``random``, 1 otherwise; run ``r`` uses seed
+    ``seed + r``. ``threads``: worker threads (default all cores). ``progress(done, total)`` is
+    called after each run (from a worker thread, holding the GIL); an exception it raises is
+    re-raised once the runs end. The keyword flags are the CLI's: measurement noise
+    ``noise_pos`` (m) and ``noise_vel`` (m/s), ``delay`` (plans executed a tick late),
+    ``sampling`` (``"systematic"`` or ``"random"``), ``time_limit`` (s), ``no_safety`` (or
+    ``apply_safety=False``), ``priority_map``, the opponents' motion model ``opponent_acc``
+    (m/s^2), ``opponent_horizon`` and ``opponent_moving_horizon`` (s),
+    ``opponent_speed_margin`` (m per m/s), and ``own_margin`` (m). The GIL is released while
+    the runs go on."""
