@@ -4,8 +4,9 @@
 # which compares it with the CLI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-venv="target/python-venv"
+venv="$(pwd)/target/python-venv"
 python3 -m venv --clear "$venv"
+export PATH="$venv/bin:$PATH"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet "maturin>=1.8,<2" numpy pytest
 # The CLI the tests compare against (already built by cargo test).

@@ -1,0 +1,104 @@
+"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N]``.
+
+Prints medians (wall clock and this thread's CPU time, which leaves out the time other
+processes took the core on a busy machine) of: ``Trajectory2d`` construction, ``sample_many``
+on 1,000,000 times, ``rate`` on the full 240 x 180 grid, and ``evaluate("random")``; with
+``--cli`` also the CLI's figures for the last two, run as processes."""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Callable, List, Tuple
+
+import numpy as np
+
+import sslplan
+
+SITUATION = {
+    "field": "division_a",
+    "origin": [0.0, 0.0],
+    "ours": [{"id": 1, "pos": [3.0, 2.0]}, {"id": 2, "pos": [-2.0, -3.0]}, {"id": 3, "pos": [4.5, -1.5]}],
+    "opponents": [{"pos": [2.0, 1.0]}, {"pos": [4.0, -0.5]}, {"pos": [5.0, 1.0]}, {"pos": [-1.0, 2.0]}],
+}
+
+
+def timed(f: Callable[[], object], reps: int) -> Tuple[float, float]:
+    """Medians of ``reps`` calls: (wall s, thread CPU s)."""
+    walls: List[float] = []
+    cpus: List[float] = []
+    for _ in range(reps):
+        w, c = time.perf_counter(), time.thread_time()
+        f()
+        cpus.append(time.thread_time() - c)
+        walls.append(time.perf_counter() - w)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def per_call(f: Callable[[], object], n: int, reps: int) -> Tuple[float, float]:
+    """Medians over ``reps`` batches of ``n`` calls, per call: (wall s, thread CPU s)."""
+
+    def batch() -> None:
+        for _ in range(n):
+            f()
+
+    w, c = timed(batch, reps)
+    return w / n, c / n
+
+
+def process(args: List[str], reps: int) -> float:
+    """Median wall clock of running a process (s)."""
+    walls = []
+    for _ in range(reps):
+        w = time.perf_counter()
+        subprocess.run(args, check=True, capture_output=True)
+        walls.append(time.perf_counter() - w)
+    return statistics.median(walls)
+
+
+def main(argv: List[str]) -> int:
+    p = argparse.ArgumentParser(prog="python -m sslplan.bench", description=__doc__.splitlines()[0])
+    p.add_argument("--cli", help="path of the sslplan CLI to compare rate and evaluate with")
+    p.add_argument("--runs", type=int, default=1000, help="runs of evaluate random (default 1000)")
+    p.add_argument("--threads", type=int, default=None, help="threads of evaluate (default all)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    a = p.parse_args(argv)
+    out = {}
+
+    def ctor() -> object:
+        return sslplan.Trajectory2d((0.5, -1.0), (1.0, 0.5), (3.0, 2.0), 3.0, 3.0)
+
+    w, c = per_call(ctor, 20_000, 15)
+    out["trajectory2d_new_us"] = {"wall": w * 1e6, "cpu": c * 1e6}
+    traj = ctor()
+    ts = np.linspace(0.0, traj.total_time, 1_000_000)
+    w, c = timed(lambda: traj.sample_many(ts), 15)
+    out["sample_many_1e6_ms"] = {"wall": w * 1e3, "cpu": c * 1e3}
+    w, _ = timed(lambda: sslplan.rate(SITUATION), 9)
+    out["rate_grid_240x180_ms"] = {"wall": w * 1e3}
+    w, _ = timed(lambda: sslplan.evaluate("random", runs=a.runs, threads=a.threads), 1)
+    out["evaluate_random_s"] = {"wall": w, "runs": a.runs}
+    if a.cli:
+        with tempfile.TemporaryDirectory() as d:
+            sit = os.path.join(d, "situation.json")
+            with open(sit, "w") as f:
+                json.dump(SITUATION, f)
+            out["rate_grid_240x180_ms"]["cli_process"] = process([a.cli, "rate", "--situation", sit], 9) * 1e3
+        ev = [a.cli, "evaluate", "--scenario", "random", "--runs", str(a.runs), "--quiet"]
+        if a.threads:
+            ev += ["--threads", str(a.threads)]
+        out["evaluate_random_s"]["cli_process"] = process(ev, 1)
+    if a.json:
+        print(json.dumps(out))
+    else:
+        for name, figures in out.items():
+            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
