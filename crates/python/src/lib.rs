@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 mod convert;
 mod evaluate;
 mod rate;
+mod sim;
 mod traj;
 
 /// The extension module.
@@ -19,6 +20,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     traj::register(m)?;
     rate::register(m)?;
     evaluate::register(m)?;
+    sim::register(m)?;
     m.add_function(wrap_pyfunction!(convert::json_default, m)?)?;
     Ok(())
 }

@@ -260,6 +260,11 @@ impl Prepared {
         }
     }
 
+    /// The scenario of run `run` (from seed `seed + run`), with the time limit applied.
+    pub fn scenario(&self, run: usize) -> Scenario {
+        (self.make)(self.seed.wrapping_add(run as u64))
+    }
+
     /// Runs every run on a pool of [`Prepared::threads`] workers, calling `progress` after
     /// each run and writing traces to `trace` when given.
     pub fn run(

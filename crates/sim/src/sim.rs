@@ -368,6 +368,30 @@ impl Sim {
         }
     }
 
+    /// Sends the planner-controlled robot `id` of team `side` to `dest` (m) from the next tick
+    /// on (for decision making on top of the simulator); it counts as not reached until it
+    /// reaches the new destination. `false` when there is no such robot.
+    pub fn set_destination(&mut self, side: Side, id: u32, dest: DVec2) -> bool {
+        let bodies = &self.bodies;
+        match self
+            .controllers
+            .iter_mut()
+            .find(|c| bodies[c.body].side == side && bodies[c.body].id == id)
+        {
+            Some(c) => {
+                c.dest = dest;
+                c.reached_at = None;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The event counts so far (contacts, bot crashes, defense area entries, field exits).
+    pub fn events(&self) -> Events {
+        self.events
+    }
+
     /// Whether every planner-controlled robot has reached.
     pub fn all_reached(&self) -> bool {
         self.controllers.iter().all(|c| c.reached_at.is_some())

@@ -198,3 +198,39 @@ def evaluate(
     (m/s^2), ``opponent_horizon`` and ``opponent_moving_horizon`` (s),
     ``opponent_speed_margin`` (m per m/s), and ``own_margin`` (m). The GIL is released while
     the runs go on."""
+
+class Sim:
+    """The built-in simulator (100 Hz) of one run of a scenario, stepped from Python: put your
+    own decision making on top of the planner with ``set_destination``.
+
+    ``scenario`` and the keyword flags are those of ``evaluate`` (``noise_pos``, ``delay``,
+    ``no_safety``, ``own_margin``, ...); the run is the one ``evaluate(scenario, seed=seed)``
+    simulates first, with the same numbers."""
+
+    def __init__(self, scenario: Union[str, "os.PathLike[str]", Dict[str, Any]] = "random", seed: int = 0, **flags: Any) -> None: ...
+    def step(self, ticks: int = 1) -> bool:
+        """Advances ``ticks`` ticks of 10 ms (every team plans, the robots move), stopping early
+        once the run is finished; returns whether it is. Releases the GIL meanwhile."""
+    @property
+    def time(self) -> float:
+        """Simulated time (s)."""
+    @property
+    def finished(self) -> bool:
+        """Whether every planner-controlled robot reached or the time limit passed."""
+    @property
+    def all_reached(self) -> bool:
+        """Whether every planner-controlled robot is at its destination (within 0.05 m, below
+        0.1 m/s)."""
+    def world(self) -> Dict[str, Any]:
+        """The world now: ``{"time": s, "robots": [{"team": "own" | "opponent", "id": int,
+        "pos": (x, y), "vel": (vx, vy), "planned": bool}], "ball": {"pos": (x, y)} | None}``
+        (m, m/s)."""
+    def set_destination(self, id: int, dest: Sequence[float], team: str = "own") -> None:
+        """Sends the planner-controlled robot ``id`` of ``team`` to ``dest`` (m, inside the field
+        boundary) from the next tick on; it counts as not reached until it gets there."""
+    @property
+    def contacts(self) -> int:
+        """Contacts so far (two robots overlapping, at least one planner-controlled)."""
+    def events(self) -> Dict[str, int]:
+        """Event counts so far: ``contacts``, ``bot_crashes`` (contacts faster than 1.5 m/s),
+        ``defense_area_entries``, ``field_exits``."""
