@@ -1,0 +1,41 @@
+"""The type stubs name every public name of the package and of each class, and every public
+name has a docstring."""
+
+import ast
+import pathlib
+
+import sslplan
+
+STUBS = pathlib.Path(sslplan.__file__).with_name("_native.pyi")
+
+
+def stub_names():
+    tree = ast.parse(STUBS.read_text())
+    top, members = set(), {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            top.add(node.name)
+            members[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+        elif isinstance(node, ast.FunctionDef):
+            top.add(node.name)
+        elif isinstance(node, ast.AnnAssign):
+            top.add(node.target.id)
+    return top, members
+
+
+def test_every_public_name_has_a_stub():
+    top, members = stub_names()
+    assert set(sslplan.__all__) <= top
+    for name in sslplan.__all__:
+        obj = getattr(sslplan, name)
+        if isinstance(obj, type):
+            public = {m for m in dir(obj) if not m.startswith("_")}
+            assert public <= members[name], f"{name}: no stub for {public - members[name]}"
+            assert obj.__doc__, name
+        elif callable(obj):
+            assert obj.__doc__, name
+
+
+def test_the_stubs_are_shipped():
+    assert STUBS.exists()
+    assert STUBS.with_name("py.typed").exists()
