@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use sslplan_planner::{PlannerParams, Sampling};
+use sslplan_planner::{PlannerParams, Sampling, TeamModel};
 use sslplan_sim::eval::{evaluate, Evaluation, Summary};
 use sslplan_sim::scenario::{self, Scenario};
 use sslplan_sim::sim::Noise;
@@ -80,6 +80,11 @@ pub struct Args {
     /// Constant margin around our planner-controlled robots' trajectories (m); default 0.03.
     #[arg(long)]
     pub own_margin: Option<f64>,
+    /// How far the robot's center keeps inside the field lines (m); negative lets robots
+    /// into the run-off area. Default 0.09 (the robot radius: the whole robot stays on the
+    /// field).
+    #[arg(long, allow_hyphen_values = true)]
+    pub border_margin: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -312,27 +317,26 @@ pub fn run(args: Args) -> Result<()> {
         "random" => Sampling::Random,
         other => bail!("--sampling must be systematic or random, got {other}"),
     };
+    let mut team = TeamModel::default();
+    team.planner = params;
+    team.priority_map = args.priority_map;
+    let o = &mut team.opponent;
+    o.acc = args.opponent_acc.unwrap_or(o.acc);
+    o.horizon = args.opponent_horizon.unwrap_or(o.horizon);
+    o.moving_horizon = args.opponent_moving_horizon.unwrap_or(o.moving_horizon);
+    o.speed_margin = args.opponent_speed_margin.unwrap_or(o.speed_margin);
+    team.own_planned_margin = args.own_margin.unwrap_or(team.own_planned_margin);
+    team.border_margin = args.border_margin.unwrap_or(team.border_margin);
+    team.validate()
+        .map_err(|e| anyhow::anyhow!("invalid team model: {e}"))?;
     let config = SimConfig {
-        planner: params,
+        team,
         noise: (args.noise_pos > 0.0 || args.noise_vel > 0.0).then_some(Noise {
             pos_sigma: args.noise_pos,
             vel_sigma: args.noise_vel,
         }),
         execution_delay: args.delay,
         apply_safety: !args.no_safety,
-        opponent_model: {
-            let d = sslplan_sim::sim::DEFAULT_OPPONENT_MODEL;
-            sslplan_sim::obstacles::OpponentModel {
-                acc: args.opponent_acc.or(d.acc),
-                horizon: args.opponent_horizon.or(d.horizon),
-                moving_horizon: args.opponent_moving_horizon.or(d.moving_horizon),
-                speed_margin: args.opponent_speed_margin.or(d.speed_margin),
-            }
-        },
-        own_margin: args
-            .own_margin
-            .or(Some(sslplan_sim::sim::DEFAULT_OWN_MARGIN)),
-        priority_map: args.priority_map,
         ..SimConfig::default()
     };
     let time_limit = args.time_limit;

@@ -4,7 +4,6 @@
 //! `cargo bench -p sslplan-planner --bench plan`
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use sslplan_planner::benchmark::constellation_obstacles;
 use sslplan_planner::{ObstacleSet, PlanRequest, Planner};
 use sslplan_trajectory::Limits;
 use sslplan_world::constellation::{random, wall, Constellation};
@@ -89,3 +88,11 @@ fn bench(c: &mut Criterion) {
 
 criterion_group!(benches, bench);
 criterion_main!(benches);
+
+/// The obstacles robot 0 plans against in `c`: the team planner's builder on the
+/// constellation's snapshot.
+fn constellation_obstacles(c: &sslplan_world::constellation::Constellation, set: &mut ObstacleSet) {
+    let model = sslplan_planner::TeamModel::default();
+    let w = c.snapshot();
+    sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], set);
+}

@@ -5,59 +5,28 @@
 //! `cargo run --release -p sslplan-planner --example replay -- random 100 0`
 //! `cargo run --release -p sslplan-planner --example replay -- wall 1`
 
-use sslplan_planner::{
-    BallObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet, OpponentObstacle,
-    OwnRobotObstacle, PlanRequest, Planner, PlannerParams,
-};
+use sslplan_planner::team::{build_obstacles, TeamModel};
+use sslplan_planner::{ObstacleSet, PlanRequest, Planner, PlannerParams};
 use sslplan_world::constellation::{random, wall, Constellation, Side};
-use sslplan_world::{BallModel, DVec2, Limits, ROBOT_RADIUS};
+use sslplan_world::{DVec2, Limits, Team, ROBOT_RADIUS};
 use std::time::Instant;
 
-/// The obstacles of a constellation for robot 0.
+/// The obstacles of a constellation for robot 0: the team planner's builder on the
+/// constellation's snapshot, with the team model's numbers overridable from the environment.
 pub fn obstacles(c: &Constellation, set: &mut ObstacleSet) {
-    set.clear();
-    set.push(FieldBorderObstacle::new(
-        c.field.playing_area(),
-        ROBOT_RADIUS,
-    ));
-    if let Some(d) = c.defense_area {
-        set.push(DefenseAreaObstacle::with_margin(
-            d,
-            env("DEF_MARGIN", DefenseAreaObstacle::DEFAULT_MARGIN),
-        ));
-    }
-    for r in c.robots.iter().skip(1) {
-        match r.side {
-            Side::Own => {
-                let mut o = OwnRobotObstacle::standing(r.id, r.pos);
-                o.margin_base = env("OWN_MARGIN", o.margin_base);
-                set.push(o)
-            }
-            Side::Opponent => {
-                let mut o = OpponentObstacle::new(r.pos, DVec2::ZERO);
-                o.acc = env("OPP_ACC", o.acc);
-                o.horizon = env("OPP_HORIZON", o.horizon);
-                o.radius = env("OPP_RADIUS", o.radius);
-                set.push(o)
-            }
-        }
-    }
-    set.push(BallObstacle::new(
-        &BallModel::default(),
-        c.ball,
-        DVec2::ZERO,
-    ));
+    let mut m = TeamModel::default();
+    m.defense_area_margin = env("DEF_MARGIN", m.defense_area_margin);
+    m.own_standing_margin = env("OWN_MARGIN", m.own_standing_margin);
+    m.opponent.acc = env("OPP_ACC", m.opponent.acc);
+    m.opponent.horizon = env("OPP_HORIZON", m.opponent.horizon);
+    m.opponent.radius = env("OPP_RADIUS", m.opponent.radius);
+    m.defense_areas = c.defense_area.is_some();
+    build_obstacles(&m, Team::Blue, &c.snapshot(), &[], set);
 }
 
 /// CPU time of this thread (s): not inflated when other processes preempt us.
 fn thread_cpu_time() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes into the valid timespec we pass.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    sslplan_world::cputime::thread_cpu_time().unwrap_or(0.0)
 }
 
 fn env(name: &str, default: f64) -> f64 {

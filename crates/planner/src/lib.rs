@@ -101,16 +101,18 @@
 
 #![warn(missing_docs)]
 
-pub mod benchmark;
 mod bound;
 pub mod obstacle;
+mod regenerate;
 mod search;
+pub mod team;
 
 pub use obstacle::{
     BallObstacle, BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle,
     FieldBorderObstacle, Obstacle, ObstacleEntry, ObstacleKind, ObstacleSet, OpponentObstacle,
     OwnRobotObstacle, RectObstacle, RobotTag, Shape,
 };
+pub use team::{MoveRequest, RobotPlan, TeamModel, TeamPlanError, TeamPlanner};
 
 use glam::DVec2;
 use sslplan_trajectory::{Composed2d, Limits, TrajError};

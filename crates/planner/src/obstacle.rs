@@ -295,7 +295,7 @@ pub struct BallRestrictionObstacle {
 
 impl BallRestrictionObstacle {
     /// The rule's 0.5 m distance to the ball during STOP plus the robot radius (m).
-    pub const STOP_RADIUS: f64 = 0.5 + ROBOT_RADIUS;
+    pub const STOP_RADIUS: f64 = sslplan_world::rules::STOP_BALL_DISTANCE + ROBOT_RADIUS;
 
     /// A restricted circle of `radius` (m, to the robot's center) around the ball at
     /// `center` (m).

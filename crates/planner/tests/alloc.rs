@@ -1,6 +1,7 @@
 //! No heap allocation per planning call in steady state, proven with a counting allocator.
 
-use sslplan_planner::benchmark::constellation_obstacles;
+use sslplan_planner::team::build_obstacles;
+use sslplan_planner::TeamModel;
 use sslplan_planner::{ObstacleSet, PlanRequest, Planner};
 use sslplan_trajectory::Limits;
 use sslplan_world::constellation::{random, wall};
@@ -57,9 +58,10 @@ fn drive(
 ) -> usize {
     let limits = Limits::new(3.0, 3.0).unwrap();
     ALLOCATIONS.store(0, Ordering::Relaxed);
+    let (model, world) = (TeamModel::default(), c.snapshot());
     COUNTING.with(|f| f.set(count));
     for _ in 0..frames {
-        constellation_obstacles(c, set);
+        build_obstacles(&model, sslplan_world::Team::Blue, &world, &[], set);
         let (pos, vel, t) = *state;
         let req = PlanRequest::new(0, pos, vel, c.dest, limits).at_time(t);
         let r = planner.plan(&req, set).expect("plan");

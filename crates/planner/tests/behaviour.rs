@@ -1,7 +1,6 @@
 //! Hand-built situations of the planner issue, checked by independent computations (dense
 //! sampling of the returned trajectory against the obstacles' own geometry).
 
-use sslplan_planner::benchmark::constellation_obstacles;
 use sslplan_planner::{
     CandidateKind, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet, OpponentObstacle,
     OwnRobotObstacle, PlanError, PlanRequest, Planner, PlannerParams,
@@ -601,4 +600,12 @@ fn a_collision_with_a_moving_obstacle_is_not_committed_to() {
             assert!(graced.iter().all(|&t| t >= late), "{graced:?}");
         }
     }
+}
+
+/// The obstacles robot 0 plans against in `c`: the team planner's builder on the
+/// constellation's snapshot.
+fn constellation_obstacles(c: &sslplan_world::constellation::Constellation, set: &mut ObstacleSet) {
+    let model = sslplan_planner::TeamModel::default();
+    let w = c.snapshot();
+    sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], set);
 }

@@ -4,7 +4,6 @@
 //! checks against `ObstacleSet::colliding`.
 
 use proptest::prelude::*;
-use sslplan_planner::benchmark::constellation_obstacles;
 use sslplan_planner::{CandidateKind, ObstacleSet, PlanRequest, Planner, PlannerParams};
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::constellation::random;
@@ -143,4 +142,12 @@ proptest! {
             vel = s.vel;
         }
     }
+}
+
+/// The obstacles robot 0 plans against in `c`: the team planner's builder on the
+/// constellation's snapshot.
+fn constellation_obstacles(c: &sslplan_world::constellation::Constellation, set: &mut ObstacleSet) {
+    let model = sslplan_planner::TeamModel::default();
+    let w = c.snapshot();
+    sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], set);
 }

@@ -132,13 +132,13 @@ pub struct Summary {
     pub threads: usize,
     /// Whether robots applied the planner's safety verdicts (`--apply-safety`).
     pub safety_applied: bool,
-    /// Overridden opponent motion model acceleration (m/s^2), null for the planner's default.
+    /// The team model's opponent motion model acceleration (m/s^2).
     pub opponent_acc: Option<f64>,
-    /// Overridden opponent motion model horizon (s), null for the planner's default.
+    /// The team model's opponent horizon at rest (s).
     pub opponent_horizon: Option<f64>,
-    /// Opponent motion model horizon at 1 m/s and faster (s), null for the resting one's.
+    /// The team model's opponent horizon at full speed (s).
     pub opponent_moving_horizon: Option<f64>,
-    /// Margin around planner-controlled own robots (m), null for the planner's default.
+    /// The team model's margin around planner-controlled own robots (m).
     pub own_margin: Option<f64>,
     /// Whether the priority map was used.
     pub priority_map: bool,
@@ -422,11 +422,11 @@ pub fn summarize(
         seed: ev.seed,
         threads,
         safety_applied: ev.config.apply_safety,
-        opponent_acc: ev.config.opponent_model.acc,
-        opponent_horizon: ev.config.opponent_model.horizon,
-        opponent_moving_horizon: ev.config.opponent_model.moving_horizon,
-        own_margin: ev.config.own_margin,
-        priority_map: ev.config.priority_map,
+        opponent_acc: Some(ev.config.team.opponent.acc),
+        opponent_horizon: Some(ev.config.team.opponent.horizon),
+        opponent_moving_horizon: Some(ev.config.team.opponent.moving_horizon),
+        own_margin: Some(ev.config.team.own_planned_margin),
+        priority_map: ev.config.team.priority_map,
         reached: results.iter().filter(|r| r.all_reached()).count(),
         robots: results.iter().map(|r| r.reach_times.len()).sum(),
         robots_reached: robot_reach.len(),

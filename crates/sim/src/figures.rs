@@ -498,7 +498,7 @@ pub fn write_figures(
             &cands,
             &set,
             limits,
-            &config.planner,
+            &config.team.planner,
         )?;
         files.push(out(FIGURE_FILES[1]));
     }
@@ -511,7 +511,7 @@ pub fn write_figures(
             &sim,
             &res,
             &set,
-            config.planner.collision_lookahead,
+            config.team.planner.collision_lookahead,
             &executed,
         )?;
         files.push(out(FIGURE_FILES[2]));

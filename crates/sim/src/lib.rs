@@ -8,7 +8,6 @@ pub mod scenario;
 
 pub use file::{FileError, ScenarioFile};
 pub use scenario::{BallSetup, Motion, RobotSetup, Scenario, ScenarioError, Side};
-pub mod obstacles;
 pub mod sim;
 pub use sim::{RunResult, Sim, SimConfig};
 pub mod eval;

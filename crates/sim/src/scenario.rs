@@ -6,35 +6,11 @@ use sslplan_trajectory::Limits;
 use sslplan_world::constellation::{self, Constellation};
 use sslplan_world::{Field, ROBOT_RADIUS};
 
-/// The two teams as the simulator sees them: `Own` is the team whose robot 0 the benchmarks
-/// follow (drawn yellow), `Opponent` the other one (drawn blue). In `rows` both teams are
-/// planner-controlled; each plans with its own team as own robots.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    /// Our team.
-    Own,
-    /// The other team.
-    Opponent,
-}
-
-impl Side {
-    /// The other side.
-    pub fn other(self) -> Side {
-        match self {
-            Side::Own => Side::Opponent,
-            Side::Opponent => Side::Own,
-        }
-    }
-
-    /// The name used in traces and JSON: `"own"` or `"opponent"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Side::Own => "own",
-            Side::Opponent => "opponent",
-        }
-    }
-}
+/// The two teams as the simulator sees them (the constellations' sides): `Own` is the team
+/// whose robot 0 the benchmarks follow, `Opponent` the other one. In `rows` both teams are
+/// planner-controlled; each plans with its own team as own robots. In world snapshots `Own`
+/// plays blue and `Opponent` yellow ([`crate::sim::team_of`]).
+pub use sslplan_world::constellation::Side;
 
 /// How a robot moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -293,10 +269,7 @@ pub fn from_constellation(c: &Constellation) -> Scenario {
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let side = match r.side {
-                constellation::Side::Own => Side::Own,
-                constellation::Side::Opponent => Side::Opponent,
-            };
+            let side = r.side;
             let motion = if i == 0 {
                 Motion::Planned {
                     dest: c.dest,

@@ -6,26 +6,24 @@
 //! bot crashes, defense area entries and reaching are detected every tick; planning time is
 //! measured around each planning call alone, with a monotonic clock.
 
-use crate::obstacles::{build_obstacles, OpponentModel, TeamView};
 use crate::scenario::{Motion, Scenario, Side};
 use glam::DVec2;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
-use sslplan_planner::{
-    DebugCandidate, ObstacleEntry, ObstacleSet, PlanError, PlanRequest, PlanResult, Planner,
-    PlannerParams, Safety,
-};
+use sslplan_planner::team::{MoveRequest, RobotPlan, TeamModel, TeamPlanner};
+use sslplan_planner::{DebugCandidate, ObstacleSet, PlanResult, Safety};
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
-use sslplan_world::{BallModel, BallTrajectory, ROBOT_RADIUS};
-use std::time::Instant;
+use sslplan_world::noise::standard_normal;
+use sslplan_world::{
+    BallModel, BallSnapshot, BallTrajectory, RobotSnapshot, Team, WorldSnapshot, ROBOT_RADIUS,
+};
 
 /// A robot has reached its destination within this distance (m) ...
 pub const REACH_DISTANCE: f64 = 0.05;
 /// ... at a speed below this (m/s).
 pub const REACH_SPEED: f64 = 0.1;
 /// A contact with a relative speed above this (m/s) is a bot crash (automatic referee).
-pub const CRASH_SPEED: f64 = 1.5;
+pub const CRASH_SPEED: f64 = sslplan_world::rules::BOT_CRASH_SPEED;
 
 /// Measurement noise added to what planner-controlled robots see of themselves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,64 +39,34 @@ pub struct Noise {
 pub struct SimConfig {
     /// Tick length (s). Default 0.01 (100 Hz).
     pub dt: f64,
-    /// Parameters of every robot's planner.
-    pub planner: PlannerParams,
+    /// How both teams turn the world into obstacles and limits, with every robot's planner
+    /// parameters: the one team model of real play ([`TeamModel::default`]). The scenario's
+    /// `defense_areas: false` turns the defense areas off on top of it.
+    pub team: TeamModel,
     /// Measurement noise; default none (the paper's assumption: exact execution).
     pub noise: Option<Noise>,
     /// Execute each plan one tick late (the command reaches the robot a tick after it was
     /// planned). Default off.
     pub execution_delay: bool,
-    /// The ball model.
+    /// The ball's physics (the team model's ball model is what the planners predict).
     pub ball_model: BallModel,
     /// Apply the planner's safety verdict (section 2.6) as a robot would: drive the plan with
     /// the reduced velocity limit, or brake at full deceleration on an emergency brake.
     /// Default on (a robot's firmware acts on it); off, robots follow the planned trajectory
     /// exactly, as the paper's evaluation assumes. Measured on `rows` seeds 0-9 together
-    /// with the margins below: 0 bot crashes with it, 4 without.
+    /// with the team model's margins: 0 bot crashes with it, 4 without.
     pub apply_safety: bool,
-    /// The motion model the planners assume for opponents; default
-    /// [`DEFAULT_OPPONENT_MODEL`].
-    pub opponent_model: OpponentModel,
-    /// Constant margin around planner-controlled own robots (m), `None`: the planner's
-    /// (0.01 m). Default [`DEFAULT_OWN_MARGIN`].
-    pub own_margin: Option<f64>,
-    /// Use the priority map (section 2.6): a planner-controlled robot neglects our
-    /// planner-controlled robots of lower priority (robot id). Default off: every robot
-    /// avoids every other one; with it on, `rows` seeds 0-9 gave 18 bot crashes where off
-    /// gives 0 (a neglected robot, often one standing at its slot, does not get out of the
-    /// way in time).
-    pub priority_map: bool,
 }
-
-/// The opponents' motion model the simulator's teams use by default: the planner's
-/// acceleration (1 m/s^2) and horizon (0.1 s) for a resting opponent, a horizon of 0.5 s
-/// for one moving at 1 m/s or faster (in proportion below), no speed margin. Chosen on
-/// `rows` seeds 0-9 with the other defaults (bot crashes for a moving horizon of 0.1 s, the
-/// planner's: 104; 0.4 s: 2; 0.5 s: 0; 0.6 s: 8; seeds 0-29 at 0.5 s: 4). The static
-/// opponents of `random` and `wall` are modelled as by the planner's defaults.
-pub const DEFAULT_OPPONENT_MODEL: OpponentModel = OpponentModel {
-    acc: None,
-    horizon: None,
-    moving_horizon: Some(0.5),
-    speed_margin: None,
-};
-
-/// The margin around planner-controlled own robots by default (m): 0.03, as the SSL
-/// control loop uses (`rows` seeds 0-9: 0.01 m gave 3 bot crashes, 0.03 m 0, 0.05 m 2).
-pub const DEFAULT_OWN_MARGIN: f64 = 0.03;
 
 impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
             dt: 0.01,
-            planner: PlannerParams::default(),
+            team: TeamModel::default(),
             noise: None,
             execution_delay: false,
             ball_model: BallModel::default(),
             apply_safety: true,
-            opponent_model: DEFAULT_OPPONENT_MODEL,
-            own_margin: Some(DEFAULT_OWN_MARGIN),
-            priority_map: false,
         }
     }
 }
@@ -124,17 +92,12 @@ pub(crate) struct Controller {
     pub(crate) body: usize,
     pub(crate) dest: DVec2,
     pub(crate) limits: Limits,
-    pub(crate) planner: Planner,
     /// The trajectory being executed and its time at the current tick (s).
     pub(crate) exec: Composed2d,
     pub(crate) exec_t: f64,
     pub(crate) reached_at: Option<f64>,
     pub(crate) has_plan: bool,
 }
-
-/// One planning call's outcome: controller index, result, clock and CPU time (ms), and
-/// whether acting on its slow-down is safe ([`slow_down_is_safe`]).
-type Outcome = (usize, Result<PlanResult, PlanError>, f64, f64, bool);
 
 /// Per-call planning statistics of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -217,7 +180,7 @@ impl RunResult {
 }
 
 /// A running simulation.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Sim {
     scenario: Scenario,
     config: SimConfig,
@@ -233,29 +196,25 @@ pub struct Sim {
     pub(crate) calls: CallStats,
     events: Events,
     paths: Vec<Vec<DVec2>>,
-    obstacles: ObstacleSet,
+    /// One team planner per side: [own, opponent].
+    teams: [TeamPlanner; 2],
+    /// Scratch buffers, refilled every tick.
+    snapshot: WorldSnapshot,
+    requests: Vec<MoveRequest>,
 }
 
-impl Clone for Sim {
-    fn clone(&self) -> Self {
-        Sim {
-            scenario: self.scenario.clone(),
-            config: self.config,
-            rng: self.rng.clone(),
-            bodies: self.bodies.clone(),
-            controllers: self.controllers.clone(),
-            ball: self.ball,
-            t: self.t,
-            tick: self.tick,
-            contact: self.contact.clone(),
-            in_defense: self.in_defense.clone(),
-            outside: self.outside.clone(),
-            calls: self.calls.clone(),
-            events: self.events,
-            paths: self.paths.clone(),
-            // A scratch buffer, rebuilt every tick.
-            obstacles: ObstacleSet::with_capacity(self.bodies.len() + 4),
-        }
+/// The team a side plays as in the snapshots: our team is blue, the other yellow.
+pub fn team_of(side: Side) -> Team {
+    match side {
+        Side::Own => Team::Blue,
+        Side::Opponent => Team::Yellow,
+    }
+}
+
+fn side_index(side: Side) -> usize {
+    match side {
+        Side::Own => 0,
+        Side::Opponent => 1,
     }
 }
 
@@ -294,7 +253,6 @@ impl Sim {
                     body: i,
                     dest,
                     limits,
-                    planner: Planner::new(config.planner),
                     exec: stationary(r.start),
                     exec_t: 0.0,
                     reached_at: None,
@@ -311,7 +269,16 @@ impl Sim {
             .iter()
             .map(|c| vec![bodies[c.body].pos])
             .collect();
+        let mut model = config.team;
+        model.defense_areas &= scenario.defense_areas;
+        let team_planner = |side| {
+            TeamPlanner::new(team_of(side), model)
+                .unwrap_or_else(|e| panic!("the simulator's team model is invalid: {e}"))
+        };
         Sim {
+            teams: [team_planner(Side::Own), team_planner(Side::Opponent)],
+            snapshot: WorldSnapshot::new(0.0, scenario.field),
+            requests: Vec::with_capacity(controllers.len()),
             scenario: scenario.clone(),
             config,
             rng: ChaCha8Rng::seed_from_u64(seed),
@@ -326,7 +293,6 @@ impl Sim {
             calls: CallStats::default(),
             events: Events::default(),
             paths,
-            obstacles: ObstacleSet::with_capacity(n + 4),
         }
     }
 
@@ -378,129 +344,120 @@ impl Sim {
         self.all_reached() || self.t >= self.scenario.time_limit_s - 1e-9
     }
 
-    /// What the team `side` knows for planning.
-    pub(crate) fn team_view(&self, side: Side) -> TeamView<'_> {
-        TeamView {
-            side,
-            field: &self.scenario.field,
-            defense_areas: self.scenario.defense_areas,
-            bodies: &self.bodies,
-            executing: self
+    /// What the team `side` sees now, into `self.snapshot`: every robot and the ball as
+    /// they are, except that the side's planner-controlled robots see themselves with the
+    /// configured measurement noise (drawn in controller order).
+    fn fill_snapshot(&mut self, side: Side) {
+        let snap = &mut self.snapshot;
+        snap.clear(self.t);
+        snap.field = self.scenario.field;
+        snap.robots
+            .extend(self.bodies.iter().map(|b| RobotSnapshot {
+                team: team_of(b.side),
+                id: b.id,
+                pos: b.pos,
+                vel: b.vel,
+                orientation: 0.0,
+                angular_vel: 0.0,
+            }));
+        snap.ball = self.ball.map(|(b, t)| BallSnapshot {
+            pos: b.position(t),
+            vel: b.velocity(t),
+        });
+        if let Some(n) = self.config.noise {
+            for c in self
                 .controllers
                 .iter()
-                .map(|c| (c.body, c.exec, c.exec_t))
-                .collect(),
-            ball: self.ball_trajectory(),
-            opponent_model: self.config.opponent_model,
-            own_margin: self.config.own_margin,
-            priority_map: self.config.priority_map,
+                .filter(|c| self.bodies[c.body].side == side)
+            {
+                let r = &mut snap.robots[c.body];
+                let rng = &mut self.rng;
+                r.pos += DVec2::new(standard_normal(rng), standard_normal(rng)) * n.pos_sigma;
+                r.vel += DVec2::new(standard_normal(rng), standard_normal(rng)) * n.vel_sigma;
+            }
         }
     }
 
-    /// The plan request a controller would make now, with noise drawn if configured.
-    fn request(&mut self, k: usize) -> PlanRequest {
-        let c = &self.controllers[k];
-        let b = &self.bodies[c.body];
-        let (mut pos, mut vel) = (b.pos, b.vel);
-        let (dest, limits) = (c.dest, c.limits);
-        if let Some(n) = self.config.noise {
-            pos += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.pos_sigma;
-            vel += DVec2::new(gauss(&mut self.rng), gauss(&mut self.rng)) * n.vel_sigma;
+    /// The side's requests into `self.requests`, and what each of its robots drives.
+    fn fill_requests(&mut self, side: Side, debug_index: Option<usize>) {
+        self.requests.clear();
+        let team = &mut self.teams[side_index(side)];
+        for (k, c) in self.controllers.iter().enumerate() {
+            let b = &self.bodies[c.body];
+            if b.side != side {
+                continue;
+            }
+            team.set_driving(b.id, c.exec, c.exec_t);
+            let req = MoveRequest::new(b.id, c.dest)
+                .with_limits(c.limits)
+                .with_debug(debug_index == Some(k));
+            self.requests.push(req);
         }
-        PlanRequest::new(b.id, pos, vel, dest, limits).at_time(self.t)
     }
 
     /// One planning call of controller `k` against the current world with the debug record
-    /// on, without changing the simulation (the planner state is cloned). For pictures.
+    /// on, without changing the simulation (the team's planners are cloned). For pictures.
     pub fn debug_plan(
         &self,
         planned_index: usize,
     ) -> Option<(PlanResult, Vec<DebugCandidate>, ObstacleSet)> {
         let c = self.controllers.get(planned_index)?;
-        let b = &self.bodies[c.body];
-        let view = self.team_view(b.side);
-        let mut obstacles = ObstacleSet::new();
-        build_obstacles(&view, &mut obstacles);
-        let mut planner = c.planner.clone();
-        let req = PlanRequest::new(b.id, b.pos, b.vel, c.dest, c.limits)
-            .at_time(self.t)
-            .with_debug(true);
-        let result = planner.plan(&req, &obstacles).ok()?;
-        Some((result, planner.debug_candidates().to_vec(), obstacles))
+        let side = self.bodies[c.body].side;
+        let id = self.bodies[c.body].id;
+        let mut sim = self.clone();
+        sim.config.noise = None;
+        sim.fill_snapshot(side);
+        sim.fill_requests(side, Some(planned_index));
+        let team = &mut sim.teams[side_index(side)];
+        let plans = team.plan(&sim.snapshot, &sim.requests);
+        let result = plans.iter().find(|p| p.id == id)?.result.clone().ok()?;
+        let debug = team.planner(id)?.debug_candidates().to_vec();
+        let [own, opponent] = sim.teams;
+        let team = if side == Side::Own { own } else { opponent };
+        Some((result, debug, team.into_obstacles()))
     }
 
     /// Advances one tick.
     pub fn step(&mut self) {
         let dt = self.config.dt;
         // 1. Every team plans, all its robots in parallel, against one snapshot of the world.
-        let mut outcomes: Vec<Outcome> = Vec::with_capacity(self.controllers.len());
+        let mut outcomes: Vec<(usize, RobotPlan)> = Vec::with_capacity(self.controllers.len());
         for side in [Side::Own, Side::Opponent] {
-            let ks: Vec<usize> = (0..self.controllers.len())
-                .filter(|&k| self.bodies[self.controllers[k].body].side == side)
-                .collect();
-            if ks.is_empty() {
+            if !self
+                .controllers
+                .iter()
+                .any(|c| self.bodies[c.body].side == side)
+            {
                 continue;
             }
-            let requests: Vec<PlanRequest> = ks.iter().map(|&k| self.request(k)).collect();
-            let mut set = std::mem::take(&mut self.obstacles);
-            build_obstacles(&self.team_view(side), &mut set);
-            let bodies = &self.bodies;
-            let mut mine: Vec<(usize, &mut Controller)> = self
-                .controllers
-                .iter_mut()
-                .enumerate()
-                .filter(|(_, c)| bodies[c.body].side == side)
-                .collect();
-            let obs = &set;
-            let plan_one = |((k, c), req): (&mut (usize, &mut Controller), &PlanRequest)| {
-                let cpu = thread_cpu_time();
-                let start = Instant::now();
-                let res = c.planner.plan(req, obs);
-                let ms = start.elapsed().as_secs_f64() * 1e3;
-                let cpu_ms = (thread_cpu_time() - cpu) * 1e3;
-                let slow_ok = match &res {
-                    Ok(r) => slow_down_is_safe(obs, req, r),
-                    Err(_) => false,
-                };
-                (*k, res, ms, cpu_ms, slow_ok)
-            };
-            if mine.len() == 1 {
-                outcomes.extend(mine.iter_mut().zip(requests.iter()).map(plan_one));
-            } else {
-                let par: Vec<_> = mine
-                    .par_iter_mut()
-                    .zip(requests.par_iter())
-                    .map(plan_one)
-                    .collect();
-                outcomes.extend(par);
-            }
-            drop(mine);
-            self.obstacles = set;
+            self.fill_snapshot(side);
+            self.fill_requests(side, None);
+            let plans = self.teams[side_index(side)].plan(&self.snapshot, &self.requests);
+            let ks = (0..self.controllers.len())
+                .filter(|&k| self.bodies[self.controllers[k].body].side == side);
+            outcomes.extend(ks.zip(plans.iter().cloned()));
         }
         // 2. Planner-controlled robots follow their trajectories.
         let apply_safety = self.config.apply_safety;
-        for (k, res, ms, cpu_ms, slow_ok) in outcomes {
+        for (k, plan) in outcomes {
             let c = &mut self.controllers[k];
-            self.calls.planning_ms.push(ms);
-            self.calls.planning_cpu_ms.push(cpu_ms);
-            match res {
+            self.calls.planning_ms.push(plan.clock_ms);
+            self.calls.planning_cpu_ms.push(plan.cpu_ms);
+            match plan.result {
                 Ok(r) => {
                     self.calls
                         .trajectories
                         .push(r.counters.trajectories_generated);
+                    // A waived slow-down (less safe than the plan, see
+                    // `TeamModel::check_slow_down`) still counts as the planner's verdict.
                     match r.safety {
-                        Safety::Free => {}
+                        _ if plan.slow_down_waived => self.calls.reduce_speed += 1,
                         Safety::ReduceSpeed { .. } => self.calls.reduce_speed += 1,
                         Safety::EmergencyBrake { .. } => self.calls.emergency_brakes += 1,
+                        _ => {}
                     }
                     if r.state_reset {
                         self.calls.state_resets += 1;
-                    }
-                    // A slow-down is acted on only when it is no less safe than the plan
-                    // (see `slow_down_is_safe`).
-                    let mut r = r;
-                    if matches!(r.safety, Safety::ReduceSpeed { .. }) && !slow_ok {
-                        r.safety = Safety::Free;
                     }
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
@@ -675,72 +632,7 @@ pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> 
     if (plan.start_pos - pos).length() < SAME && (plan.start_vel - vel).length() < SAME {
         return plan.trajectory;
     }
-    rebuild(plan, pos, vel, limits).unwrap_or(plan.trajectory)
-}
-
-/// The plan (intermediate destination, switch time, destination) generated from `pos`,
-/// `vel` under `limits`.
-fn rebuild(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Option<Composed2d> {
-    match plan.intermediate_destination {
-        None => Traj2d::new(pos, vel, plan.dest, limits)
-            .map(Composed2d::single)
-            .ok(),
-        Some(idest) => Traj2d::new(pos, vel, idest, limits)
-            .and_then(|first| Composed2d::new(first, plan.t_switch, plan.dest, limits))
-            .ok(),
-    }
-}
-
-/// How far ahead (s) and in which steps (s) [`first_contact`] looks.
-const CONTACT_LOOKAHEAD: f64 = 2.0;
-const CONTACT_STEP: f64 = 0.01;
-
-/// The first time (s, sampled every [`CONTACT_STEP`] up to [`CONTACT_LOOKAHEAD`]) at which
-/// `traj` enters an obstacle of `obs` at rest (static shapes, resting opponents, our robots
-/// other than `id` at the end of their trajectories); infinity when never. Moving robots
-/// are left out: the slow-down is there for them.
-fn first_contact(obs: &ObstacleSet, id: u32, traj: &Composed2d) -> f64 {
-    let steps = (CONTACT_LOOKAHEAD / CONTACT_STEP).round() as usize;
-    for i in 0..=steps {
-        let t = i as f64 * CONTACT_STEP;
-        let p = traj.state(t).pos;
-        let hit = obs.entries().iter().any(|e| {
-            let at_rest = match e {
-                ObstacleEntry::OwnRobot(o) => {
-                    o.id != id && o.time_offset >= o.trajectory.total_time()
-                }
-                ObstacleEntry::Opponent(o) => o.vel == DVec2::ZERO,
-                ObstacleEntry::Ball(_) => false,
-                e => e.is_static(),
-            };
-            at_rest && e.shape_at(t).contains(p)
-        });
-        if hit {
-            return t;
-        }
-    }
-    f64::INFINITY
-}
-
-/// Whether a robot acts on the slow-down `plan` asks for (section 2.6): when the plan
-/// regenerated under the reduced velocity limit (from the planning state) meets an obstacle
-/// at rest no earlier than the plan itself ([`first_contact`]). Regenerating changes the path, not only the speed, and
-/// can lead into an obstacle the planner steered clear of (`random`, seed 499: a graze of a
-/// resting opponent at 3 m/s).
-fn slow_down_is_safe(obs: &ObstacleSet, req: &PlanRequest, plan: &PlanResult) -> bool {
-    let Safety::ReduceSpeed { vmax, .. } = plan.safety else {
-        return false;
-    };
-    let reduced = Limits {
-        vmax: vmax.clamp(1e-3, req.limits.vmax),
-        amax: req.limits.amax,
-    };
-    match rebuild(plan, plan.start_pos, plan.start_vel, reduced) {
-        Some(slow) => {
-            first_contact(obs, req.id, &slow) >= first_contact(obs, req.id, &plan.trajectory)
-        }
-        None => false,
-    }
+    plan.regenerate(pos, vel, limits).unwrap_or(plan.trajectory)
 }
 
 /// What the robot executes for a plan: [`executable`], and with `apply_safety` the safety
@@ -764,7 +656,8 @@ pub fn command(
                 amax: limits.amax,
             };
             // Faster than the reduced limit now: the trajectory brakes down to it.
-            rebuild(plan, pos, vel, reduced).unwrap_or_else(|| executable(plan, pos, vel, limits))
+            plan.regenerate(pos, vel, reduced)
+                .unwrap_or_else(|| executable(plan, pos, vel, limits))
         }
         Safety::EmergencyBrake { .. } => {
             // The stopping point at full deceleration along the velocity: the time-optimal
@@ -776,29 +669,4 @@ pub fn command(
                 .unwrap_or_else(|_| executable(plan, pos, vel, limits))
         }
     }
-}
-
-/// CPU time consumed by the calling thread so far (s); 0 where the platform has no such
-/// clock.
-fn thread_cpu_time() -> f64 {
-    #[cfg(unix)]
-    {
-        let mut ts = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 0,
-        };
-        // SAFETY: clock_gettime writes one timespec into the valid pointer we pass.
-        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-        if rc == 0 {
-            return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
-        }
-    }
-    0.0
-}
-
-/// A standard normal sample (Box-Muller).
-fn gauss(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }

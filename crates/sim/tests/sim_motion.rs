@@ -212,11 +212,13 @@ fn two_small_teams_cross_without_crashes() {
 /// model for moving robots too, its own-robot margin, the priority map, safety verdicts
 /// ignored).
 fn planner_default_team_model() -> SimConfig {
+    let mut team = sslplan_planner::TeamModel::default();
+    team.opponent.moving_horizon = team.opponent.horizon;
+    team.own_planned_margin = sslplan_planner::OwnRobotObstacle::DEFAULT_MARGIN_BASE;
+    team.priority_map = true;
     SimConfig {
         apply_safety: false,
-        opponent_model: sslplan_sim::obstacles::OpponentModel::default(),
-        own_margin: None,
-        priority_map: true,
+        team,
         ..SimConfig::default()
     }
 }

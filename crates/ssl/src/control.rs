@@ -8,17 +8,13 @@
 use crate::filter::WorldState;
 use crate::wire::{Motion, RefCommand, RobotCmd};
 use glam::DVec2;
-use rayon::prelude::*;
-use sslplan_planner::{
-    BallObstacle, BallRestrictionObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet,
-    OpponentObstacle, OwnRobotObstacle, PlanRequest, Planner, PlannerParams, Safety,
+use sslplan_planner::team::{MoveRequest, RobotPlan, TeamModel, TeamPlanner};
+use sslplan_planner::Safety;
+use sslplan_trajectory::wrap_angle;
+use sslplan_world::{
+    BallSnapshot, Field, GameState, RobotId, RobotSnapshot, RobotSpec, Team, WorldSnapshot,
 };
-use sslplan_trajectory::{wrap_angle, Composed2d, Limits, TrajOrientation};
-use sslplan_world::{BallModel, Field, RobotId, RobotSpec, Team};
 use std::collections::BTreeMap;
-
-/// Speed limit during STOP (m/s): the rules' 1.5 m/s with a small margin.
-pub const STOP_SPEED: f64 = 1.4;
 
 /// Where a robot should go (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -87,10 +83,10 @@ pub fn parse_targets(json: &str) -> Result<BTreeMap<RobotId, Target>, String> {
 /// Parameters of the control cycle (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlParams {
-    /// Translational limits for planning.
-    pub limits: Limits,
-    /// Rotational limits.
-    pub rot_limits: Limits,
+    /// How the team turns the filtered world into obstacles and limits: the one team model
+    /// of the simulator and the benchmarks ([`TeamModel::default`]); its `limits` and
+    /// `rot_limits` are the robots'.
+    pub team: TeamModel,
     /// Look-ahead of the trajectory follower (s): the velocity sent is the trajectory's at
     /// this time, to make up for transport delay and the robot's reaction.
     pub lookahead: f64,
@@ -103,60 +99,25 @@ pub struct ControlParams {
     pub arrive_distance: f64,
     /// See `arrive_distance`.
     pub arrive_speed: f64,
-    /// Use the priority map (section 2.6): a robot neglects our planner-controlled robots of
-    /// lower priority (robot id). Off (default): every robot avoids every other one; with it
-    /// on, robots of one team crossing another team touched in our closed-loop tests.
-    pub priority_map: bool,
-    /// Margin (m) added to two robot radii around an opponent. Opponents are driven by
-    /// someone else and seen through noisy, delayed vision: default 0.03.
-    pub opponent_margin: f64,
-    /// Acceleration of the opponents' motion model (m/s^2), default 1 (2 gave more crashes
-    /// when both teams cross: the grown circles swallow the robot and hide the real one).
-    pub opponent_acc: f64,
-    /// Horizon of the opponents' motion model (s), default 0.5.
-    pub opponent_horizon: f64,
-    /// Constant margin (m) around our own robots' trajectories, default 0.03.
-    pub own_margin: f64,
     /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
     pub parallel: bool,
-    /// Planner parameters.
-    pub planner: PlannerParams,
-    /// Ball model for the ball obstacle.
-    pub ball: BallModel,
 }
 
 impl Default for ControlParams {
     fn default() -> Self {
         let spec = RobotSpec::V2019;
+        let mut team = TeamModel::default();
+        team.limits = spec.limits;
         ControlParams {
-            limits: spec.limits,
-            rot_limits: Limits {
-                vmax: 6.0,
-                amax: 15.0,
-            },
+            team,
             lookahead: 0.03,
             position_gain: 2.0,
             orientation_gain: 2.0,
             arrive_distance: 0.05,
             arrive_speed: 0.25,
-            priority_map: false,
-            opponent_margin: 0.03,
-            opponent_acc: 1.0,
-            opponent_horizon: 0.5,
-            own_margin: 0.03,
             parallel: true,
-            planner: PlannerParams::default(),
-            ball: BallModel::default(),
         }
     }
-}
-
-#[derive(Debug, Clone)]
-struct RobotState {
-    id: RobotId,
-    planner: Planner,
-    /// The last plan and the cycle time it was made at (s).
-    plan: Option<(Composed2d, f64)>,
 }
 
 /// Counters of the controller.
@@ -183,6 +144,19 @@ pub enum Override {
     VisionTimeout,
 }
 
+/// What the planner's verdict on one robot's plan was this cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Drive the plan.
+    Free,
+    /// Drive it slower.
+    ReducedSpeed,
+    /// Brake now.
+    EmergencyBrake,
+    /// No plan (planner error): the robot is told to stop.
+    Error,
+}
+
 /// The team's control state across cycles.
 #[derive(Debug)]
 pub struct Controller {
@@ -190,34 +164,33 @@ pub struct Controller {
     field: Field,
     params: ControlParams,
     targets: BTreeMap<RobotId, Target>,
-    robots: Vec<RobotState>,
-    obstacles: ObstacleSet,
+    planner: TeamPlanner,
+    snapshot: WorldSnapshot,
+    requests: Vec<MoveRequest>,
     stats: ControlStats,
 }
 
 impl Controller {
-    /// A controller of `team` on `field` driving the robots in `targets`.
+    /// A controller of `team` on `field` driving the robots in `targets`. An invalid team
+    /// model in `params` falls back to the default one.
     pub fn new(
         team: Team,
         field: Field,
         params: ControlParams,
         targets: BTreeMap<RobotId, Target>,
     ) -> Self {
-        let robots = targets
-            .keys()
-            .map(|&id| RobotState {
-                id,
-                planner: Planner::new(params.planner),
-                plan: None,
-            })
-            .collect();
+        let mut planner = TeamPlanner::new(team, params.team).unwrap_or_else(|_| {
+            TeamPlanner::new(team, TeamModel::default()).expect("the default model is valid")
+        });
+        planner.set_parallel(params.parallel);
         Controller {
             team,
             field,
             params,
             targets,
-            robots,
-            obstacles: ObstacleSet::with_capacity(40),
+            planner,
+            snapshot: WorldSnapshot::new(0.0, field),
+            requests: Vec::with_capacity(16),
             stats: ControlStats::default(),
         }
     }
@@ -237,6 +210,11 @@ impl Controller {
         &self.targets
     }
 
+    /// The team planner (its last call's obstacles and plans).
+    pub fn team_planner(&self) -> &TeamPlanner {
+        &self.planner
+    }
+
     /// Replaces the field (when vision reports its geometry).
     pub fn set_field(&mut self, field: Field) {
         self.field = field;
@@ -244,15 +222,6 @@ impl Controller {
 
     /// Replaces the targets (robots without one are stopped).
     pub fn set_targets(&mut self, targets: BTreeMap<RobotId, Target>) {
-        for &id in targets.keys() {
-            if !self.robots.iter().any(|r| r.id == id) {
-                self.robots.push(RobotState {
-                    id,
-                    planner: Planner::new(self.params.planner),
-                    plan: None,
-                });
-            }
-        }
         self.targets = targets;
     }
 
@@ -267,54 +236,28 @@ impl Controller {
         }
     }
 
-    fn build_obstacles(&mut self, world: &WorldState, now: f64, referee: RefCommand) {
-        let o = &mut self.obstacles;
-        o.clear();
-        o.push(FieldBorderObstacle::new(self.field.playing_area(), 0.0));
-        o.push(DefenseAreaObstacle::new(self.field.own_defense_area()));
-        o.push(DefenseAreaObstacle::new(self.field.opponent_defense_area()));
-        if let Some(b) = world.ball {
-            if referee == RefCommand::Stop {
-                o.push(BallRestrictionObstacle::new(
-                    b.pos,
-                    BallRestrictionObstacle::STOP_RADIUS,
-                ));
-            } else {
-                o.push(BallObstacle::new(&self.params.ball, b.pos, b.vel));
-            }
-        }
-        for r in &world.robots {
-            if r.team != self.team {
-                let mut ob = OpponentObstacle::new(r.pos, r.vel);
-                ob.radius = 2.0 * sslplan_world::ROBOT_RADIUS + self.params.opponent_margin;
-                ob.acc = self.params.opponent_acc;
-                ob.horizon = self.params.opponent_horizon;
-                o.push(ob);
-                continue;
-            }
-            // Our robots: by their planned trajectory where we have one, else standing.
-            let planned = self
-                .robots
-                .iter()
-                .find(|s| s.id == r.id && self.targets.contains_key(&s.id))
-                .and_then(|s| s.plan);
-            match planned {
-                Some((traj, t0)) => {
-                    let mut ob = OwnRobotObstacle::new(r.id, traj, (now - t0).max(0.0));
-                    ob.margin_base = self.params.own_margin;
-                    o.push(if self.params.priority_map {
-                        ob.with_priority(sslplan_planner::default_priority(r.id))
-                    } else {
-                        ob
-                    })
-                }
-                None => {
-                    let mut ob = OwnRobotObstacle::standing(r.id, r.pos);
-                    ob.margin_base = self.params.own_margin;
-                    o.push(ob)
-                }
-            }
-        }
+    /// The filtered world as the team planner's snapshot at `now` (s).
+    fn fill_snapshot(&mut self, world: &WorldState, now: f64, referee: RefCommand) {
+        let s = &mut self.snapshot;
+        s.clear(now);
+        s.field = self.field;
+        s.robots.extend(world.robots.iter().map(|r| RobotSnapshot {
+            team: r.team,
+            id: r.id,
+            pos: r.pos,
+            vel: r.vel,
+            orientation: r.orientation,
+            angular_vel: r.angular_vel,
+        }));
+        s.ball = world.ball.map(|b| BallSnapshot {
+            pos: b.pos,
+            vel: b.vel,
+        });
+        s.game = match referee {
+            RefCommand::Halt => GameState::Halt,
+            RefCommand::Stop => GameState::Stop,
+            _ => GameState::Play,
+        };
     }
 
     /// Runs one cycle at time `now` (s, the vision clock) on `world` and writes one command
@@ -333,157 +276,90 @@ impl Controller {
         self.stats.cycles += 1;
         if stop_all != Override::None {
             // Every robot we drive, seen or not, gets a stop command.
-            for s in &mut self.robots {
-                s.plan = None;
-                s.planner.reset();
-                if self.targets.contains_key(&s.id) {
-                    out.push(RobotCmd::moving(s.id, Motion::STOP));
-                }
-            }
+            self.planner.reset();
+            out.extend(
+                self.targets
+                    .keys()
+                    .map(|&id| RobotCmd::moving(id, Motion::STOP)),
+            );
             return;
         }
-        self.build_obstacles(world, now, referee);
-        let mut limits = self.params.limits;
-        if referee == RefCommand::Stop {
-            limits.vmax = limits.vmax.min(STOP_SPEED);
+        self.fill_snapshot(world, now, referee);
+        self.requests.clear();
+        for (&id, t) in &self.targets {
+            if world.robot(self.team, id).is_some() {
+                let req = MoveRequest::new(id, t.pos()).with_orientation(t.orientation);
+                self.requests.push(req);
+            }
         }
-        // One job per controlled and visible robot; each job owns its robot's planner, so
-        // all robots plan in parallel against the shared obstacles.
-        let obstacles = &self.obstacles;
-        let targets = &self.targets;
-        let params = self.params;
-        let team = self.team;
-        let mut jobs: Vec<Job<'_>> = self
-            .robots
-            .iter_mut()
-            .filter_map(|s| {
-                let t = targets.get(&s.id)?;
-                let r = world.robot(team, s.id)?;
-                let dest = if referee == RefCommand::Stop {
-                    keep_off_ball(t.pos(), r.pos, world)
-                } else {
-                    t.pos()
-                };
-                Some(Job {
-                    req: PlanRequest::new(s.id, r.pos, r.vel, dest, limits).at_time(now),
-                    target_orientation: t.orientation,
-                    orientation: (r.orientation, r.angular_vel),
-                    measured: r.pos,
-                    state: s,
-                })
-            })
-            .collect();
-        let plan_one = |j: &mut Job<'_>| {
-            follow(
-                &params,
-                &mut j.state.planner,
-                &j.req,
-                obstacles,
-                j.target_orientation,
-                j.orientation,
-                j.measured,
-            )
-        };
-        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = if params.parallel {
-            jobs.par_iter_mut().map(plan_one).collect()
-        } else {
-            jobs.iter_mut().map(plan_one).collect()
-        };
-        for (j, (cmd, plan, verdict)) in jobs.iter_mut().zip(results) {
-            j.state.plan = plan.map(|p| (p, now));
+        let plans = self.planner.plan(&self.snapshot, &self.requests);
+        for (plan, req) in plans.iter().zip(&self.requests) {
+            let Some(r) = world.robot(self.team, req.id) else {
+                continue;
+            };
+            let (cmd, verdict) = follow(&self.params, plan, r.pos, (r.orientation, r.angular_vel));
             match verdict {
-                1 => self.stats.reduced_speed += 1,
-                2 => self.stats.emergency_brakes += 1,
-                3 => self.stats.plan_errors += 1,
-                _ => {}
+                Verdict::ReducedSpeed => self.stats.reduced_speed += 1,
+                Verdict::EmergencyBrake => self.stats.emergency_brakes += 1,
+                Verdict::Error => self.stats.plan_errors += 1,
+                Verdict::Free => {}
             }
             out.push(cmd);
         }
     }
 }
 
-struct Job<'a> {
-    state: &'a mut RobotState,
-    req: PlanRequest,
-    target_orientation: f64,
-    orientation: (f64, f64),
-    measured: DVec2,
-}
-
-/// During STOP, a destination closer than the rules' 0.5 m to the ball moves out of that
-/// circle (with 5 cm to spare), away from the ball.
-fn keep_off_ball(dest: DVec2, robot: DVec2, world: &WorldState) -> DVec2 {
-    let Some(b) = world.ball else {
-        return dest;
-    };
-    let keep = BallRestrictionObstacle::STOP_RADIUS + 0.05;
-    let d = dest - b.pos;
-    if d.length() >= keep {
-        return dest;
-    }
-    let dir = d
-        .try_normalize()
-        .or((robot - b.pos).try_normalize())
-        .unwrap_or(DVec2::NEG_X);
-    b.pos + dir * keep
-}
-
-/// Plans one robot and turns the plan into a velocity command as the robot's on-board
-/// trajectory follower would: feed-forward velocity at the look-ahead plus a position
-/// correction towards the plan's start, orientation by its own trajectory. Returns the
-/// command, the plan, and the verdict (0 free, 1 reduced speed, 2 emergency brake, 3 error).
+/// Turns one robot's plan into a velocity command as the robot's on-board trajectory
+/// follower would: feed-forward velocity at the look-ahead plus a position correction
+/// towards the plan's start, the safety verdict applied, orientation by its own
+/// trajectory. No plan (an error, HALT): the stop command.
 fn follow(
     p: &ControlParams,
-    planner: &mut Planner,
-    req: &PlanRequest,
-    obstacles: &ObstacleSet,
-    target_orientation: f64,
-    (orientation, angular_vel): (f64, f64),
+    plan: &RobotPlan,
     measured: DVec2,
-) -> (RobotCmd, Option<Composed2d>, u8) {
-    let stop = RobotCmd::moving(req.id, Motion::STOP);
-    let Ok(res) = planner.plan(req, obstacles) else {
-        return (stop, None, 3);
+    (orientation, angular_vel): (f64, f64),
+) -> (RobotCmd, Verdict) {
+    let stop = (RobotCmd::moving(plan.id, Motion::STOP), Verdict::Error);
+    let Ok(res) = &plan.result else {
+        return stop;
     };
-    let traj = res.trajectory;
     let la = p.lookahead;
-    let mut vel = traj.velocity(la) + p.position_gain * (res.start_pos - measured);
-    let mut verdict = 0;
+    let mut vel = res.trajectory.velocity(la) + p.position_gain * (res.start_pos - measured);
+    let mut verdict = Verdict::Free;
     match res.safety {
-        Safety::Free => {}
         Safety::ReduceSpeed { vmax, .. } => {
             vel = vel.clamp_length_max(vmax.max(0.0));
-            verdict = 1;
+            verdict = Verdict::ReducedSpeed;
         }
         Safety::EmergencyBrake { .. } => {
             vel = DVec2::ZERO;
-            verdict = 2;
+            verdict = Verdict::EmergencyBrake;
         }
+        _ => {}
     }
-    let vel = vel.clamp_length_max(req.limits.vmax);
-    let angular =
-        match TrajOrientation::new(orientation, angular_vel, target_orientation, p.rot_limits) {
-            Ok(o) => {
-                o.velocity(la) + p.orientation_gain * wrap_angle(o.position(0.0) - orientation)
-            }
-            Err(_) => 0.0,
-        };
-    let angular = angular.clamp(-p.rot_limits.vmax, p.rot_limits.vmax);
+    let vmax = p.team.limits.vmax.max(0.0);
+    let vel = vel.clamp_length_max(vmax);
+    let rot = p.team.rot_limits;
+    let angular = match &plan.orientation {
+        Some(o) => o.velocity(la) + p.orientation_gain * wrap_angle(o.position(0.0) - orientation),
+        None => 0.0,
+    };
+    let angular = angular.clamp(-rot.vmax, rot.vmax);
     if !(vel.is_finite() && angular.is_finite()) {
-        return (stop, None, 3);
+        return stop;
     }
     // Local frame at the orientation the robot will have halfway through the look-ahead.
     let heading = orientation + angular_vel * la * 0.5;
     let local = DVec2::from_angle(-heading).rotate(vel);
     let cmd = RobotCmd::moving(
-        req.id,
+        plan.id,
         Motion::Local {
             forward: local.x,
             left: local.y,
             angular,
         },
     );
-    (cmd, Some(traj), verdict)
+    (cmd, verdict)
 }
 
 #[cfg(test)]

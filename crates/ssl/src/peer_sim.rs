@@ -8,14 +8,14 @@
 use crate::proto;
 use crate::wire::{geometry_to_proto, Motion, RobotCmd, SimControl};
 use glam::DVec2;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sslplan_trajectory::wrap_angle;
 use sslplan_world::{BallModel, Division, Field, RobotId, Team, BALL_RADIUS, ROBOT_RADIUS};
 
 /// Relative normal speed (m/s) above which a robot-robot contact counts as a bot crash (the
 /// SSL rules' crash threshold).
-pub const CRASH_SPEED: f64 = 1.5;
+pub const CRASH_SPEED: f64 = sslplan_world::rules::BOT_CRASH_SPEED;
 
 /// Physics and vision parameters of the peer simulator (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -449,9 +449,7 @@ impl PeerSim {
     }
 
     fn gauss(&mut self) -> f64 {
-        let u1: f64 = self.rng.random::<f64>().max(1e-12);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        sslplan_world::noise::standard_normal(&mut self.rng)
     }
 
     /// One wrapper packet per camera for the current state (millimetres on the wire),

@@ -18,7 +18,8 @@
 //! ```
 
 use crate::field::{Field, Rect};
-use crate::robot::RobotId;
+use crate::robot::{RobotId, Team};
+use crate::snapshot::{BallSnapshot, RobotSnapshot, WorldSnapshot};
 use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -32,6 +33,24 @@ pub enum Side {
     Own,
     /// The other team.
     Opponent,
+}
+
+impl Side {
+    /// The other side.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Own => Side::Opponent,
+            Side::Opponent => Side::Own,
+        }
+    }
+
+    /// The name used in traces and JSON: `"own"` or `"opponent"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Own => "own",
+            Side::Opponent => "opponent",
+        }
+    }
 }
 
 /// One robot of a constellation, at rest.
@@ -76,6 +95,24 @@ impl Constellation {
     /// The opponent robots.
     pub fn opponents(&self) -> impl Iterator<Item = &PlacedRobot> {
         self.robots.iter().filter(|r| r.side == Side::Opponent)
+    }
+
+    /// The constellation as our team (blue) sees it at time 0: every robot at rest (ours
+    /// blue, the opponents yellow), the ball at rest, normal play.
+    pub fn snapshot(&self) -> WorldSnapshot {
+        let mut w = WorldSnapshot::new(0.0, self.field);
+        w.robots.extend(self.robots.iter().map(|r| {
+            let team = match r.side {
+                Side::Own => Team::Blue,
+                Side::Opponent => Team::Yellow,
+            };
+            RobotSnapshot::at_rest(team, r.id, r.pos)
+        }));
+        w.ball = Some(BallSnapshot {
+            pos: self.ball,
+            vel: DVec2::ZERO,
+        });
+        w
     }
 }
 

@@ -6,11 +6,16 @@
 
 pub mod ball;
 pub mod constellation;
+pub mod cputime;
 pub mod field;
+pub mod noise;
 pub mod robot;
+pub mod rules;
+pub mod snapshot;
 
 pub use ball::{BallModel, BallTrajectory};
 pub use field::{Division, Field, Rect};
 pub use glam::DVec2;
 pub use robot::{RobotId, RobotSpec, Team, BALL_RADIUS, ROBOT_RADIUS};
+pub use snapshot::{BallSnapshot, GameState, RobotSnapshot, WorldSnapshot};
 pub use sslplan_trajectory::Limits;

@@ -173,16 +173,17 @@ fn test_params() -> ControlParams {
         p.lookahead = v;
     }
     if let Some(v) = envf("OH") {
-        p.opponent_horizon = v;
+        p.team.opponent.horizon = v;
+        p.team.opponent.moving_horizon = v;
     }
     if let Some(v) = envf("OA") {
-        p.opponent_acc = v;
+        p.team.opponent.acc = v;
     }
     if let Some(v) = envf("OM") {
-        p.opponent_margin = v;
+        p.team.opponent.radius = 2.0 * sslplan_world::ROBOT_RADIUS + v;
     }
     if let Some(v) = envf("VMAX") {
-        p.limits.vmax = v;
+        p.team.limits.vmax = v;
     }
     p
 }

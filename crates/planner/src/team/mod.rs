@@ -1,0 +1,547 @@
+//! The team planner: a world snapshot in, every requested robot's plan out. It is the one
+//! place where the world becomes obstacles ([`build_obstacles`]): the simulator, the live
+//! loop, the benchmarks and the bindings all plan through it.
+//!
+//! ```
+//! use sslplan_planner::team::{MoveRequest, TeamModel, TeamPlanner};
+//! use sslplan_world::{DVec2, Field, RobotSnapshot, Team, WorldSnapshot};
+//!
+//! // What blue sees: two of its robots and a yellow robot standing in robot 0's way.
+//! let mut world = WorldSnapshot::new(0.0, Field::DIVISION_A);
+//! world.robots.push(RobotSnapshot::at_rest(Team::Blue, 0, DVec2::new(-2.0, 0.0)));
+//! world.robots.push(RobotSnapshot::at_rest(Team::Blue, 1, DVec2::new(-2.0, 1.0)));
+//! world.robots.push(RobotSnapshot::at_rest(Team::Yellow, 4, DVec2::new(0.0, 0.0)));
+//!
+//! let mut blue = TeamPlanner::new(Team::Blue, TeamModel::default())?;
+//! let requests = [
+//!     MoveRequest::new(0, DVec2::new(2.0, 0.0)),
+//!     MoveRequest::new(1, DVec2::new(-1.0, 2.0)).with_orientation(1.5),
+//!     MoveRequest::new(7, DVec2::new(0.0, -2.0)), // not on the field
+//! ];
+//! let plans = blue.plan(&world, &requests);
+//! assert_eq!(plans.len(), 3);
+//! // Robot 0 goes round the yellow robot and ends at its destination.
+//! let p0 = plans[0].result.as_ref().unwrap();
+//! assert!((p0.trajectory.target() - DVec2::new(2.0, 0.0)).length() < 1e-6);
+//! assert!(p0.intermediate_destination.is_some());
+//! assert!(p0.collision.first_collision_time.is_none());
+//! // Robot 7 is not seen: an error for it alone, which means "stop this robot".
+//! assert!(plans[2].result.is_err());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod model;
+mod obstacles;
+mod slow_down;
+
+pub use model::{OpponentModel, TeamModel};
+pub use obstacles::{build_obstacles, PlannedRobot};
+pub use slow_down::{first_contact_at_rest, slow_down_is_safe};
+
+use crate::obstacle::ObstacleSet;
+use crate::{default_priority, PlanError, PlanRequest, PlanResult, Planner};
+use glam::DVec2;
+use rayon::prelude::*;
+use sslplan_trajectory::{Composed2d, Limits, TrajOrientation};
+use sslplan_world::cputime::thread_cpu_time;
+use sslplan_world::{GameState, RobotId, Team, WorldSnapshot};
+use std::time::Instant;
+
+/// Where one robot should go (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct MoveRequest {
+    /// The robot's id.
+    pub id: RobotId,
+    /// Destination (m).
+    pub dest: DVec2,
+    /// Orientation at the destination (rad); `None` keeps the current one.
+    pub orientation: Option<f64>,
+    /// Translational limits; `None`: the team model's.
+    pub limits: Option<Limits>,
+    /// Priority for the priority map (higher is more important); `None`: the id.
+    pub priority: Option<u32>,
+    /// Fill the planner's debug record of every candidate ([`Planner::debug_candidates`]).
+    pub debug: bool,
+}
+
+impl MoveRequest {
+    /// Robot `id` to `dest` (m) with the model's limits, its current orientation and the
+    /// default priority.
+    pub fn new(id: RobotId, dest: DVec2) -> Self {
+        MoveRequest {
+            id,
+            dest,
+            orientation: None,
+            limits: None,
+            priority: None,
+            debug: false,
+        }
+    }
+
+    /// With an orientation at the destination (rad).
+    pub fn with_orientation(mut self, orientation: f64) -> Self {
+        self.orientation = Some(orientation);
+        self
+    }
+
+    /// With translational limits.
+    pub fn with_limits(mut self, limits: Limits) -> Self {
+        self.limits = Some(limits);
+        self
+    }
+
+    /// With a priority (higher is more important).
+    pub fn with_priority(mut self, priority: u32) -> Self {
+        self.priority = Some(priority);
+        self
+    }
+
+    /// With or without the planner's debug record.
+    pub fn with_debug(mut self, debug: bool) -> Self {
+        self.debug = debug;
+        self
+    }
+}
+
+/// Why a robot has no plan this call. Every error means: stop this robot.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TeamPlanError {
+    /// The robot is not in the snapshot.
+    #[error("robot {id} is not in the world snapshot")]
+    NotSeen {
+        /// Its id.
+        id: RobotId,
+    },
+    /// The robot was requested twice in one call; the first request counts.
+    #[error("robot {id} is requested more than once")]
+    DuplicateRequest {
+        /// Its id.
+        id: RobotId,
+    },
+    /// The game is halted: every robot stops.
+    #[error("the game is halted: every robot stops")]
+    Halted,
+    /// The snapshot holds a non-finite or absurd value.
+    #[error("invalid world snapshot: {0}")]
+    InvalidSnapshot(String),
+    /// The planner failed (bad request values or parameters).
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+}
+
+/// One robot's outcome of a [`TeamPlanner::plan`] call.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct RobotPlan {
+    /// The robot's id.
+    pub id: RobotId,
+    /// The plan, or why there is none (then the robot must stop).
+    pub result: Result<PlanResult, TeamPlanError>,
+    /// The orientation trajectory from the seen orientation to the requested one under the
+    /// model's rotational limits; `None` without a plan or a requested orientation.
+    pub orientation: Option<TrajOrientation>,
+    /// The planner asked to slow down, but the slow-down was found less safe than the
+    /// plan and waived ([`TeamModel::check_slow_down`]): `result`'s verdict is then free.
+    pub slow_down_waived: bool,
+    /// Wall-clock time of the planning call (ms, monotonic clock).
+    pub clock_ms: f64,
+    /// CPU time of the planning thread during the call (ms); 0 without such a clock.
+    pub cpu_ms: f64,
+}
+
+impl RobotPlan {
+    fn failed(id: RobotId, error: TeamPlanError) -> Self {
+        RobotPlan {
+            id,
+            result: Err(error),
+            orientation: None,
+            slow_down_waived: false,
+            clock_ms: 0.0,
+            cpu_ms: 0.0,
+        }
+    }
+}
+
+/// A robot the team planner has planned for: its planner and what it drives.
+#[derive(Debug, Clone)]
+struct Slot {
+    id: RobotId,
+    planner: Planner,
+    /// The trajectory the robot drives, and where along it the robot is.
+    driving: Option<(Composed2d, Along)>,
+    /// The job of the current call, if the robot is requested.
+    job: Option<Job>,
+}
+
+/// Where a robot is along the trajectory it drives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Along {
+    /// It started at this snapshot time (s).
+    StartedAt(f64),
+    /// It is this far along (s) at the next call's snapshot time.
+    AtNextCall(f64),
+}
+
+#[derive(Debug, Clone)]
+struct Job {
+    /// Index of the request.
+    index: usize,
+    req: PlanRequest,
+    orientation: Option<(f64, f64, f64)>,
+    out: Option<RobotPlan>,
+}
+
+/// One team's planner: one [`Planner`] per robot id, the obstacle set and buffers. `plan`
+/// builds the obstacles once from the snapshot, plans every requested robot in parallel
+/// against them and keeps each plan as that robot's obstacle for the next call. Nothing is
+/// allocated per call once the buffers have grown.
+#[derive(Debug)]
+pub struct TeamPlanner {
+    team: Team,
+    model: TeamModel,
+    slots: Vec<Slot>,
+    obstacles: ObstacleSet,
+    planned: Vec<PlannedRobot>,
+    results: Vec<RobotPlan>,
+    parallel: bool,
+}
+
+impl Clone for TeamPlanner {
+    /// A copy with the same planners and plans; the obstacle set, a scratch buffer rebuilt
+    /// by every call, starts empty.
+    fn clone(&self) -> Self {
+        TeamPlanner {
+            team: self.team,
+            model: self.model,
+            slots: self.slots.clone(),
+            obstacles: ObstacleSet::with_capacity(self.obstacles.len()),
+            planned: self.planned.clone(),
+            results: self.results.clone(),
+            parallel: self.parallel,
+        }
+    }
+}
+
+/// Largest coordinate of a snapshot position (m) and speed (m/s) the planner accepts.
+pub const MAX_SNAPSHOT_POSITION: f64 = 1e3;
+/// See [`MAX_SNAPSHOT_POSITION`].
+pub const MAX_SNAPSHOT_SPEED: f64 = 100.0;
+
+impl TeamPlanner {
+    /// The planner of `team` with `model` (validated).
+    pub fn new(team: Team, model: TeamModel) -> Result<Self, TeamPlanError> {
+        model.validate()?;
+        Ok(TeamPlanner {
+            team,
+            model,
+            slots: Vec::with_capacity(16),
+            obstacles: ObstacleSet::with_capacity(40),
+            planned: Vec::with_capacity(16),
+            results: Vec::with_capacity(16),
+            parallel: true,
+        })
+    }
+
+    /// The team.
+    pub fn team(&self) -> Team {
+        self.team
+    }
+
+    /// The team model.
+    pub fn model(&self) -> &TeamModel {
+        &self.model
+    }
+
+    /// Plan robots in parallel (rayon, the default) or one after the other on the calling
+    /// thread.
+    pub fn set_parallel(&mut self, parallel: bool) {
+        self.parallel = parallel;
+    }
+
+    /// The obstacles of the last call.
+    pub fn obstacles(&self) -> &ObstacleSet {
+        &self.obstacles
+    }
+
+    /// The obstacles of the last call, taking the planner apart.
+    pub fn into_obstacles(self) -> ObstacleSet {
+        self.obstacles
+    }
+
+    /// The planner of robot `id`, once it has been requested.
+    pub fn planner(&self, id: RobotId) -> Option<&Planner> {
+        self.slots.iter().find(|s| s.id == id).map(|s| &s.planner)
+    }
+
+    /// Forgets every robot's previous plan and intermediate destination.
+    pub fn reset(&mut self) {
+        for s in &mut self.slots {
+            s.planner.reset();
+            s.driving = None;
+        }
+    }
+
+    /// Tells the planner which trajectory robot `id` really drives: it is `time_offset` s
+    /// along `trajectory` at the time of the next snapshot. Without this the robot's last
+    /// plan counts (for callers that know what the robot executes, such as a simulator, or
+    /// a robot reporting its own trajectory). Creates the robot's planner if needed.
+    pub fn set_driving(&mut self, id: RobotId, trajectory: Composed2d, time_offset: f64) {
+        let k = self.slot_index(id);
+        self.slots[k].driving = Some((trajectory, Along::AtNextCall(time_offset)));
+    }
+
+    fn slot_index(&mut self, id: RobotId) -> usize {
+        match self.slots.iter().position(|s| s.id == id) {
+            Some(k) => k,
+            None => {
+                self.slots.push(Slot {
+                    id,
+                    planner: Planner::new(self.model.planner),
+                    driving: None,
+                    job: None,
+                });
+                self.slots.len() - 1
+            }
+        }
+    }
+
+    /// Plans every request against `snapshot`: one [`RobotPlan`] per request, in request
+    /// order. Our robots that were planned before and are requested again are obstacles
+    /// along the trajectory they drive; the others as the snapshot shows them.
+    /// HALT stops every robot ([`TeamPlanError::Halted`], and the previous plans are
+    /// forgotten); STOP limits the speed, keeps destinations off the ball and makes the
+    /// ball a restricted circle.
+    pub fn plan(&mut self, snapshot: &WorldSnapshot, requests: &[MoveRequest]) -> &[RobotPlan] {
+        self.results.clear();
+        if let Err(e) = validate_snapshot(snapshot) {
+            self.results.extend(
+                requests
+                    .iter()
+                    .map(|r| RobotPlan::failed(r.id, TeamPlanError::InvalidSnapshot(e.clone()))),
+            );
+            return &self.results;
+        }
+        if snapshot.game == GameState::Halt {
+            self.reset();
+            let halted = requests
+                .iter()
+                .map(|r| RobotPlan::failed(r.id, TeamPlanError::Halted));
+            self.results.extend(halted);
+            return &self.results;
+        }
+        self.assign_jobs(snapshot, requests);
+        self.collect_planned(snapshot);
+        build_obstacles(
+            &self.model,
+            self.team,
+            snapshot,
+            &self.planned,
+            &mut self.obstacles,
+        );
+        self.run_jobs();
+        self.collect_results(snapshot, requests);
+        &self.results
+    }
+
+    /// Step 1: one job per request whose robot is seen, in the robot's slot.
+    fn assign_jobs(&mut self, snapshot: &WorldSnapshot, requests: &[MoveRequest]) {
+        for s in &mut self.slots {
+            s.job = None;
+        }
+        for (index, r) in requests.iter().enumerate() {
+            let Some(seen) = snapshot.robot(self.team, r.id) else {
+                continue;
+            };
+            let k = self.slot_index(r.id);
+            if self.slots[k].job.is_some() {
+                continue; // a duplicate: reported in collect_results
+            }
+            let mut limits = r.limits.unwrap_or(self.model.limits);
+            let mut dest = r.dest;
+            if snapshot.game == GameState::Stop {
+                limits.vmax = limits.vmax.min(self.model.stop_speed);
+                dest = self.keep_off_ball(dest, seen.pos, snapshot);
+            }
+            let priority = r.priority.unwrap_or_else(|| default_priority(r.id));
+            let req = PlanRequest::new(r.id, seen.pos, seen.vel, dest, limits)
+                .at_time(snapshot.time)
+                .with_priority(priority)
+                .with_debug(r.debug);
+            let orientation = r
+                .orientation
+                .map(|o| (seen.orientation, seen.angular_vel, o));
+            self.slots[k].job = Some(Job {
+                index,
+                req,
+                orientation,
+                out: None,
+            });
+        }
+    }
+
+    /// During STOP, a destination too close to the ball moves out of the restricted
+    /// circle, away from the ball.
+    fn keep_off_ball(&self, dest: DVec2, robot: DVec2, snapshot: &WorldSnapshot) -> DVec2 {
+        let Some(b) = snapshot.ball else {
+            return dest;
+        };
+        let keep = self.model.stop_ball_radius + self.model.stop_destination_clearance;
+        let d = dest - b.pos;
+        if d.length() >= keep {
+            return dest;
+        }
+        let dir = d
+            .try_normalize()
+            .or((robot - b.pos).try_normalize())
+            .unwrap_or(DVec2::NEG_X);
+        b.pos + dir * keep
+    }
+
+    /// Step 2: the requested robots that drive a trajectory, as obstacles for the others.
+    fn collect_planned(&mut self, snapshot: &WorldSnapshot) {
+        self.planned.clear();
+        for s in &self.slots {
+            let (Some(job), Some((trajectory, along))) = (&s.job, s.driving) else {
+                continue;
+            };
+            let time_offset = match along {
+                Along::StartedAt(t0) => (snapshot.time - t0).max(0.0),
+                Along::AtNextCall(offset) => offset,
+            };
+            self.planned.push(PlannedRobot {
+                id: s.id,
+                trajectory,
+                time_offset,
+                priority: job.req.priority,
+            });
+        }
+    }
+
+    /// Step 3: every job planned against the shared obstacles, in parallel.
+    fn run_jobs(&mut self) {
+        let obstacles = &self.obstacles;
+        let model = &self.model;
+        let run = |s: &mut Slot| {
+            if let Some(job) = &mut s.job {
+                job.out = Some(plan_one(model, &mut s.planner, obstacles, job));
+            }
+        };
+        let jobs = self.slots.iter().filter(|s| s.job.is_some()).count();
+        if self.parallel && jobs > 1 {
+            self.slots.par_iter_mut().for_each(run);
+        } else {
+            self.slots.iter_mut().for_each(run);
+        }
+    }
+
+    /// Step 4: the results in request order; each plan becomes what its robot drives.
+    fn collect_results(&mut self, snapshot: &WorldSnapshot, requests: &[MoveRequest]) {
+        for (index, r) in requests.iter().enumerate() {
+            let slot = self.slots.iter_mut().find(|s| s.id == r.id);
+            let out = match slot {
+                None => RobotPlan::failed(r.id, TeamPlanError::NotSeen { id: r.id }),
+                Some(s) => match &mut s.job {
+                    Some(job) if job.index == index => {
+                        let out = job.out.take().expect("every job was planned");
+                        if let Ok(p) = &out.result {
+                            s.driving = Some((p.trajectory, Along::StartedAt(snapshot.time)));
+                        }
+                        out
+                    }
+                    Some(_) => {
+                        RobotPlan::failed(r.id, TeamPlanError::DuplicateRequest { id: r.id })
+                    }
+                    None => RobotPlan::failed(r.id, TeamPlanError::NotSeen { id: r.id }),
+                },
+            };
+            self.results.push(out);
+        }
+    }
+}
+
+/// Plans one job and times it; the slow-down check and the orientation follow.
+fn plan_one(
+    model: &TeamModel,
+    planner: &mut Planner,
+    obstacles: &ObstacleSet,
+    job: &Job,
+) -> RobotPlan {
+    let cpu = thread_cpu_time();
+    let start = Instant::now();
+    let res = planner.plan(&job.req, obstacles);
+    let clock_ms = start.elapsed().as_secs_f64() * 1e3;
+    let cpu_ms = match (cpu, thread_cpu_time()) {
+        (Some(a), Some(b)) => (b - a) * 1e3,
+        _ => 0.0,
+    };
+    let mut slow_down_waived = false;
+    let result = res.map(|mut p| {
+        if model.check_slow_down
+            && matches!(p.safety, crate::Safety::ReduceSpeed { .. })
+            && !slow_down_is_safe(obstacles, job.req.id, job.req.limits, &p)
+        {
+            p.safety = crate::Safety::Free;
+            slow_down_waived = true;
+        }
+        p
+    });
+    let orientation = match (&result, job.orientation) {
+        (Ok(_), Some((o0, w0, o1))) => TrajOrientation::new(o0, w0, o1, model.rot_limits).ok(),
+        _ => None,
+    };
+    RobotPlan {
+        id: job.req.id,
+        result: result.map_err(TeamPlanError::from),
+        orientation,
+        slow_down_waived,
+        clock_ms,
+        cpu_ms,
+    }
+}
+
+/// Checks that every value of the snapshot is finite and within reach of a real field.
+fn validate_snapshot(s: &WorldSnapshot) -> Result<(), String> {
+    if !s.time.is_finite() {
+        return Err(format!("time must be finite, got {}", s.time));
+    }
+    let pos_ok = |p: DVec2| p.is_finite() && p.abs().max_element() <= MAX_SNAPSHOT_POSITION;
+    let vel_ok = |v: DVec2| v.is_finite() && v.length() <= MAX_SNAPSHOT_SPEED;
+    for r in &s.robots {
+        if !(pos_ok(r.pos)
+            && vel_ok(r.vel)
+            && r.orientation.is_finite()
+            && r.angular_vel.is_finite())
+        {
+            return Err(format!(
+                "robot {:?} {}: position, velocity and orientation must be finite, within \
+                 {MAX_SNAPSHOT_POSITION} m and {MAX_SNAPSHOT_SPEED} m/s",
+                r.team, r.id
+            ));
+        }
+    }
+    if let Some(b) = s.ball {
+        if !(pos_ok(b.pos) && vel_ok(b.vel)) {
+            return Err(format!(
+                "ball: position and velocity must be finite, within {MAX_SNAPSHOT_POSITION} m \
+                 and {MAX_SNAPSHOT_SPEED} m/s"
+            ));
+        }
+    }
+    let f = &s.field;
+    let dims = [
+        f.length,
+        f.width,
+        f.boundary_width,
+        f.defense_area_depth,
+        f.defense_area_width,
+    ];
+    if dims
+        .iter()
+        .any(|d| !(d.is_finite() && (0.0..=MAX_SNAPSHOT_POSITION).contains(d)))
+    {
+        return Err("field dimensions must be finite and non-negative".into());
+    }
+    Ok(())
+}

@@ -1,0 +1,88 @@
+//! The one obstacle builder of the workspace: a world snapshot, the team model and our
+//! planner-controlled robots' trajectories in, the obstacle set of one team out
+//! (section 2.5).
+
+use super::model::TeamModel;
+use crate::obstacle::{
+    BallObstacle, BallRestrictionObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet,
+    OwnRobotObstacle,
+};
+use sslplan_trajectory::Composed2d;
+use sslplan_world::{GameState, RobotId, Team, WorldSnapshot};
+
+/// One of our robots that a planner controls: where it is along which trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedRobot {
+    /// Its id.
+    pub id: RobotId,
+    /// The trajectory it drives.
+    pub trajectory: Composed2d,
+    /// How far along `trajectory` it is at the snapshot's time (s).
+    pub time_offset: f64,
+    /// Its priority for the priority map (section 2.6).
+    pub priority: u32,
+}
+
+/// Fills `set` (cleared first, capacity kept) with the obstacles `team` plans against in
+/// `snapshot`, in this order: the field border, the defense areas, every robot in snapshot
+/// order, the ball. Our robots in `planned` are obstacles along their trajectories (with
+/// their priority when the model's priority map is on); our other robots stand when at
+/// rest and follow the opponents' motion model when they move; opponents follow it always.
+/// During STOP the ball is a restricted circle of `stop_ball_radius`, otherwise it moves on
+/// the ball model. Each robot's planner skips its own obstacle by id.
+pub fn build_obstacles(
+    model: &TeamModel,
+    team: Team,
+    snapshot: &WorldSnapshot,
+    planned: &[PlannedRobot],
+    set: &mut ObstacleSet,
+) {
+    set.clear();
+    let field = &snapshot.field;
+    set.push(FieldBorderObstacle::new(
+        field.playing_area(),
+        model.border_margin,
+    ));
+    if model.defense_areas {
+        for area in [field.own_defense_area(), field.opponent_defense_area()] {
+            set.push(DefenseAreaObstacle::with_margin(
+                area,
+                model.defense_area_margin,
+            ));
+        }
+    }
+    for r in &snapshot.robots {
+        if r.team != team {
+            set.push(model.opponent.obstacle(r.pos, r.vel));
+            continue;
+        }
+        match planned.iter().find(|p| p.id == r.id) {
+            Some(p) => {
+                let mut o = OwnRobotObstacle::new(r.id, p.trajectory, p.time_offset);
+                o.margin_base = model.own_planned_margin;
+                o.margin_per_speed = model.own_margin_per_speed;
+                if model.priority_map {
+                    o = o.with_priority(p.priority);
+                }
+                set.push(o);
+            }
+            None if r.vel == glam::DVec2::ZERO => {
+                let mut o = OwnRobotObstacle::standing(r.id, r.pos);
+                o.margin_base = model.own_standing_margin;
+                o.margin_per_speed = model.own_margin_per_speed;
+                set.push(o);
+            }
+            // One of ours that moves without a planner: the opponents' motion model.
+            None => set.push(model.opponent.obstacle(r.pos, r.vel)),
+        }
+    }
+    if let Some(b) = snapshot.ball {
+        if snapshot.game == GameState::Stop {
+            set.push(BallRestrictionObstacle::new(b.pos, model.stop_ball_radius));
+        } else {
+            let mut o = BallObstacle::new(&model.ball, b.pos, b.vel);
+            o.radius = model.ball_radius;
+            set.push(o);
+        }
+    }
+}
