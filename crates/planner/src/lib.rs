@@ -101,6 +101,11 @@
 
 #![warn(missing_docs)]
 
+// The README's Rust examples run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+mod readme_doctests {}
+
 mod bound;
 pub mod obstacle;
 mod regenerate;
