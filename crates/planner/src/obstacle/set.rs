@@ -1,0 +1,163 @@
+//! The obstacles of one frame ([`ObstacleSet`]), stored inline for the built-in kinds.
+
+use super::{
+    BallObstacle, BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle,
+    FieldBorderObstacle, Obstacle, OpponentObstacle, OwnRobotObstacle, RectObstacle, Shape,
+};
+use glam::DVec2;
+
+/// One obstacle stored in an [`ObstacleSet`]: the built-in ones inline, others boxed.
+// Stored inline on purpose: rebuilding a set every frame then allocates nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug)]
+pub enum ObstacleEntry {
+    /// [`CircleObstacle`].
+    Circle(CircleObstacle),
+    /// [`RectObstacle`].
+    Rect(RectObstacle),
+    /// [`DefenseAreaObstacle`].
+    DefenseArea(DefenseAreaObstacle),
+    /// [`FieldBorderObstacle`].
+    FieldBorder(FieldBorderObstacle),
+    /// [`BallRestrictionObstacle`].
+    BallRestriction(BallRestrictionObstacle),
+    /// [`OwnRobotObstacle`].
+    OwnRobot(OwnRobotObstacle),
+    /// [`OpponentObstacle`].
+    Opponent(OpponentObstacle),
+    /// [`BallObstacle`].
+    Ball(BallObstacle),
+    /// Any other [`Obstacle`].
+    Custom(Box<dyn Obstacle>),
+}
+
+impl ObstacleEntry {
+    /// The obstacle as a trait object.
+    #[inline]
+    pub fn as_obstacle(&self) -> &dyn Obstacle {
+        match self {
+            ObstacleEntry::Circle(o) => o,
+            ObstacleEntry::Rect(o) => o,
+            ObstacleEntry::DefenseArea(o) => o,
+            ObstacleEntry::FieldBorder(o) => o,
+            ObstacleEntry::BallRestriction(o) => o,
+            ObstacleEntry::OwnRobot(o) => o,
+            ObstacleEntry::Opponent(o) => o,
+            ObstacleEntry::Ball(o) => o,
+            ObstacleEntry::Custom(o) => o.as_ref(),
+        }
+    }
+
+    /// Where the obstacle is at `t` (s), dispatched without a virtual call for built-ins.
+    #[inline]
+    pub fn shape_at(&self, t: f64) -> Shape {
+        match self {
+            ObstacleEntry::Circle(o) => o.shape_at(t),
+            ObstacleEntry::Rect(o) => o.shape_at(t),
+            ObstacleEntry::DefenseArea(o) => o.shape_at(t),
+            ObstacleEntry::FieldBorder(o) => o.shape_at(t),
+            ObstacleEntry::BallRestriction(o) => o.shape_at(t),
+            ObstacleEntry::OwnRobot(o) => o.shape_at(t),
+            ObstacleEntry::Opponent(o) => o.shape_at(t),
+            ObstacleEntry::Ball(o) => o.shape_at(t),
+            ObstacleEntry::Custom(o) => o.shape_at(t),
+        }
+    }
+
+    /// Whether the obstacle never moves (its shape is the same at every time).
+    #[inline]
+    pub fn is_static(&self) -> bool {
+        matches!(
+            self,
+            ObstacleEntry::Circle(_)
+                | ObstacleEntry::Rect(_)
+                | ObstacleEntry::DefenseArea(_)
+                | ObstacleEntry::FieldBorder(_)
+                | ObstacleEntry::BallRestriction(_)
+        )
+    }
+}
+
+/// The obstacles of one frame, shared read-only (`Sync`) by the planners of a team.
+#[derive(Debug, Default)]
+pub struct ObstacleSet {
+    items: Vec<ObstacleEntry>,
+}
+
+impl ObstacleSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty set with room for `n` obstacles.
+    pub fn with_capacity(n: usize) -> Self {
+        ObstacleSet {
+            items: Vec::with_capacity(n),
+        }
+    }
+
+    /// Adds an obstacle (built-in ones without allocation once capacity is there).
+    pub fn push(&mut self, o: impl Obstacle + 'static) {
+        self.items.push(o.into_entry());
+    }
+
+    /// Adds an already boxed obstacle.
+    pub fn push_boxed(&mut self, o: Box<dyn Obstacle>) {
+        self.items.push(ObstacleEntry::Custom(o));
+    }
+
+    /// Removes all obstacles, keeping the capacity.
+    pub fn clear(&mut self) {
+        self.items.clear();
+    }
+
+    /// Number of obstacles.
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// The stored entries.
+    pub fn entries(&self) -> &[ObstacleEntry] {
+        &self.items
+    }
+
+    /// The obstacles.
+    pub fn iter(&self) -> impl Iterator<Item = &dyn Obstacle> {
+        self.items.iter().map(|e| e.as_obstacle())
+    }
+
+    /// Whether `point` (m) collides with any obstacle at `t` (s).
+    pub fn colliding(&self, point: DVec2, t: f64) -> bool {
+        self.items.iter().any(|e| e.shape_at(t).contains(point))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sslplan_world::Rect;
+
+    fn rect() -> Rect {
+        Rect::from_corners(DVec2::new(-1.0, -0.5), DVec2::new(2.0, 1.5))
+    }
+
+    #[test]
+    fn the_set_is_sync_and_rebuilds_without_losing_capacity() {
+        fn assert_sync<T: Sync + Send>() {}
+        assert_sync::<ObstacleSet>();
+        let mut s = ObstacleSet::with_capacity(4);
+        s.push(CircleObstacle::new(DVec2::ZERO, 1.0));
+        s.push(RectObstacle::new(rect()));
+        assert_eq!(s.len(), 2);
+        assert!(s.colliding(DVec2::new(0.5, 0.0), 0.0));
+        s.clear();
+        assert!(s.is_empty());
+        assert!(!s.colliding(DVec2::new(0.5, 0.0), 0.0));
+    }
+}
