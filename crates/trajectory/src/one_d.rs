@@ -421,3 +421,44 @@ impl Builder<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        /// The closed-form slope `dT/dk` of [`Axis::time_and_slope`] against a central
+        /// difference of `T(k)`, and `T(k)` against the trajectory the builder generates
+        /// with the shares `k vmax`, `k amax`. Every case is drawn: moving away, too fast to
+        /// stop, above the shared `vmax`, triangle and trapezoid.
+        #[test]
+        fn slope_matches_a_central_difference_of_the_time(
+            d in 0.0..6.0f64,
+            u in -4.0..4.0f64,
+            k in 0.05..1.0f64,
+            vmax in 0.5..4.0f64,
+            amax in 0.5..5.0f64,
+        ) {
+            let axis = Axis { d, u };
+            let l = InvLimits::new(vmax, amax);
+            let time = |k: f64| axis.time_and_slope(k, 1.0 / k, &l).0;
+            let (t, slope) = axis.time_and_slope(k, 1.0 / k, &l);
+            let built = Traj1d::generate(0.0, u, d, k * vmax, k * amax).total_time();
+            prop_assert!((t - built).abs() <= 1e-9 * (1.0 + t), "T {} builder {}", t, built);
+
+            let h = 1e-5 * k;
+            let forward = (time(k + h) - t) / h;
+            let backward = (t - time(k - h)) / h;
+            // A case boundary (a kink of T) lies within h: the one-sided slopes differ.
+            prop_assume!((forward - backward).abs() <= 1e-3 * (1.0 + slope.abs()));
+            let central = (time(k + h) - time(k - h)) / (2.0 * h);
+            prop_assert!(
+                (slope - central).abs() <= 1e-4 * (1.0 + central.abs()),
+                "closed form {} central difference {} (T {})", slope, central, t
+            );
+        }
+    }
+}

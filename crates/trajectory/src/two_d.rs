@@ -340,13 +340,13 @@ impl Eval {
 }
 
 /// The synchronization problem of one 2D trajectory.
-struct Sync {
+struct Synchronization {
     x: Axis,
     y: Axis,
     l: InvLimits,
 }
 
-impl Sync {
+impl Synchronization {
     #[inline(always)]
     fn eval(&self, tan: f64) -> Eval {
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
@@ -385,7 +385,7 @@ impl Sync {
         self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l).0
     }
 
-    /// [`Sync::solve_monotone`] over `[TAN_MIN, TAN_MAX]`, rising, with `fast`, returning
+    /// [`Synchronization::solve_monotone`] over `[TAN_MIN, TAN_MAX]`, rising, with `fast`, returning
     /// only `tan`: the same iterates and the same result, without the bookkeeping of full
     /// evaluations that the verified search needs.
     #[inline(always)]
@@ -435,7 +435,7 @@ impl Sync {
 
     /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
     /// (`rising`: increasing) and its signs at `lo` and `hi` bracket a root (assumed, not
-    /// evaluated). Safeguarded Newton on [`Eval::g`] over `ln tan alpha`; bisection
+    /// evaluated). Safeguarded Newton on `g` ([`Eval::nz`], [`Eval::nd`]) over `ln tan alpha`; bisection
     /// (geometric in `tan alpha`) when a step leaves the bracket or the previous step did
     /// not halve the time difference. Returns the best evaluation seen; with `fast`, it may
     /// return an unverified last Newton step instead (only its `tan` is meaningful then).
@@ -721,7 +721,7 @@ fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
     if y.at_rest_on_target() {
         return 0.0;
     }
-    let sync = Sync {
+    let sync = Synchronization {
         x: *x,
         y: *y,
         l: InvLimits::new(vmax, amax),
@@ -807,7 +807,7 @@ fn find_tan(
     if y.at_rest_on_target() {
         return 0.0;
     }
-    let sync = Sync {
+    let sync = Synchronization {
         x,
         y,
         l: InvLimits::new(vmax, amax),
