@@ -77,7 +77,10 @@
 //!   (standing, or driven by something else) are never neglected.
 //! * Safety (section 2.6 gives no numbers): a collision on the chosen trajectory within
 //!   0.6 s (robots, ball; 0.3 s for static obstacles) reduces the velocity limit to half;
-//!   within 0.2 s at more than 1 m/s it asks for the emergency brake ([`Safety`]).
+//!   within 0.2 s at more than 1 m/s it asks for the emergency brake ([`Safety`]). A start
+//!   inside an obstacle counts as a collision now unless the trajectory leads out: when every
+//!   step collides, or the first step goes deeper into an obstacle the start lies in, the
+//!   robot brakes above 1 m/s and is held to at most 1 m/s below.
 //! * Destinations inside a defense area or outside a field border obstacle are moved to the
 //!   nearest allowed point ([`PlanResult::dest`]).
 //!

@@ -110,6 +110,8 @@ struct CollisionRuns {
     /// First step after the front collision.
     first_free: usize,
     front_kind: Option<ObstacleKind>,
+    /// Kind at `back_start` (the earliest step of the back collision).
+    back_kind: Option<ObstacleKind>,
     first_collision: Option<(usize, ObstacleKind)>,
 }
 
@@ -218,11 +220,13 @@ impl Rater<'_> {
             ((t_end / p.collision_step + 1e-9).floor() as usize).min(self.sampled.n_steps - 1);
         self.start_candidate(last, prefix_steps);
         let mut back_start = last + 1;
+        let mut back_kind = None;
         // With the destination clear the last step is free: no back collision.
         if total <= p.collision_lookahead && !self.dest_clear {
             let mut k = last;
-            while self.collision_at(traj, k, prefix_steps).is_some() {
+            while let Some(kind) = self.collision_at(traj, k, prefix_steps) {
                 back_start = k;
+                back_kind = Some(kind);
                 if k == 0 {
                     break;
                 }
@@ -249,6 +253,7 @@ impl Rater<'_> {
             back_start,
             first_free,
             front_kind,
+            back_kind,
             first_collision,
         }
     }
@@ -288,7 +293,8 @@ impl Rater<'_> {
             info.first_collision_moving =
                 obstacle_moving(self.sampled, traj.position(t), first_collision_step, kind);
         } else if always || runs.first_free > 0 {
-            info.first_collision_kind = runs.front_kind;
+            // Every step colliding may all be the back collision's (stepped from the end).
+            info.first_collision_kind = runs.front_kind.or(runs.back_kind);
         }
         let total = traj.total_time();
         let pos_at_lookahead = if total >= t_cl {

@@ -51,7 +51,21 @@ pub struct CollisionInfo {
     pub fully_stepped: bool,
 }
 
-/// The safety verdict on the chosen trajectory (section 2.6).
+/// The safety verdict on the chosen trajectory (section 2.6; the numbers are ours).
+///
+/// * The start lies inside an obstacle (a front collision, or every checked step collides)
+///   and the trajectory does not lead out (every step collides, or its first collision step
+///   lies deeper in an obstacle the start lies in than the start, against that obstacle as
+///   it is then): [`Safety::EmergencyBrake`] above
+///   [`PlannerParams::emergency_brake_speed`](crate::PlannerParams::emergency_brake_speed),
+///   else [`Safety::ReduceSpeed`] to at most that speed (and at most the usual slow-down
+///   limit), both with `time_to_collision` 0. So the robot never drives deeper into an
+///   obstacle faster than that speed. A trajectory that leads out is judged by its
+///   intermediate collision, as a start outside.
+/// * An intermediate collision ([`CollisionInfo::first_collision_time`]) within
+///   `emergency_brake_time` at a speed above `emergency_brake_speed`: the emergency brake;
+///   within `slow_down_time` (robots, ball) or `slow_down_time_static` (others): a velocity
+///   limit of `slow_down_factor * vmax`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Safety {
     /// No collision soon: drive the trajectory.

@@ -1,26 +1,49 @@
 //! The safety verdict on the chosen trajectory (section 2.6, which gives no numbers): slow
-//! down for a collision soon, brake for one very soon at speed.
+//! down for a collision soon, brake for one very soon at speed, and never drive deeper
+//! into an obstacle the robot already is in faster than the emergency brake speed.
 
 use crate::obstacle::ObstacleKind;
+use crate::obstacle_samples::SampledObstacles;
 use crate::rating::RatedCandidate;
 use crate::{PlannerParams, Safety};
 use glam::DVec2;
-use sslplan_trajectory::Limits;
+use sslplan_trajectory::{Composed2d, Limits};
 
-/// Section 2.6: slow down or brake for a collision soon on the chosen trajectory.
+/// Section 2.6 and ours: the verdict on the chosen trajectory.
+///
+/// * The start lies inside an obstacle (a front collision, or every step collides): when
+///   every step collides, or the trajectory's first collision step ends deeper in an
+///   obstacle the start lies in than the start itself (against that obstacle at that step),
+///   the robot must not drive on at speed: the emergency brake above
+///   `emergency_brake_speed`, else a velocity limit of at most `emergency_brake_speed`.
+///   A trajectory that leads out is judged by its intermediate collision as below.
+/// * An intermediate collision within `emergency_brake_time` at a speed above
+///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
+///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
 pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,
+    trajectory: &Composed2d,
+    sampled: &SampledObstacles,
     start_vel: DVec2,
     limits: Limits,
 ) -> Safety {
-    let (Some(t), Some(kind)) = (
-        chosen.collision.first_collision_time,
-        chosen.collision.first_collision_kind,
-    ) else {
+    let speed = start_vel.length();
+    let c = &chosen.collision;
+    if c.always_colliding || c.front_collision_duration > 0.0 {
+        let deeper = deeper_into_start_obstacle(p, sampled, trajectory);
+        let stuck_kind = if c.always_colliding {
+            deeper.or(c.first_collision_kind)
+        } else {
+            deeper
+        };
+        if let Some(kind) = stuck_kind {
+            return inside_verdict(p, speed, limits, kind);
+        }
+    }
+    let (Some(t), Some(kind)) = (c.first_collision_time, c.first_collision_kind) else {
         return Safety::Free;
     };
-    let speed = start_vel.length();
     if t <= p.emergency_brake_time && speed > p.emergency_brake_speed {
         return Safety::EmergencyBrake {
             time_to_collision: t,
@@ -40,4 +63,53 @@ pub(crate) fn safety_verdict(
     } else {
         Safety::Free
     }
+}
+
+/// Inside an obstacle of `kind` without a way out: brake at speed, else drive no faster
+/// than the emergency brake speed (and the usual slow-down limit).
+fn inside_verdict(p: &PlannerParams, speed: f64, limits: Limits, kind: ObstacleKind) -> Safety {
+    if speed > p.emergency_brake_speed {
+        Safety::EmergencyBrake {
+            time_to_collision: 0.0,
+            kind,
+        }
+    } else {
+        Safety::ReduceSpeed {
+            vmax: (p.slow_down_factor * limits.vmax)
+                .min(p.emergency_brake_speed)
+                .max(1e-3),
+            time_to_collision: 0.0,
+            kind,
+        }
+    }
+}
+
+/// The kind of an obstacle the start lies in (at step 0) that the trajectory's position at
+/// the first collision step lies deeper in than the start (signed distances to the
+/// obstacle as it is at that step, so that an obstacle moving on its own does not count as
+/// the robot's doing), if any.
+fn deeper_into_start_obstacle(
+    p: &PlannerParams,
+    s: &SampledObstacles,
+    trajectory: &Composed2d,
+) -> Option<ObstacleKind> {
+    let k = 1.min(s.n_steps.saturating_sub(1));
+    let start = trajectory.position(0.0);
+    let next = trajectory.position(k as f64 * p.collision_step);
+    let (no, nc) = (s.n_others, s.n_circles);
+    for j in 0..no {
+        let (now, then) = (s.others[j], s.others[k * no + j]);
+        if now.contains(start) && then.signed_distance(next) < then.signed_distance(start) {
+            return Some(s.other_kind[j]);
+        }
+    }
+    for j in 0..nc {
+        let (now, then) = (s.circles[j], s.circles[k * nc + j]);
+        let inside = (start - now.center).length_squared() < now.radius_sq;
+        if inside && (next - then.center).length_squared() < (start - then.center).length_squared()
+        {
+            return Some(s.circle_kind[j]);
+        }
+    }
+    None
 }

@@ -137,7 +137,14 @@ pub(crate) fn plan(
             Composed2d::new(first, chosen.t_switch, dest, req.limits)?
         }
     };
-    let safety = safety_verdict(params, &chosen, start_vel, req.limits);
+    let safety = safety_verdict(
+        params,
+        &chosen,
+        &trajectory,
+        &state.sampled,
+        start_vel,
+        req.limits,
+    );
     state.previous_intermediate = chosen.intermediate;
     state.previous_graced = chosen.compared_penalty < chosen.penalty.total;
     state.previous = Some(PreviousPlan {

@@ -6,6 +6,7 @@ use crate::obstacle::{ObstacleKind, Shape};
 use crate::obstacle_samples::{SampledObstacles, WINDOW};
 use crate::{PlanCounters, PlannerParams};
 use glam::DVec2;
+use sslplan_world::Rect;
 
 /// Marks a window whose culled circle list is not built yet.
 const NOT_BUILT: u32 = u32::MAX;
@@ -75,7 +76,10 @@ impl StepTrack {
 /// the kind of the obstacle hit. With the swept check (default) step `k > 0` tests the
 /// motion since step `k - 1`: relative to each circle (exact for motion linear within a
 /// step), and for the other shapes the segment between the two positions against the shape
-/// at step `k`; without it only the point.
+/// at step `k` (exact for shapes at rest); without it only the point. The motion is
+/// taken as linear within a step: a trajectory with acceleration at most `amax` deviates
+/// from that chord by at most `amax dt^2 / 8` (3.75 mm at 3 m/s^2 and 0.1 s), which bounds
+/// what the swept check can miss or add.
 pub(crate) fn collision_at_step(
     params: &PlannerParams,
     s: &SampledObstacles,
@@ -153,11 +157,73 @@ fn segment_meets_circle(a: DVec2, d: DVec2, radius_sq: f64) -> bool {
     (a + d * u).length_squared() < radius_sq
 }
 
-/// Whether a non-circle shape is hit at a step: the point `p`, and with `swept` the segment
-/// from `prev` to `p`.
+/// Whether a non-circle shape (the shape at step `k`) is hit at a step: the point `p`, and
+/// with `swept` the whole segment from `prev` to `p`, exactly (the shape is taken as it is
+/// at step `k`, which is exact for the built-in ones: they do not move).
 #[inline(always)]
 fn shape_hit(shape: &Shape, prev: DVec2, p: DVec2, swept: bool) -> bool {
-    shape.contains(p) || (swept && shape.contains(0.5 * (p + prev)))
+    if shape.contains(p) {
+        return true;
+    }
+    if !swept {
+        return false;
+    }
+    match *shape {
+        Shape::Empty => false,
+        Shape::Circle { center, radius } => {
+            segment_meets_circle(prev - center, p - prev, radius * radius)
+        }
+        Shape::Rect { rect, margin } => segment_meets_rounded_rect(prev, p, rect, margin),
+        // The allowed area is convex: the segment leaves it exactly when an end does.
+        Shape::Outside { .. } => shape.contains(prev),
+    }
+}
+
+/// Whether the segment from `a` to `b` meets the rectangle grown by `margin` with rounded
+/// corners (the points closer than `margin` to `rect` or in it): it meets the rectangle
+/// grown in x only, the one grown in y only, or a disc of radius `margin` at a corner.
+#[inline]
+fn segment_meets_rounded_rect(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
+    let grow_x = DVec2::new(margin, 0.0);
+    let grow_y = DVec2::new(0.0, margin);
+    if segment_meets_box(a, b, rect.min - grow_x, rect.max + grow_x)
+        || segment_meets_box(a, b, rect.min - grow_y, rect.max + grow_y)
+    {
+        return true;
+    }
+    let r2 = margin * margin;
+    let d = b - a;
+    [
+        rect.min,
+        rect.max,
+        DVec2::new(rect.min.x, rect.max.y),
+        DVec2::new(rect.max.x, rect.min.y),
+    ]
+    .iter()
+    .any(|&corner| segment_meets_circle(a - corner, d, r2))
+}
+
+/// Whether the segment from `a` to `b` meets the closed box `[min, max]` (slab test: the
+/// parameter intervals inside each pair of sides overlap within `[0, 1]`).
+#[inline]
+fn segment_meets_box(a: DVec2, b: DVec2, min: DVec2, max: DVec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (a, d, lo, hi) in [(a.x, d.x, min.x, max.x), (a.y, d.y, min.y, max.y)] {
+        if d == 0.0 {
+            if a < lo || a > hi {
+                return false;
+            }
+        } else {
+            let (ta, tb) = ((lo - a) / d, (hi - a) / d);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Whether the obstacle of `kind` that `p` hits at step `k` (the nearest one, as the swept

@@ -35,24 +35,59 @@ fn min_distance(traj: &Composed2d, other: impl Fn(f64) -> DVec2, t_end: f64) -> 
     d
 }
 
+/// Time (s) of the time-optimal 1D motion over `d` (m) to rest, starting at `v0` (m/s)
+/// towards the target (`0 <= v0 <= vmax`, not too fast to stop): accelerate to the peak
+/// speed, cruise at `vmax` if reached, decelerate.
+fn optimal_1d_time(d: f64, v0: f64, vmax: f64, amax: f64) -> f64 {
+    // Peak speed of the triangle: (vp^2 - v0^2) / 2a + vp^2 / 2a = d.
+    let vp = (amax * d + 0.5 * v0 * v0).sqrt();
+    if vp <= vmax {
+        (vp - v0) / amax + vp / amax
+    } else {
+        let ramps = (vmax * vmax - v0 * v0) / (2.0 * amax) + vmax * vmax / (2.0 * amax);
+        (vmax - v0) / amax + vmax / amax + (d - ramps) / vmax
+    }
+}
+
 #[test]
-fn free_field_gives_the_direct_trajectory() {
+fn free_field_gives_the_time_optimal_straight_trajectory() {
     let mut planner = Planner::default();
-    let req = PlanRequest::new(
-        0,
-        DVec2::new(-2.0, -1.0),
-        DVec2::new(0.5, 0.0),
-        DVec2::new(2.5, 1.5),
-        lim(),
-    );
-    let r = planner.plan(&req, &field_only()).unwrap();
-    let direct = Traj2d::new(req.pos, req.vel, req.dest, lim()).unwrap();
-    assert_eq!(r.kind, CandidateKind::Direct);
-    assert_eq!(r.intermediate_destination, None);
-    assert_eq!(r.counters.trajectories_generated, 1);
-    assert!((r.trajectory.total_time() - direct.total_time()).abs() < 1e-12);
-    assert_eq!(r.penalty.total, r.penalty.total_time);
-    assert_eq!(r.safety, sslplan_planner::Safety::Free);
+    let (pos, dest) = (DVec2::new(-2.0, -1.0), DVec2::new(2.5, 1.5));
+    let dir = (dest - pos).normalize();
+    for v0 in [0.0, 0.5, 2.9] {
+        // Start moving towards the destination: the optimum is the 1D one along the line.
+        let req = PlanRequest::new(0, pos, dir * v0, dest, lim());
+        let r = planner.plan(&req, &field_only()).unwrap();
+        assert_eq!(r.kind, CandidateKind::Direct);
+        assert_eq!(r.intermediate_destination, None);
+        assert_eq!(r.counters.trajectories_generated, 1);
+        assert_eq!(r.penalty.total, r.penalty.total_time);
+        assert_eq!(r.safety, sslplan_planner::Safety::Free);
+        let t = &r.trajectory;
+        let want = optimal_1d_time((dest - pos).length(), v0, 3.0, 3.0);
+        assert!(
+            (t.total_time() - want).abs() < 1e-6,
+            "{} vs {want}",
+            t.total_time()
+        );
+        // Independent: on the straight line, within the limits, at rest on the destination.
+        let n = 2000;
+        let h = t.total_time() / n as f64;
+        for k in 0..=n {
+            let s = t.state(k as f64 * h);
+            let off_line = (s.pos - pos).perp_dot(dir).abs();
+            assert!(off_line < 1e-9, "{off_line} m off the line");
+            assert!(s.vel.length() <= 3.0 + 1e-9);
+            if k > 0 {
+                let dv = (s.vel - t.state((k - 1) as f64 * h).vel).length() / h;
+                assert!(dv <= 3.0 + 1e-6, "acceleration {dv}");
+            }
+        }
+        assert!((t.position(0.0) - pos).length() < 1e-12);
+        assert!((t.velocity(0.0) - dir * v0).length() < 1e-9);
+        let end = t.state(t.total_time());
+        assert!((end.pos - dest).length() < 1e-9 && end.vel.length() < 1e-9);
+    }
 }
 
 #[test]
@@ -79,34 +114,51 @@ fn a_robot_in_the_way_gives_a_detour_around_it() {
 }
 
 #[test]
-fn start_inside_an_obstacle_leaves_it_as_fast_as_the_candidates_allow() {
+fn start_inside_an_obstacle_leaves_it_quickly_with_the_front_collision_it_has() {
     let mut set = field_only();
     let opp = DVec2::new(0.08, 0.0);
+    let radius = OpponentObstacle::DEFAULT_RADIUS;
     set.push(OpponentObstacle::new(opp, DVec2::ZERO));
     let mut planner = Planner::default();
-    let req =
-        PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), lim()).with_debug(true);
+    let params = *planner.params();
+    let req = PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(3.0, 0.0), lim());
     let r = planner.plan(&req, &set).unwrap();
+    let traj = &r.trajectory;
+    let outside = |p: DVec2| (p - opp).length() >= radius;
+    // Independent: the front collision lasts until the first step whose motion since the
+    // step before (sampled densely, ends included) lies outside the opponent's reach
+    // circle at that step (the swept check). The opponent stands: its circle has grown
+    // over its 0.1 s horizon by step 1 and stays so.
+    let dt = params.collision_step;
+    let reach = radius + 0.5 * OpponentObstacle::DEFAULT_ACC * 0.1 * 0.1;
+    let chord_outside = |k: usize| {
+        let (a, b) = (
+            traj.position((k - 1) as f64 * dt),
+            traj.position(k as f64 * dt),
+        );
+        (0..=1000).all(|i| (a.lerp(b, i as f64 / 1000.0) - opp).length() >= reach)
+    };
+    assert!(!outside(traj.position(0.0)));
+    let free_step = (1..=30).find(|&k| chord_outside(k)).expect("it leaves");
     assert!(
-        r.collision.front_collision_duration > 0.0,
-        "{:?} {:?}",
-        r.collision,
-        r.penalty
+        (r.collision.front_collision_duration - free_step as f64 * dt).abs() < 1e-9,
+        "{:?}, free from step {free_step}",
+        r.collision
     );
-    assert!((r.penalty.front_collision - 3.0 * r.collision.front_collision_duration).abs() < 1e-12);
-    let fastest_exit = planner
-        .debug_candidates()
-        .iter()
-        .filter(|c| !c.collision.always_colliding)
-        .map(|c| c.collision.front_collision_duration)
-        .fold(f64::INFINITY, f64::min);
-    assert!(r.collision.front_collision_duration <= fastest_exit + 0.1 + 1e-9);
-    // Independent: within one second the robot is out of the opponent's circle.
-    let out = (0..=100).any(|k| {
-        let t = k as f64 * 0.01;
-        (r.trajectory.position(t) - opp).length() > OpponentObstacle::DEFAULT_RADIUS
-    });
-    assert!(out);
+    // Eq. (5) with the configured factor.
+    let want = params.front_collision_factor * free_step as f64 * dt;
+    assert!((r.penalty.front_collision - want).abs() < 1e-9);
+    // Leaving takes at least the time to cover the 0.105 m to the edge from rest at amax,
+    // and the planner needs little more (sideways: 0.167 m, 0.33 s).
+    let exit = (0..=1000)
+        .map(|k| k as f64 * 1e-3)
+        .find(|&t| outside(traj.position(t)))
+        .expect("out within 1 s");
+    let physical = (2.0 * (radius - 0.08) / 3.0).sqrt();
+    assert!(
+        exit >= physical - 1e-3 && exit <= 0.6,
+        "exit after {exit} s"
+    );
 }
 
 #[test]

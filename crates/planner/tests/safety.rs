@@ -1,0 +1,144 @@
+//! The safety verdict in the dangerous cases (section 2.6 and the verdict documented on
+//! `Safety`): a start inside an obstacle, every step colliding. Each case is constructed
+//! and checked by computations written here (distances sampled along the returned
+//! trajectory), not by the planner's own stepping.
+
+use sslplan_planner::{
+    CircleObstacle, FieldBorderObstacle, ObstacleKind, ObstacleSet, OpponentObstacle, PlanRequest,
+    Planner, PlannerParams, Safety,
+};
+use sslplan_trajectory::{Composed2d, Limits};
+use sslplan_world::{DVec2, Field, ROBOT_RADIUS};
+
+fn lim() -> Limits {
+    Limits::new(3.0, 3.0).unwrap()
+}
+
+fn field_only() -> ObstacleSet {
+    let mut s = ObstacleSet::new();
+    s.push(FieldBorderObstacle::new(
+        Field::DIVISION_A.playing_area(),
+        ROBOT_RADIUS,
+    ));
+    s
+}
+
+/// Whether the trajectory is closer to `center` after the first collision step (0.1 s)
+/// than at its start: it drives deeper into a circle around `center`.
+fn drives_deeper(traj: &Composed2d, center: DVec2) -> bool {
+    (traj.position(0.1) - center).length() < (traj.position(0.0) - center).length()
+}
+
+/// A robot inside an opponent's circle, moving towards the opponent at `speed`, sent to a
+/// destination beyond it.
+fn plan_inside_opponent(speed: f64) -> (sslplan_planner::PlanResult, DVec2) {
+    let mut set = field_only();
+    let opp = DVec2::new(0.0, 0.0);
+    set.push(OpponentObstacle::new(opp, DVec2::ZERO));
+    let start = DVec2::new(-0.15, 0.0);
+    let req = PlanRequest::new(
+        0,
+        start,
+        DVec2::new(speed, 0.0),
+        DVec2::new(2.0, 0.0),
+        lim(),
+    );
+    let r = Planner::default().plan(&req, &set).unwrap();
+    (r, opp)
+}
+
+#[test]
+fn driving_into_an_obstacle_at_speed_brakes() {
+    let (r, opp) = plan_inside_opponent(2.5);
+    // The constructed case: inside, and no trajectory can turn round within 0.1 s at 2.5 m/s.
+    assert!((r.start_pos - opp).length() < OpponentObstacle::DEFAULT_RADIUS);
+    assert!(drives_deeper(&r.trajectory, opp));
+    assert!(r.collision.front_collision_duration > 0.0 || r.collision.always_colliding);
+    match r.safety {
+        Safety::EmergencyBrake {
+            time_to_collision,
+            kind,
+        } => {
+            assert_eq!(time_to_collision, 0.0);
+            assert_eq!(kind, ObstacleKind::Opponent);
+        }
+        other => panic!("expected the emergency brake, got {other:?}"),
+    }
+}
+
+#[test]
+fn driving_into_an_obstacle_slowly_is_held_to_the_brake_speed() {
+    let params = PlannerParams::default();
+    let (r, opp) = plan_inside_opponent(0.6);
+    assert!(drives_deeper(&r.trajectory, opp), "{:?}", r.trajectory);
+    match r.safety {
+        Safety::ReduceSpeed {
+            vmax,
+            time_to_collision,
+            ..
+        } => {
+            assert!(vmax <= params.emergency_brake_speed + 1e-12, "{vmax}");
+            assert!(vmax <= params.slow_down_factor * lim().vmax + 1e-12);
+            assert_eq!(time_to_collision, 0.0);
+        }
+        other => panic!("expected a slow-down, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_start_inside_with_a_way_out_drives_out_freely() {
+    // At rest inside the opponent's circle, off its center: the fastest way out leads away.
+    let mut set = field_only();
+    let opp = DVec2::new(0.1, 0.0);
+    set.push(OpponentObstacle::new(opp, DVec2::ZERO));
+    let req = PlanRequest::new(0, DVec2::ZERO, DVec2::ZERO, DVec2::new(-2.0, 0.0), lim());
+    let r = Planner::default().plan(&req, &set).unwrap();
+    assert!(r.collision.front_collision_duration > 0.0);
+    assert!(!drives_deeper(&r.trajectory, opp));
+    // Independent: it is out of the circle within 0.5 s and never comes back.
+    let out_at = (0..=500)
+        .map(|k| k as f64 * 1e-3)
+        .find(|&t| (r.trajectory.position(t) - opp).length() >= OpponentObstacle::DEFAULT_RADIUS)
+        .expect("leaves the circle");
+    assert!((0..=3000).all(|k| {
+        let t = out_at + k as f64 * 1e-3;
+        (r.trajectory.position(t) - opp).length() >= OpponentObstacle::DEFAULT_RADIUS - 1e-9
+    }));
+    assert_eq!(r.safety, Safety::Free);
+}
+
+/// A robot inside a large static circle that also holds its destination: no trajectory
+/// leaves it within the lookahead.
+#[test]
+fn every_step_colliding_brakes_at_speed_and_is_held_slow_otherwise() {
+    let params = PlannerParams::default();
+    let center = DVec2::new(0.0, 0.0);
+    let radius = 3.0;
+    for (speed, brake) in [(2.0, true), (0.5, false)] {
+        let mut set = field_only();
+        set.push(CircleObstacle::new(center, radius));
+        let req = PlanRequest::new(
+            0,
+            DVec2::new(-0.5, 0.0),
+            DVec2::new(0.0, speed),
+            DVec2::new(0.5, 0.3),
+            lim(),
+        );
+        let r = Planner::default().plan(&req, &set).unwrap();
+        // Independent: every point of the checked part lies in the circle.
+        let t_end = r.trajectory.total_time().min(params.collision_lookahead);
+        assert!((0..=1000).all(|k| {
+            let t = t_end * k as f64 / 1000.0;
+            (r.trajectory.position(t) - center).length() < radius
+        }));
+        assert!(r.collision.always_colliding);
+        match (r.safety, brake) {
+            (Safety::EmergencyBrake { kind, .. }, true) => assert_eq!(kind, ObstacleKind::Static),
+            (Safety::ReduceSpeed { vmax, kind, .. }, false) => {
+                assert!(vmax <= params.emergency_brake_speed + 1e-12);
+                assert_eq!(kind, ObstacleKind::Static);
+            }
+            (other, _) => panic!("speed {speed}: unexpected verdict {other:?}"),
+        }
+    }
+}
