@@ -148,6 +148,7 @@ proptest! {
 /// constellation's snapshot.
 fn constellation_obstacles(c: &sslplan_world::constellation::Constellation, set: &mut ObstacleSet) {
     let model = sslplan_planner::TeamModel::default();
-    let w = c.snapshot();
+    let mut w = c.snapshot();
+    w.robots.remove(0); // robot 0 plans; independent checks need no obstacle of its own
     sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], set);
 }

@@ -104,6 +104,9 @@ pub struct OpponentObstacle {
     /// reach circles close the gaps of crowded scenes for the whole lookahead, and the
     /// planner then waits in front of them (see the crate's notes).
     pub horizon: f64,
+    /// Set when the robot is one of ours that moves without a plan (modelled like an
+    /// opponent): the planner of the robot with this id skips it. Default `None`.
+    pub own_id: Option<RobotId>,
 }
 
 impl OpponentObstacle {
@@ -122,6 +125,7 @@ impl OpponentObstacle {
             radius: Self::DEFAULT_RADIUS,
             acc: Self::DEFAULT_ACC,
             horizon: Self::DEFAULT_HORIZON,
+            own_id: None,
         }
     }
 }
@@ -207,6 +211,9 @@ impl Obstacle for OpponentObstacle {
     }
     fn kind(&self) -> ObstacleKind {
         ObstacleKind::Opponent
+    }
+    fn robot_tag(&self) -> Option<RobotTag> {
+        self.own_id.map(|id| RobotTag { id, priority: None })
     }
     fn into_entry(self) -> ObstacleEntry {
         ObstacleEntry::Opponent(self)

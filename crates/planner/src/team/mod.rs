@@ -32,137 +32,25 @@
 
 mod model;
 mod obstacles;
+mod request;
 mod slow_down;
+mod validate;
 
 pub use model::{OpponentModel, TeamModel};
 pub use obstacles::{build_obstacles, PlannedRobot};
+pub use request::{MoveRequest, RobotPlan, TeamPlanError};
 pub use slow_down::{first_contact_at_rest, slow_down_is_safe};
+use validate::validate_snapshot;
+pub use validate::{MAX_SNAPSHOT_POSITION, MAX_SNAPSHOT_SPEED};
 
 use crate::obstacle::ObstacleSet;
-use crate::{default_priority, PlanError, PlanRequest, PlanResult, Planner};
+use crate::{default_priority, PlanRequest, Planner};
 use glam::DVec2;
 use rayon::prelude::*;
-use sslplan_trajectory::{Composed2d, Limits, TrajOrientation};
+use sslplan_trajectory::{Composed2d, TrajOrientation};
 use sslplan_world::cputime::thread_cpu_time;
 use sslplan_world::{GameState, RobotId, Team, WorldSnapshot};
 use std::time::Instant;
-
-/// Where one robot should go (SI units).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub struct MoveRequest {
-    /// The robot's id.
-    pub id: RobotId,
-    /// Destination (m).
-    pub dest: DVec2,
-    /// Orientation at the destination (rad); `None` keeps the current one.
-    pub orientation: Option<f64>,
-    /// Translational limits; `None`: the team model's.
-    pub limits: Option<Limits>,
-    /// Priority for the priority map (higher is more important); `None`: the id.
-    pub priority: Option<u32>,
-    /// Fill the planner's debug record of every candidate ([`Planner::debug_candidates`]).
-    pub debug: bool,
-}
-
-impl MoveRequest {
-    /// Robot `id` to `dest` (m) with the model's limits, its current orientation and the
-    /// default priority.
-    pub fn new(id: RobotId, dest: DVec2) -> Self {
-        MoveRequest {
-            id,
-            dest,
-            orientation: None,
-            limits: None,
-            priority: None,
-            debug: false,
-        }
-    }
-
-    /// With an orientation at the destination (rad).
-    pub fn with_orientation(mut self, orientation: f64) -> Self {
-        self.orientation = Some(orientation);
-        self
-    }
-
-    /// With translational limits.
-    pub fn with_limits(mut self, limits: Limits) -> Self {
-        self.limits = Some(limits);
-        self
-    }
-
-    /// With a priority (higher is more important).
-    pub fn with_priority(mut self, priority: u32) -> Self {
-        self.priority = Some(priority);
-        self
-    }
-
-    /// With or without the planner's debug record.
-    pub fn with_debug(mut self, debug: bool) -> Self {
-        self.debug = debug;
-        self
-    }
-}
-
-/// Why a robot has no plan this call. Every error means: stop this robot.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum TeamPlanError {
-    /// The robot is not in the snapshot.
-    #[error("robot {id} is not in the world snapshot")]
-    NotSeen {
-        /// Its id.
-        id: RobotId,
-    },
-    /// The robot was requested twice in one call; the first request counts.
-    #[error("robot {id} is requested more than once")]
-    DuplicateRequest {
-        /// Its id.
-        id: RobotId,
-    },
-    /// The game is halted: every robot stops.
-    #[error("the game is halted: every robot stops")]
-    Halted,
-    /// The snapshot holds a non-finite or absurd value.
-    #[error("invalid world snapshot: {0}")]
-    InvalidSnapshot(String),
-    /// The planner failed (bad request values or parameters).
-    #[error(transparent)]
-    Plan(#[from] PlanError),
-}
-
-/// One robot's outcome of a [`TeamPlanner::plan`] call.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub struct RobotPlan {
-    /// The robot's id.
-    pub id: RobotId,
-    /// The plan, or why there is none (then the robot must stop).
-    pub result: Result<PlanResult, TeamPlanError>,
-    /// The orientation trajectory from the seen orientation to the requested one under the
-    /// model's rotational limits; `None` without a plan or a requested orientation.
-    pub orientation: Option<TrajOrientation>,
-    /// The planner asked to slow down, but the slow-down was found less safe than the
-    /// plan and waived ([`TeamModel::check_slow_down`]): `result`'s verdict is then free.
-    pub slow_down_waived: bool,
-    /// Wall-clock time of the planning call (ms, monotonic clock).
-    pub clock_ms: f64,
-    /// CPU time of the planning thread during the call (ms); 0 without such a clock.
-    pub cpu_ms: f64,
-}
-
-impl RobotPlan {
-    fn failed(id: RobotId, error: TeamPlanError) -> Self {
-        RobotPlan {
-            id,
-            result: Err(error),
-            orientation: None,
-            slow_down_waived: false,
-            clock_ms: 0.0,
-            cpu_ms: 0.0,
-        }
-    }
-}
 
 /// A robot the team planner has planned for: its planner and what it drives.
 #[derive(Debug, Clone)]
@@ -223,11 +111,6 @@ impl Clone for TeamPlanner {
         }
     }
 }
-
-/// Largest coordinate of a snapshot position (m) and speed (m/s) the planner accepts.
-pub const MAX_SNAPSHOT_POSITION: f64 = 1e3;
-/// See [`MAX_SNAPSHOT_POSITION`].
-pub const MAX_SNAPSHOT_SPEED: f64 = 100.0;
 
 impl TeamPlanner {
     /// The planner of `team` with `model` (validated).
@@ -499,49 +382,4 @@ fn plan_one(
         clock_ms,
         cpu_ms,
     }
-}
-
-/// Checks that every value of the snapshot is finite and within reach of a real field.
-fn validate_snapshot(s: &WorldSnapshot) -> Result<(), String> {
-    if !s.time.is_finite() {
-        return Err(format!("time must be finite, got {}", s.time));
-    }
-    let pos_ok = |p: DVec2| p.is_finite() && p.abs().max_element() <= MAX_SNAPSHOT_POSITION;
-    let vel_ok = |v: DVec2| v.is_finite() && v.length() <= MAX_SNAPSHOT_SPEED;
-    for r in &s.robots {
-        if !(pos_ok(r.pos)
-            && vel_ok(r.vel)
-            && r.orientation.is_finite()
-            && r.angular_vel.is_finite())
-        {
-            return Err(format!(
-                "robot {:?} {}: position, velocity and orientation must be finite, within \
-                 {MAX_SNAPSHOT_POSITION} m and {MAX_SNAPSHOT_SPEED} m/s",
-                r.team, r.id
-            ));
-        }
-    }
-    if let Some(b) = s.ball {
-        if !(pos_ok(b.pos) && vel_ok(b.vel)) {
-            return Err(format!(
-                "ball: position and velocity must be finite, within {MAX_SNAPSHOT_POSITION} m \
-                 and {MAX_SNAPSHOT_SPEED} m/s"
-            ));
-        }
-    }
-    let f = &s.field;
-    let dims = [
-        f.length,
-        f.width,
-        f.boundary_width,
-        f.defense_area_depth,
-        f.defense_area_width,
-    ];
-    if dims
-        .iter()
-        .any(|d| !(d.is_finite() && (0.0..=MAX_SNAPSHOT_POSITION).contains(d)))
-    {
-        return Err("field dimensions must be finite and non-negative".into());
-    }
-    Ok(())
 }

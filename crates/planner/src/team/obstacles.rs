@@ -72,8 +72,13 @@ pub fn build_obstacles(
                 o.margin_per_speed = model.own_margin_per_speed;
                 set.push(o);
             }
-            // One of ours that moves without a planner: the opponents' motion model.
-            None => set.push(model.opponent.obstacle(r.pos, r.vel)),
+            // One of ours that moves without a plan (yet): the opponents' motion model,
+            // skipped by its own planner.
+            None => {
+                let mut o = model.opponent.obstacle(r.pos, r.vel);
+                o.own_id = Some(r.id);
+                set.push(o);
+            }
         }
     }
     if let Some(b) = snapshot.ball {
