@@ -77,6 +77,11 @@ pub struct Args {
     /// Constant margin around our planner-controlled robots' trajectories (m); default 0.03.
     #[arg(long)]
     pub own_margin: Option<f64>,
+    /// How far the robot's center keeps inside the field lines (m); negative lets robots
+    /// into the run-off area. Default 0.09 (the robot radius: the whole robot stays on the
+    /// field).
+    #[arg(long, allow_hyphen_values = true)]
+    pub border_margin: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -272,6 +277,7 @@ pub fn run(args: Args) -> Result<()> {
         opponent_moving_horizon: args.opponent_moving_horizon,
         opponent_speed_margin: args.opponent_speed_margin,
         own_margin: args.own_margin,
+        border_margin: args.border_margin,
     };
     let prepared = options.prepare(ScenarioSource::load(&args.scenario)?)?;
     let (name, runs) = (prepared.name.clone(), prepared.runs);

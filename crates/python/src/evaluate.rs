@@ -87,7 +87,8 @@ pub(crate) fn scenario_source(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResul
     threads=None, *, progress=None, noise_pos=0.0, noise_vel=0.0, delay=false,
     sampling="systematic".to_string(), time_limit=None, apply_safety=true, no_safety=false,
     priority_map=false, opponent_acc=None, opponent_horizon=None,
-    opponent_moving_horizon=None, opponent_speed_margin=None, own_margin=None
+    opponent_moving_horizon=None, opponent_speed_margin=None, own_margin=None,
+    border_margin=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate<'py>(
@@ -110,6 +111,7 @@ fn evaluate<'py>(
     opponent_moving_horizon: Option<f64>,
     opponent_speed_margin: Option<f64>,
     own_margin: Option<f64>,
+    border_margin: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let options = EvalOptions {
         runs: runs.map(|c| c.get("--runs")).transpose()?,
@@ -127,6 +129,7 @@ fn evaluate<'py>(
         opponent_moving_horizon,
         opponent_speed_margin,
         own_margin,
+        border_margin,
     };
     let prepared = options.prepare(scenario.source(py)?).map_err(value_error)?;
     let total = prepared.runs;

@@ -35,6 +35,7 @@ fn options(seed: u64, flags: Option<&Bound<'_, PyDict>>) -> PyResult<EvalOptions
             "opponent_moving_horizon" => o.opponent_moving_horizon = v.extract()?,
             "opponent_speed_margin" => o.opponent_speed_margin = v.extract()?,
             "own_margin" => o.own_margin = v.extract()?,
+            "border_margin" => o.border_margin = v.extract()?,
             other => {
                 return Err(PyTypeError::new_err(format!(
                     "Sim() got an unexpected keyword argument '{other}'"

@@ -4,11 +4,10 @@
 
 use crate::eval::{evaluate, Evaluation, Summary};
 use crate::file::FileError;
-use crate::obstacles::OpponentModel;
 use crate::scenario::{self, Scenario};
-use crate::sim::{Noise, RunResult, DEFAULT_OPPONENT_MODEL, DEFAULT_OWN_MARGIN};
+use crate::sim::{Noise, RunResult};
 use crate::{ScenarioFile, SimConfig};
-use sslplan_planner::{PlannerParams, Sampling};
+use sslplan_planner::{PlannerParams, Sampling, TeamModel};
 use std::io::Write;
 
 /// Makes the scenario of one run from its seed.
@@ -104,6 +103,9 @@ pub struct EvalOptions {
     pub opponent_speed_margin: Option<f64>,
     /// Margin around planner-controlled own robots (m).
     pub own_margin: Option<f64>,
+    /// How far inside the field lines robots' centres stay (m; negative: into the run-off
+    /// area); `None`: the team model's.
+    pub border_margin: Option<f64>,
 }
 
 impl Default for EvalOptions {
@@ -124,6 +126,7 @@ impl Default for EvalOptions {
             opponent_moving_horizon: None,
             opponent_speed_margin: None,
             own_margin: None,
+            border_margin: None,
         }
     }
 }
@@ -226,23 +229,26 @@ impl EvalOptions {
                 )))
             }
         };
-        let d = DEFAULT_OPPONENT_MODEL;
+        let mut team = TeamModel::default();
+        team.planner = planner;
+        team.priority_map = self.priority_map;
+        let o = &mut team.opponent;
+        o.acc = self.opponent_acc.unwrap_or(o.acc);
+        o.horizon = self.opponent_horizon.unwrap_or(o.horizon);
+        o.moving_horizon = self.opponent_moving_horizon.unwrap_or(o.moving_horizon);
+        o.speed_margin = self.opponent_speed_margin.unwrap_or(o.speed_margin);
+        team.own_planned_margin = self.own_margin.unwrap_or(team.own_planned_margin);
+        team.border_margin = self.border_margin.unwrap_or(team.border_margin);
+        team.validate()
+            .map_err(|e| invalid(format!("invalid team model: {e}")))?;
         Ok(SimConfig {
-            planner,
+            team,
             noise: (self.noise_pos > 0.0 || self.noise_vel > 0.0).then_some(Noise {
                 pos_sigma: self.noise_pos,
                 vel_sigma: self.noise_vel,
             }),
             execution_delay: self.delay,
             apply_safety: !self.no_safety,
-            opponent_model: OpponentModel {
-                acc: self.opponent_acc.or(d.acc),
-                horizon: self.opponent_horizon.or(d.horizon),
-                moving_horizon: self.opponent_moving_horizon.or(d.moving_horizon),
-                speed_margin: self.opponent_speed_margin.or(d.speed_margin),
-            },
-            own_margin: self.own_margin.or(Some(DEFAULT_OWN_MARGIN)),
-            priority_map: self.priority_map,
             ..SimConfig::default()
         })
     }

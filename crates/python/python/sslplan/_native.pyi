@@ -181,6 +181,7 @@ def evaluate(
     opponent_moving_horizon: Optional[float] = None,
     opponent_speed_margin: Optional[float] = None,
     own_margin: Optional[float] = None,
+    border_margin: Optional[float] = None,
 ) -> Dict[str, Any]:
     """The paper's evaluation (section 2.7) on the built-in simulator, as ``sslplan evaluate``:
     returns the same summary as its ``--json`` (same keys, same numbers for the same seed, but
@@ -196,7 +197,7 @@ def evaluate(
     ``sampling`` (``"systematic"`` or ``"random"``), ``time_limit`` (s), ``no_safety`` (or
     ``apply_safety=False``), ``priority_map``, the opponents' motion model ``opponent_acc``
     (m/s^2), ``opponent_horizon`` and ``opponent_moving_horizon`` (s),
-    ``opponent_speed_margin`` (m per m/s), and ``own_margin`` (m). The GIL is released while
+    ``opponent_speed_margin`` (m per m/s), ``own_margin`` (m) and ``border_margin`` (m). The GIL is released while
     the runs go on."""
 
 class Sim:
