@@ -11,6 +11,7 @@ mod convert;
 mod evaluate;
 mod rate;
 mod sim;
+mod team;
 mod traj;
 
 /// The extension module.
@@ -21,6 +22,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rate::register(m)?;
     evaluate::register(m)?;
     sim::register(m)?;
+    team::register(m)?;
     m.add_function(wrap_pyfunction!(convert::json_default, m)?)?;
     Ok(())
 }

@@ -8,12 +8,16 @@ name with its units.
 
 from ._native import (
     BestTarget,
+    Plan,
     PlannedTrajectory,
     Rating,
     Sim,
+    TeamModel,
+    TeamPlanner,
     Trajectory1d,
     Trajectory2d,
     TrajectoryOrientation,
+    World,
     __version__,
     evaluate,
     rate,
@@ -21,12 +25,16 @@ from ._native import (
 
 __all__ = [
     "BestTarget",
+    "Plan",
     "PlannedTrajectory",
     "Rating",
     "Sim",
+    "TeamModel",
+    "TeamPlanner",
     "Trajectory1d",
     "Trajectory2d",
     "TrajectoryOrientation",
+    "World",
     "__version__",
     "evaluate",
     "rate",

@@ -235,3 +235,82 @@ class Sim:
     def events(self) -> Dict[str, int]:
         """Event counts so far: ``contacts``, ``bot_crashes`` (contacts faster than 1.5 m/s),
         ``defense_area_entries``, ``field_exits``."""
+
+class World:
+    """A world snapshot for the team planner (m, m/s, rad, s): ``field`` a division name
+    (``"division_a"``, ``"division_b"``) or a dict of its dimensions (m), ``robots`` a list of
+    ``{"team": "blue" | "yellow", "id": int, "pos": (x, y), "vel": (vx, vy), "orientation":
+    rad, "angular_vel": rad/s}`` (velocities and angles optional, numpy arrays allowed),
+    ``ball`` ``{"pos", "vel"}`` or ``None``, ``time`` (s), ``game`` ``"halt"``, ``"stop"`` or
+    ``"play"``."""
+
+    def __init__(self, field: Union[str, Dict[str, float]] = "division_a", robots: Optional[Sequence[Dict[str, Any]]] = None, ball: Optional[Dict[str, Any]] = None, time: float = 0.0, game: str = "play") -> None: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The snapshot as plain data: ``time``, ``field`` (dimensions, m), ``robots``, ``ball``, ``game``."""
+    @property
+    def time(self) -> float:
+        """Snapshot time (s)."""
+
+class TeamModel:
+    """Every number that turns a snapshot into obstacles and limits, the Rust defaults unless
+    given: ``border_margin``, ``defense_area_margin``, ``own_planned_margin``,
+    ``own_standing_margin`` (m), ``own_margin_per_speed`` (m per m/s), ``defense_areas``,
+    ``priority_map``, ``check_slow_down`` (bool), ``vmax`` (m/s), ``amax`` (m/s^2),
+    ``opponent_acc`` (m/s^2), ``opponent_horizon``, ``opponent_moving_horizon`` (s),
+    ``opponent_speed_margin`` (m per m/s). Validated by Rust (``ValueError``)."""
+
+    def __init__(self, **kw: Any) -> None: ...
+    @property
+    def vmax(self) -> float:
+        """Default speed limit (m/s)."""
+    @property
+    def amax(self) -> float:
+        """Default acceleration limit (m/s^2)."""
+    @property
+    def border_margin(self) -> float:
+        """How far inside the field lines robot centres stay (m)."""
+    @property
+    def own_planned_margin(self) -> float:
+        """Margin around our planned robots (m)."""
+
+class Plan:
+    """One robot's plan. ``ok`` False means: stop this robot (``error`` says why: not seen,
+    halted, planner error)."""
+
+    @property
+    def ok(self) -> bool:
+        """Whether there is a plan."""
+    @property
+    def error(self) -> Optional[str]:
+        """Why there is no plan."""
+    @property
+    def trajectory(self) -> Optional[PlannedTrajectory]:
+        """The trajectory to drive."""
+    @property
+    def intermediate_destination(self) -> Optional[Vec2]:
+        """The intermediate destination (m); ``None`` for the direct trajectory."""
+    @property
+    def safety(self) -> Optional[str]:
+        """The safety verdict: ``"free"``, ``"reduce_speed"`` or ``"emergency_brake"``."""
+    @property
+    def time_to_collision(self) -> Optional[float]:
+        """Time to the collision behind the verdict (s); ``None`` when free."""
+    @property
+    def penalty(self) -> Optional[float]:
+        """Total penalty of the chosen trajectory (s-like score; lower is better)."""
+    @property
+    def counters(self) -> Optional[Dict[str, int]]:
+        """``trajectories_generated``, ``candidates``, ``collision_checks``, ``steps``."""
+    @property
+    def clock_ms(self) -> float:
+        """Wall clock of the robot's planning call (ms)."""
+
+class TeamPlanner:
+    """The team planner of ``team`` (``"blue"`` or ``"yellow"``) with ``model`` (default
+    ``TeamModel()``): keeps each robot's planner state between calls."""
+
+    def __init__(self, team: str, model: Optional[TeamModel] = None) -> None: ...
+    def plan(self, world: World, requests: Dict[int, Union[Sequence[float], Dict[str, Any]]]) -> Dict[int, Plan]:
+        """Plans every requested robot against one snapshot: ``requests`` maps robot id to a
+        destination ``(x, y)`` (m) or ``{"dest", "orientation" (rad), "vmax" (m/s), "amax"
+        (m/s^2), "priority"}``. Releases the GIL while planning."""

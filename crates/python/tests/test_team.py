@@ -1,0 +1,55 @@
+"""`TeamPlanner` binds the Rust team planner: with nothing in the way the plan is the direct
+trajectory (the same as `Trajectory2d` with the model's limits); errors mean stop."""
+
+import pytest
+
+import sslplan
+
+
+def test_a_free_robot_gets_the_direct_trajectory():
+    world = sslplan.World(robots=[{"team": "blue", "id": 3, "pos": (-1.0, 0.5), "vel": (0.5, 0.0)}])
+    model = sslplan.TeamModel()
+    plans = sslplan.TeamPlanner("blue", model).plan(world, {3: (2.0, -1.0)})
+    plan = plans[3]
+    assert plan.ok and plan.error is None and plan.safety == "free"
+    direct = sslplan.Trajectory2d((-1.0, 0.5), (0.5, 0.0), (2.0, -1.0), model.vmax, model.amax)
+    assert plan.intermediate_destination is None
+    assert plan.trajectory.total_time == pytest.approx(direct.total_time, abs=1e-9)
+    for k in range(11):
+        t = direct.total_time * k / 10
+        assert plan.trajectory.sample(t)[0] == pytest.approx(direct.sample(t)[0], abs=1e-9)
+    assert plan.counters["trajectories_generated"] >= 1
+
+
+def test_errors_mean_stop():
+    world = sslplan.World(robots=[{"team": "blue", "id": 1, "pos": (0, 0)}], game="halt")
+    plans = sslplan.TeamPlanner("blue").plan(world, {1: (1, 1), 7: {"dest": (1, 1)}})
+    assert not plans[1].ok and plans[1].trajectory is None
+    assert "halted" in plans[1].error
+    assert not plans[7].ok
+
+
+def test_a_robot_in_the_way_is_avoided():
+    world = sslplan.World(robots=[{"team": "blue", "id": 0, "pos": (-2, 0)}, {"team": "yellow", "id": 0, "pos": (0, 0)}])
+    plan = sslplan.TeamPlanner("blue").plan(world, {0: (2, 0)})[0]
+    assert plan.ok and plan.intermediate_destination is not None
+
+
+def test_bad_team_input():
+    with pytest.raises(ValueError, match="unknown variant `green`"):
+        sslplan.TeamPlanner("green")
+    with pytest.raises(ValueError, match="invalid team model"):
+        sslplan.TeamModel(vmax=-1.0)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'speed'"):
+        sslplan.TeamModel(speed=1.0)
+    with pytest.raises(ValueError, match="robots"):
+        sslplan.World(robots=[{"team": "blue", "pos": (0, 0)}])
+    with pytest.raises(ValueError, match="field"):
+        sslplan.World(field="division_z")
+    with pytest.raises(ValueError):
+        sslplan.World(robots=[{"team": "blue", "id": 1, "pos": (float("nan"), 0)}])
+    world = sslplan.World(robots=[{"team": "blue", "id": 1, "pos": (0, 0)}])
+    with pytest.raises(ValueError, match="unknown key"):
+        sslplan.TeamPlanner("blue").plan(world, {1: {"dest": (1, 1), "speed": 2}})
+    with pytest.raises(ValueError, match="vmax must be greater than 0"):
+        sslplan.TeamPlanner("blue").plan(world, {1: {"dest": (1, 1), "vmax": -2, "amax": 3}})
