@@ -196,6 +196,7 @@ pub struct PyPlan {
 #[pyclass(module = "sslplan", name = "TeamPlanner")]
 pub struct PyTeamPlanner {
     inner: TeamPlanner,
+    last_call_ms: f64,
 }
 
 #[pymethods]
@@ -205,9 +206,19 @@ impl PyTeamPlanner {
     fn new(team: &str, model: Option<PyRef<'_, PyTeamModel>>) -> PyResult<Self> {
         let team: Team = serde_json::from_value(serde_json::Value::String(team.into()))
             .map_err(|e| PyValueError::new_err(format!("team: {e}")))?;
-        let model = model.map(|m| m.inner.clone()).unwrap_or_default();
+        let model = model.map(|m| m.inner).unwrap_or_default();
         let inner = TeamPlanner::new(team, model).map_err(value_error)?;
-        Ok(PyTeamPlanner { inner })
+        Ok(PyTeamPlanner {
+            inner,
+            last_call_ms: 0.0,
+        })
+    }
+
+    /// Wall clock of the Rust planning call inside the last `plan` (ms): the Python call's
+    /// time minus this is the binding's overhead.
+    #[getter]
+    fn last_call_ms(&self) -> f64 {
+        self.last_call_ms
     }
 
     /// Plans: `requests` maps robot id to a destination `(x, y)` (m) or a dict
@@ -224,7 +235,12 @@ impl PyTeamPlanner {
         }
         let snapshot = &world.get().inner;
         let planner = &mut self.inner;
-        let plans = py.detach(|| planner.plan(snapshot, &reqs).to_vec());
+        let (plans, ms) = py.detach(|| {
+            let start = std::time::Instant::now();
+            let plans = planner.plan(snapshot, &reqs).to_vec();
+            (plans, start.elapsed().as_secs_f64() * 1e3)
+        });
+        self.last_call_ms = ms;
         let out = PyDict::new(py);
         for p in plans {
             out.set_item(p.id, Py::new(py, plan(py, &p)?)?)?;

@@ -310,6 +310,10 @@ class TeamPlanner:
     ``TeamModel()``): keeps each robot's planner state between calls."""
 
     def __init__(self, team: str, model: Optional[TeamModel] = None) -> None: ...
+    @property
+    def last_call_ms(self) -> float:
+        """Wall clock of the Rust planning call inside the last ``plan`` (ms); the Python
+        call's time minus this is the binding's overhead."""
     def plan(self, world: World, requests: Dict[int, Union[Sequence[float], Dict[str, Any]]]) -> Dict[int, Plan]:
         """Plans every requested robot against one snapshot: ``requests`` maps robot id to a
         destination ``(x, y)`` (m) or ``{"dest", "orientation" (rad), "vmax" (m/s), "amax"

@@ -60,6 +60,27 @@ def process(args: List[str], reps: int) -> float:
     return statistics.median(walls)
 
 
+def team_overhead() -> dict:
+    """TeamPlanner.plan for 11 robots on the rows world (the first 11 of our 16 robots,
+    each sent to its mirror image): Python call, Rust call, and the difference (us)."""
+    robots = sslplan.Sim("rows").world()["robots"]
+    team = {"own": "blue", "opponent": "yellow"}
+    world = sslplan.World(
+        robots=[{"team": team[r["team"]], "id": r["id"], "pos": r["pos"], "vel": r["vel"]} for r in robots]
+    )
+    ours = [r for r in robots if r["team"] == "own"][:11]
+    requests = {r["id"]: (-r["pos"][0], r["pos"][1]) for r in ours}
+    planner = sslplan.TeamPlanner("blue")
+    total, inner = [], []
+    for _ in range(200):
+        w = time.perf_counter()
+        planner.plan(world, requests)
+        total.append((time.perf_counter() - w) * 1e6)
+        inner.append(planner.last_call_ms * 1e3)
+    over = [t - i for t, i in zip(total, inner)]
+    return {"python": statistics.median(total), "rust": statistics.median(inner), "overhead": statistics.median(over)}
+
+
 def main(argv: List[str]) -> int:
     p = argparse.ArgumentParser(prog="python -m sslplan.bench", description=__doc__.splitlines()[0])
     p.add_argument("--cli", help="path of the sslplan CLI to compare rate and evaluate with")
@@ -78,6 +99,7 @@ def main(argv: List[str]) -> int:
     ts = np.linspace(0.0, traj.total_time, 1_000_000)
     w, c = timed(lambda: traj.sample_many(ts), 15)
     out["sample_many_1e6_ms"] = {"wall": w * 1e3, "cpu": c * 1e3}
+    out["team_plan_11_robots_us"] = team_overhead()
     w, _ = timed(lambda: sslplan.rate(SITUATION), 9)
     out["rate_grid_240x180_ms"] = {"wall": w * 1e3}
     w, _ = timed(lambda: sslplan.evaluate("random", runs=a.runs, threads=a.threads), 1)
