@@ -3,9 +3,10 @@
     pip install ./crates/python matplotlib
     python examples/python/plot_team.py team.png
 
-Six robots drive from their start to their slot (time-optimal 2D trajectories, 3 m/s,
-3 m/s^2); the background is the pass score s_pass of the ball's position among the
-opponents, the star the best pass target.
+The team planner plans six blue robots from their start to their slot among four yellow
+opponents (one call, every robot's trajectory; the dot on a path is its intermediate
+destination); the background is the pass score s_pass from the ball at the centre, the star
+the best pass target.
 """
 
 import sys
@@ -38,12 +39,22 @@ fig, ax = plt.subplots(figsize=(9, 6.75))
 extent = (rating.x[0], rating.x[-1], rating.y[0], rating.y[-1])
 image = ax.imshow(rating.s_pass, origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=1)
 fig.colorbar(image, ax=ax, label="s_pass")
-for i, (s0, s1) in enumerate(zip(starts, slots)):
-    traj = sslplan.Trajectory2d(s0, (0.0, 0.0), s1, 3.0, 3.0)
+world = sslplan.World(
+    robots=[{"team": "blue", "id": i, "pos": p} for i, p in enumerate(starts)]
+    + [{"team": "yellow", "id": i, "pos": p} for i, p in enumerate(opponents)]
+)
+plans = sslplan.TeamPlanner("blue").plan(world, dict(enumerate(slots)))
+for i, plan in plans.items():
+    if not plan.ok:
+        print(f"robot {i} stops: {plan.error}")
+        continue
+    traj = plan.trajectory
     pos, vel, _ = traj.sample_many(np.linspace(0.0, traj.total_time, 100))
     ax.plot(pos[:, 0], pos[:, 1], color="white")
-    ax.plot(*s1, "o", color="gold", markersize=8)
-    ax.annotate(f"{i}: {traj.total_time:.2f} s", s1, color="white", xytext=(6, 6), textcoords="offset points")
+    if plan.intermediate_destination is not None:
+        ax.plot(*traj.sample(traj.t_switch)[0], ".", color="white", markersize=8)
+    ax.plot(*slots[i], "o", color="gold", markersize=8)
+    ax.annotate(f"{i}: {traj.total_time:.2f} s", slots[i], color="white", xytext=(6, 6), textcoords="offset points")
 ax.plot(*np.array(opponents).T, "o", color="red", markersize=8, label="opponents")
 if rating.best is not None:
     ax.plot(*rating.best.pos, "*", color="magenta", markersize=18, label=f"best pass to {rating.best.robot_id}")
