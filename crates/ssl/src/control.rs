@@ -384,7 +384,7 @@ impl Controller {
                 j.measured,
             )
         };
-        let results: Vec<(RobotCmd, Option<Composed2d>, u8)> = if params.parallel {
+        let results: Vec<(RobotCmd, Option<Composed2d>, Verdict)> = if params.parallel {
             jobs.par_iter_mut().map(plan_one).collect()
         } else {
             jobs.iter_mut().map(plan_one).collect()
@@ -392,10 +392,10 @@ impl Controller {
         for (j, (cmd, plan, verdict)) in jobs.iter_mut().zip(results) {
             j.state.plan = plan.map(|p| (p, now));
             match verdict {
-                1 => self.stats.reduced_speed += 1,
-                2 => self.stats.emergency_brakes += 1,
-                3 => self.stats.plan_errors += 1,
-                _ => {}
+                Verdict::Free => {}
+                Verdict::ReducedSpeed => self.stats.reduced_speed += 1,
+                Verdict::EmergencyBrake => self.stats.emergency_brakes += 1,
+                Verdict::PlanError => self.stats.plan_errors += 1,
             }
             out.push(cmd);
         }
@@ -428,10 +428,23 @@ fn keep_off_ball(dest: DVec2, robot: DVec2, world: &WorldState) -> DVec2 {
     b.pos + dir * keep
 }
 
+/// What became of one robot's plan this cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Verdict {
+    /// Followed as planned.
+    Free,
+    /// The planner's safety verdict capped the speed.
+    ReducedSpeed,
+    /// The planner's safety verdict braked the robot.
+    EmergencyBrake,
+    /// No plan (planner error or a non-finite command): the robot was stopped.
+    PlanError,
+}
+
 /// Plans one robot and turns the plan into a velocity command as the robot's on-board
 /// trajectory follower would: feed-forward velocity at the look-ahead plus a position
 /// correction towards the plan's start, orientation by its own trajectory. Returns the
-/// command, the plan, and the verdict (0 free, 1 reduced speed, 2 emergency brake, 3 error).
+/// command, the plan, and the verdict.
 fn follow(
     p: &ControlParams,
     planner: &mut Planner,
@@ -440,24 +453,24 @@ fn follow(
     target_orientation: f64,
     (orientation, angular_vel): (f64, f64),
     measured: DVec2,
-) -> (RobotCmd, Option<Composed2d>, u8) {
+) -> (RobotCmd, Option<Composed2d>, Verdict) {
     let stop = RobotCmd::moving(req.id, Motion::STOP);
     let Ok(res) = planner.plan(req, obstacles) else {
-        return (stop, None, 3);
+        return (stop, None, Verdict::PlanError);
     };
     let traj = res.trajectory;
     let la = p.lookahead;
     let mut vel = traj.velocity(la) + p.position_gain * (res.start_pos - measured);
-    let mut verdict = 0;
+    let mut verdict = Verdict::Free;
     match res.safety {
         Safety::Free => {}
         Safety::ReduceSpeed { vmax, .. } => {
             vel = vel.clamp_length_max(vmax.max(0.0));
-            verdict = 1;
+            verdict = Verdict::ReducedSpeed;
         }
         Safety::EmergencyBrake { .. } => {
             vel = DVec2::ZERO;
-            verdict = 2;
+            verdict = Verdict::EmergencyBrake;
         }
     }
     let vel = vel.clamp_length_max(req.limits.vmax);
@@ -470,7 +483,7 @@ fn follow(
         };
     let angular = angular.clamp(-p.rot_limits.vmax, p.rot_limits.vmax);
     if !(vel.is_finite() && angular.is_finite()) {
-        return (stop, None, 3);
+        return (stop, None, Verdict::PlanError);
     }
     // Local frame at the orientation the robot will have halfway through the look-ahead.
     let heading = orientation + angular_vel * la * 0.5;

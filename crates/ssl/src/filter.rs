@@ -377,7 +377,9 @@ impl VisionFilter {
         self.stats.accepted += 1;
     }
 
-    fn expire(&mut self, now: f64) {
+    /// Removes the tracks not seen for [`FilterParams::track_timeout`] before `now` (s), so
+    /// tracks expire while no frames arrive.
+    pub fn expire(&mut self, now: f64) {
         let timeout = self.params.track_timeout;
         let before = self.robots.len();
         self.robots.retain(|r| now - r.last_seen <= timeout);

@@ -1,7 +1,8 @@
 //! sslplan-ssl: playing for real. The league's wire formats with decoding to SI units at the
 //! boundary ([`wire`], over our own `.proto` files in [`proto`]), UDP endpoints with loopback
 //! defaults ([`net`]), the vision filter ([`filter`]), the control cycle on the path planner
-//! ([`control`]), the AI's network loop ([`runner`]), and the built-in simulator as a network
+//! ([`control`]), the AI's loop ([`live`]: its logic on an injected clock, with [`vclock`],
+//! [`referee`], [`stats`] and [`contacts`]; [`runner`]: on the network), and the built-in simulator as a network
 //! peer ([`peer_sim`], [`serve`]).
 //!
 //! ```
@@ -29,11 +30,16 @@
 //! # Ok::<(), wire::WireError>(())
 //! ```
 
+pub mod contacts;
 pub mod control;
 pub mod filter;
+pub mod live;
 pub mod net;
 pub mod peer_sim;
 pub mod proto;
+pub mod referee;
 pub mod runner;
 pub mod serve;
+pub mod stats;
+pub mod vclock;
 pub mod wire;

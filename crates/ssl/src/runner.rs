@@ -2,21 +2,24 @@
 //! control cycle and sends each robot its command, over the SSL simulation protocol or
 //! grSim's legacy packets.
 //!
-//! Timing: a cycle runs as soon as a detection frame arrives (after the other cameras of the
-//! same capture time, waiting at most [`RunConfig::merge_wait`]), and at the latest one
-//! period and a quarter after the previous one, on the filter's prediction, so commands are streamed
-//! at least at the loop rate even when vision is slower or missing. Against a simulator
-//! publishing at 100 Hz the loop therefore runs at 100 Hz in step with vision.
+//! This module is the network shell: sockets, waiting and sending. The loop's logic (when
+//! to cycle, the filter, the camera clocks, the referee, the statistics) is
+//! [`crate::live::Live`], driven here by the wall clock and in tests by an injected one.
+//!
+//! Waiting uses `ppoll(2)` on all three sockets (vision, referee, the simulator's answers)
+//! with a nanosecond timeout, so the timer keeps its deadline to the scheduler's precision; a
+//! socket receive timeout is rounded to the kernel's tick (a 12.5 ms timeout waited 23.6 ms).
+//! The achieved figure is in the summary (`timer_lateness`). On the way out every robot is
+//! sent a stop command, whatever ended the run.
 
-use crate::control::{ControlParams, ControlStats, Controller, Override, Target};
-use crate::filter::{FilterParams, FilterStats, VisionFilter, WorldState};
+use crate::control::{ControlParams, Target};
+use crate::filter::{FilterParams, WorldState};
+use crate::live::Live;
+pub use crate::live::{RunSummary, Status};
 use crate::net::{self, NetError};
-use crate::peer_sim::CRASH_SPEED;
-use crate::wire::{
-    decode_referee, decode_vision, encode_grsim_commands, encode_robot_control, GrSimCmd, Motion,
-    RefCommand, RobotCmd,
-};
-use sslplan_world::{Field, RobotId, Team, ROBOT_RADIUS};
+pub use crate::stats::Quantiles;
+use crate::wire::{encode_grsim_commands, encode_robot_control, GrSimCmd, RobotCmd};
+use sslplan_world::{RobotId, Team};
 use std::collections::BTreeMap;
 use std::io::ErrorKind;
 use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
@@ -49,8 +52,13 @@ pub struct RunConfig {
     pub team: Team,
     /// Vision address (default 224.5.23.2:10020).
     pub vision: SocketAddrV4,
-    /// Referee address (default 224.5.23.1:10003), `None` to play without a referee.
+    /// Referee address (default 224.5.23.1:10003), `None` to play without a referee. With a
+    /// referee, robots stay halted until its first valid packet.
     pub referee: Option<SocketAddrV4>,
+    /// Without a referee packet for this long robots fall back to STOP (s), default 1.
+    pub referee_silence: f64,
+    /// Follow only this referee `source_identifier` (default: the first one seen).
+    pub referee_source: Option<String>,
     /// Interface to join multicast groups on (default 127.0.0.1).
     pub iface: Ipv4Addr,
     /// Where commands go (default 127.0.0.1 with the team's port).
@@ -67,6 +75,10 @@ pub struct RunConfig {
     pub vision_timeout: f64,
     /// Stop after this long (s).
     pub duration: Option<f64>,
+    /// Without any vision packet for this long after the start, warn (s), default 2.
+    pub vision_grace: f64,
+    /// End the run (the CLI: with an error) when the warning above is given.
+    pub require_vision: bool,
     /// Control parameters.
     pub control: ControlParams,
     /// Filter parameters.
@@ -80,6 +92,8 @@ impl RunConfig {
             team,
             vision: net::SIM_VISION_ADDR,
             referee: Some(net::REFEREE_ADDR),
+            referee_silence: 1.0,
+            referee_source: None,
             iface: Ipv4Addr::LOCALHOST,
             sim: SocketAddrV4::new(Ipv4Addr::LOCALHOST, default_port(team, Protocol::SslSim)),
             protocol: Protocol::SslSim,
@@ -88,6 +102,8 @@ impl RunConfig {
             merge_wait: 0.001,
             vision_timeout: 0.2,
             duration: None,
+            vision_grace: 2.0,
+            require_vision: false,
             control: ControlParams::default(),
             filter: FilterParams::default(),
         }
@@ -103,104 +119,6 @@ pub fn default_port(team: Team, protocol: Protocol) -> u16 {
     }
 }
 
-/// Median, 99th percentile and maximum (ms).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct Quantiles {
-    /// Number of samples.
-    pub count: usize,
-    /// Median (ms).
-    pub median_ms: f64,
-    /// 99th percentile (ms).
-    pub p99_ms: f64,
-    /// Maximum (ms).
-    pub max_ms: f64,
-}
-
-impl Quantiles {
-    /// From samples in seconds (nearest-rank quantiles).
-    pub fn of(samples: &mut [f64]) -> Self {
-        if samples.is_empty() {
-            return Quantiles::default();
-        }
-        samples.sort_by(f64::total_cmp);
-        let q = |p: f64| {
-            let rank = ((p * samples.len() as f64).ceil() as usize).clamp(1, samples.len());
-            samples[rank - 1] * 1000.0
-        };
-        Quantiles {
-            count: samples.len(),
-            median_ms: q(0.5),
-            p99_ms: q(0.99),
-            max_ms: samples[samples.len() - 1] * 1000.0,
-        }
-    }
-}
-
-/// What `run` reports at the end (`--json`).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct RunSummary {
-    /// Team.
-    pub team: Team,
-    /// Protocol used.
-    pub protocol: Protocol,
-    /// Wall-clock run time (s).
-    pub duration_s: f64,
-    /// Robots we drove.
-    pub robots_controlled: usize,
-    /// Of those, at their target at the end.
-    pub targets_reached: usize,
-    /// Ids not at their target at the end.
-    pub not_reached: Vec<RobotId>,
-    /// Robot-robot contacts seen in the filtered world (pairs closer than two radii).
-    pub contacts: u64,
-    /// Of those, with relative speed above 1.5 m/s (bot crashes).
-    pub bot_crashes: u64,
-    /// Loop period: time between cycle starts.
-    pub loop_period: Quantiles,
-    /// Loop jitter: |period - nominal period|.
-    pub loop_jitter: Quantiles,
-    /// From the arrival of the first vision packet a cycle used to all its commands sent.
-    pub latency: Quantiles,
-    /// Cycle time: cycle start to all commands sent (filter prediction, obstacles, planning
-    /// of every robot, encoding, sending).
-    pub cycle_time: Quantiles,
-    /// Vision and referee packets received.
-    pub packets_received: u64,
-    /// Packets that did not decode (counted, ignored).
-    pub packets_rejected: u64,
-    /// Cycles that took longer than a period, or started more than half a period late.
-    pub deadline_misses: u64,
-    /// Cycles run.
-    pub cycles: u64,
-    /// Cycles with every robot braked because vision was missing.
-    pub vision_timeout_cycles: u64,
-    /// Cycles under HALT.
-    pub halt_cycles: u64,
-    /// Command packets that could not be sent.
-    pub send_errors: u64,
-    /// Vision filter counters.
-    pub filter: FilterStats,
-    /// Controller counters.
-    pub control: ControlStats,
-}
-
-/// A live status line.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Status {
-    /// Vision packets per second over the last interval.
-    pub vision_rate: f64,
-    /// Robots seen (both teams).
-    pub robots_seen: usize,
-    /// Our robots at their target.
-    pub reached: usize,
-    /// Robots we drive.
-    pub controlled: usize,
-    /// Median cycle time over the last interval (ms): cycle start to commands sent.
-    pub loop_ms: f64,
-    /// Current referee command.
-    pub referee: RefCommand,
-}
-
 /// Errors of `run`.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -213,6 +131,15 @@ pub enum RunError {
     /// Bad settings.
     #[error("{0}")]
     Config(String),
+}
+
+/// What `run` tells its caller while it runs.
+#[derive(Debug, Clone, Copy)]
+pub enum Report<'a> {
+    /// The status line, about twice a second.
+    Status(&'a Status),
+    /// A warning (also kept in the summary).
+    Warning(&'a str),
 }
 
 struct Sender {
@@ -285,68 +212,139 @@ fn probe(sock: &UdpSocket, target: SocketAddrV4, protocol: Protocol) -> Result<(
     }
 }
 
-/// Contacts in the filtered world: pairs closer than two robot radii, counted once per
-/// contact, a crash when they close faster than 1.5 m/s.
-#[derive(Debug, Default)]
-struct ContactWatch {
-    in_contact: Vec<((Team, RobotId), (Team, RobotId))>,
-    now: Vec<((Team, RobotId), (Team, RobotId))>,
-    contacts: u64,
-    crashes: u64,
-}
-
-impl ContactWatch {
-    fn observe(&mut self, w: &WorldState) {
-        self.now.clear();
-        for (i, a) in w.robots.iter().enumerate() {
-            for b in &w.robots[i + 1..] {
-                let d = b.pos - a.pos;
-                let dist = d.length();
-                if dist >= 2.0 * ROBOT_RADIUS {
-                    continue;
-                }
-                let key = ((a.team, a.id), (b.team, b.id));
-                if !self.in_contact.contains(&key) {
-                    self.contacts += 1;
-                    let n = d.try_normalize().unwrap_or(glam::DVec2::X);
-                    if (a.vel - b.vel).dot(n) > CRASH_SPEED {
-                        self.crashes += 1;
-                    }
-                }
-                self.now.push(key);
-            }
+impl RunConfig {
+    fn check(&self) -> Result<(), RunError> {
+        let bad = |what: &str, v: f64| Err(RunError::Config(format!("{what}, got {v}")));
+        if !(self.period.is_finite() && self.period > 0.0 && self.period <= 1.0) {
+            return bad("loop period must be in (0, 1] s", self.period);
         }
-        std::mem::swap(&mut self.in_contact, &mut self.now);
+        if !(self.referee_silence.is_finite() && self.referee_silence > 0.0) {
+            return bad("referee silence must be > 0 s", self.referee_silence);
+        }
+        if !(self.vision_grace.is_finite() && self.vision_grace >= 0.0) {
+            return bad("vision grace must be >= 0 s", self.vision_grace);
+        }
+        Ok(())
     }
 }
 
-/// Runs the AI until `stop` is set or the duration has passed, calling `status` about twice
-/// a second. On the way out every robot is sent a stop command (a few times, UDP may drop).
+/// Most datagrams taken from one socket before the loop looks at its deadline again.
+const MAX_DRAIN: usize = 256;
+
+/// The receiving side: vision, referee, the simulator's answers.
+struct Inbox {
+    vision: UdpSocket,
+    referee: Option<UdpSocket>,
+    sim: UdpSocket,
+    buf: Vec<u8>,
+}
+
+impl Inbox {
+    /// Feeds everything queued to `live`, at most [`MAX_DRAIN`] datagrams per socket.
+    fn drain(&mut self, live: &mut Live, clock: &Instant) {
+        let now = || clock.elapsed().as_secs_f64();
+        for _ in 0..MAX_DRAIN {
+            match self.vision.recv(&mut self.buf) {
+                Ok(n) => live.on_vision(&self.buf[..n], now()),
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(_) => break,
+            }
+        }
+        if let Some(r) = &self.referee {
+            for _ in 0..MAX_DRAIN {
+                match r.recv(&mut self.buf) {
+                    Ok(n) => live.on_referee(&self.buf[..n], now()),
+                    Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                    Err(_) => break,
+                }
+            }
+        }
+        for _ in 0..MAX_DRAIN {
+            match self.sim.recv(&mut self.buf) {
+                Ok(n) => live.on_sim_reply(&self.buf[..n]),
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                // WouldBlock, or the ICMP answer of a simulator that went away.
+                Err(_) => break,
+            }
+        }
+    }
+
+    /// Waits until a socket is readable or `timeout` (s) has passed.
+    fn wait(&self, timeout: f64) {
+        let timeout = timeout.clamp(0.0, 1.0);
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            let fd = |s: &UdpSocket| libc::pollfd {
+                fd: s.as_raw_fd(),
+                events: libc::POLLIN,
+                revents: 0,
+            };
+            let mut fds = [fd(&self.vision), fd(&self.sim), fd(&self.sim)];
+            if let Some(r) = &self.referee {
+                fds[2] = fd(r);
+            }
+            let ts = libc::timespec {
+                tv_sec: 0,
+                tv_nsec: ((timeout.min(0.999_999_999) * 1e9) as libc::c_long),
+            };
+            // SAFETY: `fds` is a valid array of `fds.len()` pollfd structs, `ts` a valid
+            // timespec, and a null signal mask leaves the mask unchanged; ppoll only writes
+            // `revents`.
+            unsafe {
+                libc::ppoll(
+                    fds.as_mut_ptr(),
+                    fds.len() as libc::nfds_t,
+                    &ts,
+                    std::ptr::null(),
+                );
+            }
+        }
+        #[cfg(not(target_os = "linux"))]
+        std::thread::sleep(Duration::from_secs_f64(timeout.min(0.001)));
+    }
+}
+
+fn nonblocking(s: &UdpSocket, what: &'static str) -> Result<(), NetError> {
+    s.set_nonblocking(true).map_err(|e| NetError::Io {
+        what: "set non-blocking",
+        addr: what.into(),
+        source: e,
+    })
+}
+
+/// Runs the AI until `stop` is set, the duration has passed, or (with
+/// [`RunConfig::require_vision`]) no vision arrived in time. Calls `report` with the status
+/// about twice a second and with each warning. On the way out every robot is sent a stop
+/// command (a few times, UDP may drop).
 pub fn run(
     cfg: &RunConfig,
     stop: &AtomicBool,
-    mut status: impl FnMut(&Status),
+    mut report: impl FnMut(Report<'_>),
 ) -> Result<RunSummary, RunError> {
-    if !(cfg.period.is_finite() && cfg.period > 0.0 && cfg.period <= 1.0) {
-        return Err(RunError::Config(format!(
-            "loop period must be in (0, 1] s, got {}",
-            cfg.period
-        )));
-    }
+    cfg.check()?;
     let vision = net::receiver(cfg.vision, cfg.iface, None)?;
+    nonblocking(&vision, "vision")?;
     let referee = cfg
         .referee
         .map(|a| net::receiver(a, cfg.iface, None))
         .transpose()?;
     if let Some(r) = &referee {
-        r.set_nonblocking(true).map_err(|e| NetError::Io {
-            what: "set non-blocking",
-            addr: "referee".into(),
-            source: e,
-        })?;
+        nonblocking(r, "referee")?;
     }
     let sock = net::client(cfg.sim)?;
     probe(&sock, cfg.sim, cfg.protocol)?;
+    nonblocking(&sock, "simulator")?;
+    let mut inbox = Inbox {
+        vision,
+        referee,
+        sim: sock.try_clone().map_err(|e| NetError::Io {
+            what: "clone socket for",
+            addr: cfg.sim.to_string(),
+            source: e,
+        })?,
+        buf: vec![0u8; 65_536],
+    };
     let mut sender = Sender {
         sock,
         protocol: cfg.protocol,
@@ -354,375 +352,42 @@ pub fn run(
         buf: Vec::with_capacity(1024),
         grsim: Vec::with_capacity(16),
     };
-
-    let period = Duration::from_secs_f64(cfg.period);
-    let merge_wait = Duration::from_secs_f64(cfg.merge_wait.clamp(0.0, cfg.period / 2.0));
-    // Without vision, a cycle runs this long after the previous one: a period plus a grace,
-    // so that a frame arriving slightly late still triggers its own cycle instead of being
-    // caught up by a prediction cycle just before it.
-    let watchdog = period + Duration::from_secs_f64(cfg.period * 0.25);
-    let mut filter = VisionFilter::new(cfg.filter);
-    let mut field = Field::DIVISION_A;
-    let initial_targets = match &cfg.targets {
-        Targets::Map(m) => m.clone(),
-        Targets::Rows => BTreeMap::new(),
-    };
-    let mut controller = Controller::new(cfg.team, field, cfg.control, initial_targets);
-    let mut rows_pending = cfg.targets == Targets::Rows;
-    let mut world = WorldState::default();
-    let mut cmds: Vec<RobotCmd> = Vec::with_capacity(16);
-    let mut buf = vec![0u8; 65_536];
-    let mut ref_cmd = RefCommand::Play(-1);
-    let mut contacts = ContactWatch::default();
-
-    let start = Instant::now();
-    let mut last_cycle = start;
-    let mut last_vision: Option<Instant> = None;
-    let mut pending_first: Option<Instant> = None;
-    // Vision clock minus local clock (s), from the newest frames (smallest transport delay).
-    let mut clock_offset: Option<f64> = None;
-    let mut cameras_seen: BTreeMap<u32, f64> = BTreeMap::new();
-    let mut frame_cams: Vec<u32> = Vec::with_capacity(8);
-    let mut frame_t = f64::NEG_INFINITY;
-    let mut cycled_frame_t = f64::NEG_INFINITY;
-
-    let mut periods: Vec<f64> = Vec::with_capacity(1 << 14);
-    let mut latencies: Vec<f64> = Vec::with_capacity(1 << 14);
-    let mut cycle_times: Vec<f64> = Vec::with_capacity(256);
-    let mut busy_all: Vec<f64> = Vec::with_capacity(1 << 14);
-    let mut prev_cycle_start: Option<Instant> = None;
-    let (mut received, mut rejected, mut misses, mut timeouts, mut halts, mut send_errors) =
-        (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
-    let mut last_status = start;
-    let mut vision_in_interval = 0u64;
-
-    'outer: loop {
-        if stop.load(Ordering::Relaxed)
-            || cfg
-                .duration
-                .is_some_and(|d| start.elapsed().as_secs_f64() >= d)
-        {
+    let clock = Instant::now();
+    let now = || clock.elapsed().as_secs_f64();
+    let mut live = Live::new(cfg);
+    let (mut next_status, mut warned) = (0.5, 0);
+    loop {
+        let done = cfg.duration.is_some_and(|d| now() >= d);
+        if stop.load(Ordering::Relaxed) || done {
             break;
         }
-        // Wait for vision until the cycle deadline.
-        let deadline = last_cycle + watchdog;
-        let now = Instant::now();
-        let mut trigger = now >= deadline;
-        if !trigger {
-            let _ = vision.set_read_timeout(Some((deadline - now).max(Duration::from_micros(50))));
-            match vision.recv(&mut buf) {
-                Ok(n) => {
-                    let arrival = Instant::now();
-                    received += 1;
-                    vision_in_interval += 1;
-                    match handle_vision(
-                        &buf[..n],
-                        arrival,
-                        start,
-                        &mut filter,
-                        &mut field,
-                        &mut controller,
-                        &mut clock_offset,
-                        &mut cameras_seen,
-                    ) {
-                        Some(Some(t)) => {
-                            last_vision = Some(arrival);
-                            pending_first.get_or_insert(arrival);
-                            if t > frame_t + 1e-4 {
-                                frame_t = t;
-                                frame_cams.clear();
-                            }
-                            frame_cams.push(0);
-                        }
-                        Some(None) => {}
-                        None => rejected += 1,
-                    }
-                    // Take the rest of this frame's cameras: what is queued, then briefly wait
-                    // for cameras of this capture time that have not arrived yet.
-                    let wait_until = arrival + merge_wait;
-                    loop {
-                        let _ = vision.set_nonblocking(true);
-                        let got = vision.recv(&mut buf);
-                        let _ = vision.set_nonblocking(false);
-                        let n = match got {
-                            Ok(n) => n,
-                            Err(_) => {
-                                let recent = cameras_seen
-                                    .values()
-                                    .filter(|&&t| t > frame_t - 0.5)
-                                    .count();
-                                let now = Instant::now();
-                                if frame_cams.len() >= recent || now >= wait_until {
-                                    break;
-                                }
-                                let _ = vision.set_read_timeout(Some(
-                                    (wait_until - now).max(Duration::from_micros(20)),
-                                ));
-                                match vision.recv(&mut buf) {
-                                    Ok(n) => n,
-                                    Err(_) => break,
-                                }
-                            }
-                        };
-                        received += 1;
-                        vision_in_interval += 1;
-                        match handle_vision(
-                            &buf[..n],
-                            Instant::now(),
-                            start,
-                            &mut filter,
-                            &mut field,
-                            &mut controller,
-                            &mut clock_offset,
-                            &mut cameras_seen,
-                        ) {
-                            Some(None) => {}
-                            Some(Some(t)) => {
-                                let now = Instant::now();
-                                last_vision = Some(now);
-                                pending_first.get_or_insert(now);
-                                if t > frame_t + 1e-4 {
-                                    frame_t = t;
-                                    frame_cams.clear();
-                                }
-                                frame_cams.push(0);
-                            }
-                            None => rejected += 1,
-                        }
-                        if stop.load(Ordering::Relaxed) {
-                            break 'outer;
-                        }
-                    }
-                    // A new capture time triggers a cycle; late cameras of a frame already
-                    // used only update the filter.
-                    trigger = pending_first.is_some() && frame_t > cycled_frame_t;
-                }
-                Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
-                    trigger = true;
-                }
-                Err(_) => {
-                    rejected += 1;
-                }
-            }
-        }
-        // Referee: whatever arrived.
-        if let Some(r) = &referee {
-            while let Ok(n) = r.recv(&mut buf) {
-                received += 1;
-                match decode_referee(&buf[..n]) {
-                    Ok(s) => ref_cmd = s.command,
-                    Err(_) => rejected += 1,
-                }
-            }
-        }
-        if !trigger {
+        inbox.drain(&mut live, &clock);
+        let t = now();
+        if !live.due(t) {
+            inbox.wait(live.wake_at() - t);
             continue;
         }
-
-        // ---- the cycle ----
-        let cycle_start = Instant::now();
-        if let Some(p) = prev_cycle_start {
-            let dt = cycle_start.duration_since(p).as_secs_f64();
-            periods.push(dt);
-            if dt > cfg.period * 1.5 {
-                misses += 1;
-            }
+        live.cycle(t);
+        let sent = sender.send(live.commands(), live.world(), t).is_ok();
+        live.after_send(now(), sent);
+        for w in &live.warnings()[warned..] {
+            report(Report::Warning(w));
         }
-        prev_cycle_start = Some(cycle_start);
-        last_cycle = cycle_start;
-        cycled_frame_t = frame_t;
-        let local_now = cycle_start.duration_since(start).as_secs_f64();
-        let vision_now = local_now + clock_offset.unwrap_or(0.0);
-        filter.world_at(vision_now, &mut world);
-        if rows_pending && !world.robots.is_empty() && start.elapsed() > Duration::from_millis(300)
-        {
-            let ids: Vec<RobotId> = world
-                .robots
-                .iter()
-                .filter(|r| r.team == cfg.team)
-                .map(|r| r.id)
-                .collect();
-            controller.set_targets(crate::control::rows_targets(cfg.team, &field, &ids));
-            rows_pending = false;
+        warned = live.warnings().len();
+        if cfg.require_vision && live.vision_missing() {
+            break;
         }
-        let vision_lost = last_vision
-            .is_none_or(|t| cycle_start.duration_since(t).as_secs_f64() > cfg.vision_timeout);
-        let why = if ref_cmd == RefCommand::Halt {
-            halts += 1;
-            Override::Halt
-        } else if vision_lost {
-            timeouts += 1;
-            Override::VisionTimeout
-        } else {
-            Override::None
-        };
-        controller.cycle(&world, vision_now, ref_cmd, why, &mut cmds);
-        if (!cmds.is_empty() || cfg.protocol == Protocol::SslSim)
-            && sender.send(&cmds, &world, vision_now).is_err()
-        {
-            send_errors += 1;
-        }
-        let sent = Instant::now();
-        if let Some(first) = pending_first.take() {
-            latencies.push(sent.duration_since(first).as_secs_f64());
-        }
-        let busy = sent.duration_since(cycle_start).as_secs_f64();
-        cycle_times.push(busy);
-        busy_all.push(busy);
-        if busy > cfg.period {
-            misses += 1;
-        }
-        contacts.observe(&world);
-
-        if sent.duration_since(last_status) >= Duration::from_millis(500) {
-            let dt = sent.duration_since(last_status).as_secs_f64();
-            let mut ct = std::mem::take(&mut cycle_times);
-            let q = Quantiles::of(&mut ct);
-            status(&Status {
-                vision_rate: vision_in_interval as f64 / dt,
-                robots_seen: world.robots.len(),
-                reached: controller
-                    .targets()
-                    .keys()
-                    .filter(|&&id| controller.arrived(&world, id))
-                    .count(),
-                controlled: controller.targets().len(),
-                loop_ms: q.median_ms,
-                referee: ref_cmd,
-            });
-            vision_in_interval = 0;
-            last_status = sent;
-            cycle_times = ct;
-            cycle_times.clear();
+        if t >= next_status {
+            report(Report::Status(&live.status(t)));
+            next_status = t + 0.5;
         }
     }
-
     // Clean shutdown: stop every robot we drove.
-    let stops: Vec<RobotCmd> = controller
-        .targets()
-        .keys()
-        .map(|&id| RobotCmd::moving(id, Motion::STOP))
-        .collect();
+    let stops = live.stop_commands();
     for _ in 0..5 {
-        let _ = sender.send(&stops, &world, 0.0);
+        let _ = sender.send(&stops, live.world(), now());
         std::thread::sleep(Duration::from_millis(5));
+        inbox.drain(&mut live, &clock);
     }
-
-    let local_now = start.elapsed().as_secs_f64();
-    filter.world_at(local_now + clock_offset.unwrap_or(0.0), &mut world);
-    let not_reached: Vec<RobotId> = controller
-        .targets()
-        .keys()
-        .copied()
-        .filter(|&id| !controller.arrived(&world, id))
-        .collect();
-    let mut jitter: Vec<f64> = periods.iter().map(|p| (p - cfg.period).abs()).collect();
-    Ok(RunSummary {
-        team: cfg.team,
-        protocol: cfg.protocol,
-        duration_s: local_now,
-        robots_controlled: controller.targets().len(),
-        targets_reached: controller.targets().len() - not_reached.len(),
-        not_reached,
-        contacts: contacts.contacts,
-        bot_crashes: contacts.crashes,
-        loop_period: Quantiles::of(&mut periods),
-        loop_jitter: Quantiles::of(&mut jitter),
-        latency: Quantiles::of(&mut latencies),
-        cycle_time: Quantiles::of(&mut busy_all),
-        packets_received: received,
-        packets_rejected: rejected,
-        deadline_misses: misses,
-        cycles: controller.stats().cycles,
-        vision_timeout_cycles: timeouts,
-        halt_cycles: halts,
-        send_errors,
-        filter: filter.stats(),
-        control: controller.stats(),
-    })
-}
-
-/// Decodes one vision packet into the filter; returns the capture time of its detection
-/// (`Some(None)` for a geometry-only packet), `None` when rejected.
-#[allow(clippy::too_many_arguments)]
-fn handle_vision(
-    bytes: &[u8],
-    arrival: Instant,
-    start: Instant,
-    filter: &mut VisionFilter,
-    field: &mut Field,
-    controller: &mut Controller,
-    clock_offset: &mut Option<f64>,
-    cameras_seen: &mut BTreeMap<u32, f64>,
-) -> Option<Option<f64>> {
-    let p = decode_vision(bytes).ok()?;
-    if let Some(g) = p.geometry {
-        if g.field != *field {
-            *field = g.field;
-            controller.set_field(g.field);
-        }
-    }
-    let Some(d) = p.detection else {
-        return Some(None);
-    };
-    let local = arrival.duration_since(start).as_secs_f64();
-    let sample = d.t_capture - local;
-    // Largest offset = least delayed frame; let it decay slowly so clock drift is followed,
-    // and jump when the source restarts.
-    *clock_offset = Some(match *clock_offset {
-        Some(o) if (sample - o).abs() < 0.5 => sample.max(o - 1e-5),
-        _ => sample,
-    });
-    cameras_seen.insert(d.camera_id, d.t_capture);
-    filter.add_frame(&d);
-    Some(Some(d.t_capture))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quantiles_by_nearest_rank() {
-        // 1..=200 ms: median rank 100, p99 rank 198.
-        let mut v: Vec<f64> = (1..=200).rev().map(|k| k as f64 / 1000.0).collect();
-        let q = Quantiles::of(&mut v);
-        assert_eq!(q.count, 200);
-        assert!((q.median_ms - 100.0).abs() < 1e-9);
-        assert!((q.p99_ms - 198.0).abs() < 1e-9);
-        assert!((q.max_ms - 200.0).abs() < 1e-9);
-        assert_eq!(Quantiles::of(&mut []), Quantiles::default());
-    }
-
-    #[test]
-    fn filtered_contacts_counted_once_and_crash_by_closing_speed() {
-        let robot = |team, id, x: f64, vx: f64| crate::filter::TrackedRobot {
-            team,
-            id,
-            pos: glam::DVec2::new(x, 0.0),
-            vel: glam::DVec2::new(vx, 0.0),
-            orientation: 0.0,
-            angular_vel: 0.0,
-            last_seen: 0.0,
-        };
-        let mut w = ContactWatch::default();
-        // 0.17 m apart (< 0.18), closing at 2 m/s: one contact, one crash.
-        let mut world = WorldState {
-            robots: vec![
-                robot(Team::Blue, 1, 0.0, 1.0),
-                robot(Team::Yellow, 2, 0.17, -1.0),
-            ],
-            ..Default::default()
-        };
-        w.observe(&world);
-        w.observe(&world);
-        assert_eq!((w.contacts, w.crashes), (1, 1));
-        // Apart, then touching again slowly: a second contact, no crash.
-        world.robots[1].pos.x = 0.5;
-        w.observe(&world);
-        world.robots[1] = robot(Team::Yellow, 2, 0.175, 0.0);
-        world.robots[0].vel.x = 0.2;
-        w.observe(&world);
-        assert_eq!((w.contacts, w.crashes), (2, 1));
-    }
+    Ok(live.summary(now()))
 }

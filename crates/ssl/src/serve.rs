@@ -85,7 +85,7 @@ pub struct ServeSummary {
     /// The first contacts (at most 256).
     pub contact_log: Vec<crate::peer_sim::ContactEvent>,
     /// Time between the starts of consecutive vision frames (wall clock).
-    pub frame_interval: crate::runner::Quantiles,
+    pub frame_interval: crate::stats::Quantiles,
 }
 
 /// The bound sockets of a server (bind first, so a caller can start clients right after).
@@ -212,7 +212,7 @@ impl Server {
         let mut bytes = Vec::with_capacity(4096);
         let dest = self.cfg.vision_addr;
         let mut prev_frame: Option<Instant> = None;
-        let mut intervals: Vec<f64> = Vec::with_capacity(1 << 14);
+        let mut intervals = crate::stats::Histogram::new();
         loop {
             let now = Instant::now();
             let elapsed = now.duration_since(start).as_secs_f64();
@@ -231,7 +231,7 @@ impl Server {
             }
             let frame_start = Instant::now();
             if let Some(p) = prev_frame {
-                intervals.push(frame_start.duration_since(p).as_secs_f64());
+                intervals.record(frame_start.duration_since(p).as_secs_f64());
             }
             prev_frame = Some(frame_start);
             self.drain(&mut buf, &mut out);
@@ -259,7 +259,7 @@ impl Server {
         out.sim_time = self.sim.time;
         out.contacts = self.sim.contact_stats();
         out.contact_log = self.sim.contact_log.clone();
-        out.frame_interval = crate::runner::Quantiles::of(&mut intervals);
+        out.frame_interval = intervals.quantiles();
         out
     }
 }

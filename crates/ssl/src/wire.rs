@@ -346,6 +346,31 @@ pub enum RefCommand {
     Play(i32),
 }
 
+impl RefCommand {
+    /// The command's name as the game controller spells it (`"STOP"`,
+    /// `"BALL_PLACEMENT_YELLOW"`), `"UNKNOWN"` for a number outside the protocol.
+    ///
+    /// ```
+    /// use sslplan_ssl::wire::RefCommand;
+    /// assert_eq!(RefCommand::Halt.name(), "HALT");
+    /// assert_eq!(RefCommand::Play(16).name(), "BALL_PLACEMENT_YELLOW");
+    /// assert_eq!(RefCommand::Play(99).name(), "UNKNOWN");
+    /// ```
+    pub fn name(&self) -> &'static str {
+        let n = match *self {
+            RefCommand::Halt => proto::referee::Command::Halt as i32,
+            RefCommand::Stop => proto::referee::Command::Stop as i32,
+            RefCommand::Play(n) => n,
+        };
+        proto::referee::Command::try_from(n).map_or("UNKNOWN", |c| c.as_str_name())
+    }
+}
+
+/// The name of a referee stage number (`"NORMAL_FIRST_HALF"`), `"UNKNOWN"` outside the protocol.
+pub fn stage_name(stage: i32) -> &'static str {
+    proto::referee::Stage::try_from(stage).map_or("UNKNOWN", |s| s.as_str_name())
+}
+
 /// A decoded referee message (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RefereeState {
@@ -365,6 +390,8 @@ pub struct RefereeState {
     pub names: (String, String),
     /// Scores (blue, yellow).
     pub scores: (u32, u32),
+    /// The game controller's `source_identifier`, if it sends one.
+    pub source: Option<String>,
 }
 
 /// Decodes a game controller `Referee` message.
@@ -400,6 +427,7 @@ pub fn decode_referee(bytes: &[u8]) -> Result<RefereeState, WireError> {
         goalkeepers: (r.blue.goalkeeper, r.yellow.goalkeeper),
         names: (r.blue.name.clone(), r.yellow.name.clone()),
         scores: (r.blue.score, r.yellow.score),
+        source: r.source_identifier.clone(),
     })
 }
 
@@ -810,6 +838,9 @@ pub fn decode_grsim_commands(bytes: &[u8]) -> Result<(Team, Vec<RobotCmd>), Wire
     }
     Ok((team, out))
 }
+
+mod replies;
+pub use replies::{decode_grsim_status, decode_robot_control_response, SimReply, MAX_CODE_LEN};
 
 #[cfg(test)]
 mod tests;
