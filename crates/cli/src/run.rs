@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Args as ClapArgs, ValueEnum};
 use sslplan_ssl::control::parse_targets;
 use sslplan_ssl::net;
-use sslplan_ssl::runner::{self, default_port, Protocol, RunConfig, Targets};
+use sslplan_ssl::runner::{self, default_port, Protocol, Report, RunConfig, Status, Targets};
 use sslplan_world::Team;
 use std::io::Write;
 use std::net::Ipv4Addr;
@@ -35,9 +35,16 @@ pub struct Args {
     /// Vision address (224.5.23.2:10006 for SSL-Vision, 10020 for simulators).
     #[arg(long, default_value = "224.5.23.2:10020")]
     vision: String,
-    /// Referee address, or `none`.
+    /// Referee address, or `none` for free play. With a referee, robots stay halted until
+    /// its first valid packet.
     #[arg(long, default_value = "224.5.23.1:10003")]
     referee: String,
+    /// Seconds without a referee packet after which robots fall back to STOP.
+    #[arg(long, default_value_t = 1.0)]
+    referee_silence: f64,
+    /// Obey only the game controller with this source identifier (default: the first seen).
+    #[arg(long)]
+    referee_source: Option<String>,
     /// Interface to receive multicast on (loopback unless you name another one).
     #[arg(long, default_value = "127.0.0.1")]
     iface: Ipv4Addr,
@@ -61,9 +68,30 @@ pub struct Args {
     /// Loop period in seconds.
     #[arg(long, default_value_t = 0.01)]
     period: f64,
-    /// No live status line.
+    /// No live status line (warnings are still printed).
     #[arg(long)]
     quiet: bool,
+    /// Fail (exit non-zero, after stopping the robots and writing the summary) when no
+    /// vision packet arrives within the first 2 s.
+    #[arg(long)]
+    require_vision: bool,
+}
+
+/// The live status line.
+fn status_line(s: &Status) -> String {
+    let why = match s.reason.explain() {
+        "" => String::new(),
+        r => format!(" ({r})"),
+    };
+    let lost = if s.vision_lost { " | NO VISION: braking" } else { "" };
+    let errors = match (&s.sim_error_code, s.sim_errors) {
+        (Some(code), n) if n > 0 => format!(" | sim errors {n} ({code})"),
+        _ => String::new(),
+    };
+    format!(
+        "{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target | loop {:.2} ms (max {:.2}) | {}{why}{lost}{errors}   ",
+        s.vision_rate, s.robots_seen, s.reached, s.controlled, s.loop_ms, s.loop_max_ms, s.referee
+    )
 }
 
 /// Runs `run`.
@@ -85,6 +113,9 @@ pub fn run(a: Args) -> Result<()> {
         Some(net::resolve(&a.referee, net::REFEREE_ADDR.port())?)
     };
     cfg.iface = a.iface;
+    cfg.referee_silence = a.referee_silence;
+    cfg.referee_source = a.referee_source;
+    cfg.require_vision = a.require_vision;
     cfg.sim = net::resolve(&a.sim, default_port(team, protocol))?;
     cfg.period = a.period;
     if let Some(d) = a.duration {
@@ -103,8 +134,11 @@ pub fn run(a: Args) -> Result<()> {
     };
     let stop = Arc::new(AtomicBool::new(false));
     {
+        // SIGINT, SIGTERM and SIGHUP (ctrlc's `termination` feature): stop commands and the
+        // summary, whoever ends the program.
         let stop = stop.clone();
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
+            .context("installing the SIGINT/SIGTERM/SIGHUP handler")?;
     }
     if !a.quiet {
         eprintln!(
@@ -113,27 +147,33 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     let quiet = a.quiet;
-    let summary = runner::run(&cfg, &stop, |s| {
-        if !quiet {
-            eprint!(
-                "\r{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target | loop {:.2} ms | {:?}   ",
-                s.vision_rate, s.robots_seen, s.reached, s.controlled, s.loop_ms, s.referee
-            );
+    let summary = runner::run(&cfg, &stop, |r| match r {
+        Report::Status(s) if !quiet => {
+            eprint!("\r{}", status_line(s));
             let _ = std::io::stderr().flush();
         }
+        Report::Status(_) => {}
+        Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
     })?;
     if !quiet {
+        let t = &summary.timing;
         eprintln!();
         eprintln!(
-            "run: {}/{} at target, {} contacts, {} crashes, latency median {:.3} ms p99 {:.3} ms, period p99 jitter {:.3} ms, {} deadline misses",
+            "run: {}/{} at target over the last second, {} contacts, {} crashes; followed {} ({}): \
+             frame period median {:.2} ms, loop period median {:.2} ms, jitter p99 {:.3} ms, \
+             latency median {:.3} ms p99 {:.3} ms, {} deadline misses (our processing late)",
             summary.targets_reached,
             summary.robots_controlled,
             summary.contacts,
             summary.bot_crashes,
-            summary.latency.median_ms,
-            summary.latency.p99_ms,
-            summary.loop_jitter.p99_ms,
-            summary.deadline_misses
+            t.paced_by,
+            t.vision_source,
+            t.frame_period.median_ms,
+            t.loop_period.median_ms,
+            t.loop_jitter.p99_ms,
+            t.latency.median_ms,
+            t.latency.p99_ms,
+            summary.counters.deadline_misses
         );
     }
     if let Some(path) = a.json {
@@ -144,6 +184,10 @@ pub fn run(a: Args) -> Result<()> {
             std::fs::write(&path, text + "\n")
                 .with_context(|| format!("writing {}", path.display()))?;
         }
+    }
+    if a.require_vision && summary.counters.vision_packets == 0 {
+        let why = summary.warnings.first().map_or("no vision packet", |w| w.as_str());
+        anyhow::bail!("--require-vision: {why}");
     }
     Ok(())
 }

@@ -1,316 +1,268 @@
-//! End-to-end over loopback UDP: the built-in simulator as a network peer and the AI, as
-//! the two `sslplan` binaries (`sim serve` and `run`) and as library calls with faults
-//! injected. Every packet goes to 127.0.0.1 or a multicast group sent through 127.0.0.1
-//! with TTL 1; each test uses its own ports.
+//! End-to-end over loopback UDP with the `sslplan run` binary: the test is the simulator (the
+//! built-in one, in process) and the game controller, on ephemeral unicast ports. The tests
+//! assert behaviour (robots moved, HALT stops them, vision loss brakes, every signal gives
+//! stop commands and a summary), never speed: each phase waits for its event with a generous
+//! bound. The loop's logic and timing are tested on an injected clock in `sslplan-ssl`.
 
 use prost::Message;
-use sslplan_ssl::net;
-use sslplan_ssl::peer_sim::PeerSimConfig;
+use sslplan_ssl::peer_sim::{PeerSim, PeerSimConfig};
 use sslplan_ssl::proto;
-use sslplan_ssl::runner::{self, RunConfig, RunError, Targets};
-use sslplan_ssl::serve::{ServeConfig, Server};
+use sslplan_ssl::wire::{decode_robot_control, Motion, RobotCmd};
 use sslplan_world::{Division, Team};
-use std::net::{Ipv4Addr, SocketAddrV4};
-use std::process::Command;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
-use std::time::Duration;
+use std::net::UdpSocket;
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
-fn serve_cfg(base: u16) -> ServeConfig {
-    let mut sim = PeerSimConfig::new(Division::DivisionB);
-    sim.seed = u64::from(base);
-    let mut cfg = ServeConfig::new(sim);
-    cfg.vision_addr = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base);
-    cfg.control_port = base + 1;
-    cfg.blue_port = base + 2;
-    cfg.yellow_port = base + 3;
-    cfg.grsim_port = None;
-    cfg
+/// An ephemeral port that was free a moment ago.
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
 }
 
-fn run_cfg(team: Team, base: u16, referee: Option<u16>) -> RunConfig {
-    let mut cfg = RunConfig::new(team);
-    cfg.vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base);
-    cfg.referee = referee.map(|p| SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), p));
-    let port = if team == Team::Blue {
-        base + 2
-    } else {
-        base + 3
-    };
-    cfg.sim = SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
-    cfg
+/// The simulator and game controller side of a test.
+struct Field {
+    sim: PeerSim,
+    commands: UdpSocket,
+    tx: UdpSocket,
+    vision_port: u16,
+    referee_port: u16,
+    vision_on: bool,
+    referee: Option<proto::referee::Command>,
+    last_step: Instant,
+    last_referee: Instant,
+    /// Command packets received, newest last.
+    received: Vec<Vec<RobotCmd>>,
+    json: PathBuf,
+}
+
+impl Field {
+    fn new(name: &str) -> Self {
+        let commands = UdpSocket::bind("127.0.0.1:0").unwrap();
+        commands.set_nonblocking(true).unwrap();
+        let json = std::env::temp_dir().join(format!("sslplan-{name}-{}.json", std::process::id()));
+        let _ = std::fs::remove_file(&json);
+        Field {
+            sim: PeerSim::new(PeerSimConfig::new(Division::DivisionB)),
+            commands,
+            tx: UdpSocket::bind("127.0.0.1:0").unwrap(),
+            vision_port: free_port(),
+            referee_port: free_port(),
+            vision_on: true,
+            referee: None,
+            last_step: Instant::now(),
+            last_referee: Instant::now(),
+            received: Vec::new(),
+            json,
+        }
+    }
+
+    /// `sslplan run --team blue` against this field, with `extra` arguments.
+    fn spawn_run(&self, extra: &[&str]) -> Child {
+        let port = self.commands.local_addr().unwrap().port();
+        Command::new(env!("CARGO_BIN_EXE_sslplan"))
+            .args(["run", "--team", "blue", "--quiet"])
+            .args(["--vision", &format!("127.0.0.1:{}", self.vision_port)])
+            .args(["--sim", &format!("127.0.0.1:{port}")])
+            .args(["--json", self.json.to_str().unwrap()])
+            .args(extra)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
+    /// One simulator step of the real time since the last one: commands in (answered),
+    /// vision out, the referee every 50 ms.
+    fn step(&mut self) {
+        std::thread::sleep(Duration::from_millis(5));
+        let mut buf = [0u8; 65_536];
+        while let Ok((n, from)) = self.commands.recv_from(&mut buf) {
+            if let Ok(cmds) = decode_robot_control(&buf[..n]) {
+                self.sim.apply_commands(Team::Blue, &cmds);
+                let reply = proto::RobotControlResponse::default().encode_to_vec();
+                let _ = self.commands.send_to(&reply, from);
+                self.received.push(cmds);
+            }
+        }
+        let dt = self.last_step.elapsed().as_secs_f64().min(0.05);
+        self.last_step = Instant::now();
+        self.sim.step(dt);
+        if self.vision_on {
+            for p in self.sim.detection_packets() {
+                let _ = self
+                    .tx
+                    .send_to(&p.encode_to_vec(), ("127.0.0.1", self.vision_port));
+            }
+        }
+        if let Some(cmd) = self.referee {
+            if self.last_referee.elapsed() >= Duration::from_millis(50) {
+                self.last_referee = Instant::now();
+                let r = proto::Referee {
+                    packet_timestamp: 1,
+                    stage: proto::referee::Stage::NormalFirstHalf as i32,
+                    command: cmd as i32,
+                    command_counter: 1,
+                    command_timestamp: 1,
+                    source_identifier: Some("test".into()),
+                    ..Default::default()
+                };
+                let _ = self
+                    .tx
+                    .send_to(&r.encode_to_vec(), ("127.0.0.1", self.referee_port));
+            }
+        }
+    }
+
+    /// Steps until `done` holds, at most `bound` of wall time (a generous bound, not a target).
+    fn until(&mut self, what: &str, bound: f64, mut done: impl FnMut(&Field) -> bool) {
+        let t0 = Instant::now();
+        while !done(self) {
+            assert!(
+                t0.elapsed().as_secs_f64() < bound,
+                "{what}: not within {bound} s"
+            );
+            self.step();
+        }
+    }
+
+    fn blue_speed(&self) -> f64 {
+        self.sim
+            .robots
+            .iter()
+            .filter(|r| r.team == Team::Blue)
+            .map(|r| r.vel.length())
+            .fold(0.0, f64::max)
+    }
+
+    fn all_stop(cmds: &[RobotCmd], n: usize) -> bool {
+        cmds.len() == n && cmds.iter().all(|c| c.motion == Some(Motion::STOP))
+    }
+
+    fn summary(&self) -> serde_json::Value {
+        let text = std::fs::read_to_string(&self.json).expect("summary written");
+        serde_json::from_str(&text).unwrap()
+    }
+}
+
+fn signal(child: &Child, sig: &str) {
+    let ok = Command::new("kill")
+        .args([&format!("-{sig}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
 }
 
 #[test]
-fn binaries_sim_serve_and_run_rows_arrive_without_crash() {
-    let exe = env!("CARGO_BIN_EXE_sslplan");
-    let base = 42_110u16;
-    let dir = std::env::temp_dir().join(format!("sslplan-e2e-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let serve_json = dir.join("serve.json");
-    let run_json = dir.join("run.json");
-    let mut serve = Command::new(exe)
-        .args(["sim", "serve", "--division", "b", "--duration", "9"])
-        .args(["--vision", &format!("224.5.23.2:{base}")])
-        .args(["--control-port", &(base + 1).to_string()])
-        .args(["--blue-port", &(base + 2).to_string()])
-        .args(["--yellow-port", &(base + 3).to_string()])
-        .args(["--grsim-port", "0", "--json"])
-        .stdout(std::fs::File::create(&serve_json).unwrap())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(300));
-    let run = Command::new(exe)
-        .args([
-            "run",
-            "--team",
-            "blue",
-            "--targets",
-            "rows",
-            "--duration",
-            "7",
-            "--quiet",
-        ])
-        .args(["--vision", &format!("224.5.23.2:{base}")])
-        .args(["--referee", "none"])
-        .args(["--sim", &format!("127.0.0.1:{}", base + 2)])
-        .args(["--json", run_json.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    assert!(serve.wait().unwrap().success());
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&run_json).unwrap()).unwrap();
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&serve_json).unwrap()).unwrap();
-    assert_eq!(r["robots_controlled"], 6, "{r}");
-    assert_eq!(r["targets_reached"], 6, "{r}");
-    assert_eq!(r["bot_crashes"], 0, "{r}");
-    assert_eq!(s["contacts"]["crashes"], 0, "{s}");
-    assert!(r["packets_received"].as_u64().unwrap() > 100, "{r}");
-    assert!(r["latency"]["count"].as_u64().unwrap() > 100, "{r}");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn malformed_packets_are_counted_and_halt_stops_every_robot() {
-    let base = 42_130u16;
-    let ref_port = base + 9;
-    let server = Server::bind(serve_cfg(base)).unwrap();
-    let stop = Arc::new(AtomicBool::new(false));
-    let sim_thread = {
-        let stop = stop.clone();
-        std::thread::spawn(move || {
-            let mut server = server;
-            server
-                .sim
-                .set_ball(sslplan_world::DVec2::new(0.0, 2.5), Default::default());
-            server.run(&stop)
-        })
-    };
-    // Faults: garbage on the vision group and the referee group, then HALT from about 0.8 s on, before anyone can arrive.
-    let injector = std::thread::spawn(move || {
-        let tx = net::sender(Ipv4Addr::LOCALHOST, 1).unwrap();
-        let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base);
-        let referee = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), ref_port);
-        for k in 0..20u8 {
-            let _ = tx.send_to(&[0xff, k, 0x13, 0x37, 0x00], vision);
-            let _ = tx.send_to(&[0x0a, 0xff], referee);
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        std::thread::sleep(Duration::from_millis(400));
-        let halt = proto::Referee {
-            packet_timestamp: 1,
-            stage: 1,
-            command: proto::referee::Command::Halt as i32,
-            command_counter: 1,
-            command_timestamp: 1,
-            ..Default::default()
-        }
-        .encode_to_vec();
-        for _ in 0..220 {
-            let _ = tx.send_to(&halt, referee);
-            std::thread::sleep(Duration::from_millis(20));
-        }
+fn run_moves_robots_obeys_halt_brakes_without_vision_and_stops_on_sigterm() {
+    let mut f = Field::new("e2e");
+    let rp = f.referee_port.to_string();
+    let child = f.spawn_run(&["--targets", "rows", "--referee", &format!("127.0.0.1:{rp}")]);
+    let start: Vec<_> = f.sim.robots.iter().map(|r| r.pos).collect();
+    // Without a referee packet nothing moves.
+    f.until("first commands", 30.0, |f| f.received.len() > 50);
+    assert_eq!(f.blue_speed(), 0.0);
+    f.referee = Some(proto::referee::Command::NormalStart);
+    f.until("robots moved", 30.0, |f| {
+        f.sim
+            .robots
+            .iter()
+            .zip(&start)
+            .any(|(r, p)| r.team == Team::Blue && (r.pos - *p).length() > 0.5)
     });
-    let mut cfg = run_cfg(Team::Blue, base, Some(ref_port));
-    cfg.duration = Some(5.0);
-    cfg.targets = Targets::Rows;
-    let never = AtomicBool::new(false);
-    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
-    injector.join().unwrap();
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    let serve_summary = sim_thread.join().unwrap();
-    assert!(summary.packets_rejected >= 30, "{summary:?}");
-    assert!(summary.halt_cycles > 100, "{summary:?}");
-    // Halted half-way: robots stopped before their slots, and nothing crashed.
-    assert_eq!(summary.robots_controlled, 6);
-    assert!(summary.targets_reached < 6, "{summary:?}");
-    assert_eq!(serve_summary.contacts.crashes, 0);
-    assert_eq!(summary.control.plan_errors, 0);
+    f.referee = Some(proto::referee::Command::Halt);
+    f.until("HALT stops the robots", 30.0, |f| {
+        f.blue_speed() < 0.05 && f.received.last().is_some_and(|c| Field::all_stop(c, 6))
+    });
+    f.referee = Some(proto::referee::Command::ForceStart);
+    f.until("moving again", 30.0, |f| f.blue_speed() > 0.3);
+    f.vision_on = false;
+    f.until("vision loss brakes", 30.0, |f| {
+        f.blue_speed() < 0.05 && f.received.last().is_some_and(|c| Field::all_stop(c, 6))
+    });
+    f.vision_on = true;
+    f.until("moving with vision back", 30.0, |f| f.blue_speed() > 0.3);
+    let before = f.received.len();
+    signal(&child, "TERM");
+    let out = child.wait_with_output().unwrap();
+    for _ in 0..20 {
+        f.step();
+    }
+    assert!(out.status.success(), "{out:?}");
+    assert!(f.received[before..].iter().any(|c| Field::all_stop(c, 6)));
+    let s = f.summary();
+    assert_eq!(s["robots_controlled"], 6, "{s}");
+    assert!(s["vision_timeout_cycles"].as_u64().unwrap() > 0, "{s}");
+    assert!(s["halt_cycles"].as_u64().unwrap() > 0, "{s}");
+    assert!(s["sim_replies"].as_u64().unwrap() > 0, "{s}");
+    // The referee's own commands (a stalled test thread may have let the silence fallback in).
+    let mut timeline: Vec<&str> = s["referee"]["timeline"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["reason"] != "referee_silent")
+        .map(|e| e["command"].as_str().unwrap())
+        .collect();
+    timeline.dedup();
+    let want = ["HALT", "NORMAL_START", "HALT", "FORCE_START"];
+    assert!(timeline.starts_with(&want), "{timeline:?}");
+    let _ = std::fs::remove_file(&f.json);
+}
+
+#[test]
+fn every_termination_signal_gives_stop_commands_and_the_summary() {
+    for sig in ["INT", "TERM", "HUP"] {
+        let mut f = Field::new(&format!("sig{sig}"));
+        let targets = f.json.with_extension("targets.json");
+        std::fs::write(&targets, r#"{"0": {"x": 1.0, "y": 0.5}, "1": {"x": 1.0, "y": -0.5}}"#)
+            .unwrap();
+        let child = f.spawn_run(&["--targets", targets.to_str().unwrap(), "--referee", "none"]);
+        let moving = |c: &Vec<RobotCmd>| c.iter().any(|c| c.motion != Some(Motion::STOP));
+        f.until("driving", 30.0, |f| f.received.iter().any(moving));
+        let before = f.received.len();
+        signal(&child, sig);
+        let out = child.wait_with_output().unwrap();
+        for _ in 0..10 {
+            f.step();
+        }
+        assert!(out.status.success(), "SIG{sig}: {out:?}");
+        let last = f.received.last().unwrap();
+        assert!(Field::all_stop(last, 2), "SIG{sig}: {last:?}");
+        assert!(f.received.len() > before);
+        assert_eq!(f.summary()["robots_controlled"], 2, "SIG{sig}");
+        let _ = std::fs::remove_file(&f.json);
+        let _ = std::fs::remove_file(&targets);
+    }
+}
+
+#[test]
+fn require_vision_fails_naming_the_address_and_the_fixes() {
+    let f = Field::new("novision");
+    let child = f.spawn_run(&["--referee", "none", "--require-vision"]);
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("127.0.0.1:{}", f.vision_port)), "{err}");
+    assert!(err.contains("--iface") && err.contains("--vision"), "{err}");
+    let s = f.summary();
+    assert_eq!(s["vision_packets"], 0, "{s}");
+    assert_eq!(s["warnings"].as_array().unwrap().len(), 1, "{s}");
+    let _ = std::fs::remove_file(&f.json);
 }
 
 #[test]
 fn closed_simulator_port_is_a_clear_error() {
-    let base = 42_150u16;
-    let mut cfg = run_cfg(Team::Yellow, base, None);
-    cfg.duration = Some(0.5);
-    let never = AtomicBool::new(false);
-    match runner::run(&cfg, &never, |_| {}) {
-        Err(e @ RunError::Unreachable(_)) => {
-            let msg = e.to_string();
-            assert!(msg.contains(&format!("127.0.0.1:{}", base + 3)), "{msg}");
-        }
-        other => panic!("expected Unreachable, got {other:?}"),
-    }
-}
-
-#[test]
-fn grsim_legacy_commands_drive_the_robots() {
-    let base = 42_170u16;
-    let mut scfg = serve_cfg(base);
-    scfg.grsim_port = Some(base + 4);
-    scfg.sim.robots_per_team = 3;
-    let server = Server::bind(scfg).unwrap();
-    let stop = Arc::new(AtomicBool::new(false));
-    let sim_thread = {
-        let stop = stop.clone();
-        std::thread::spawn(move || server.run(&stop))
-    };
-    let mut cfg = run_cfg(Team::Yellow, base, None);
-    cfg.protocol = runner::Protocol::GrSim;
-    cfg.sim = SocketAddrV4::new(Ipv4Addr::LOCALHOST, base + 4);
-    cfg.duration = Some(5.0);
-    let never = AtomicBool::new(false);
-    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    let serve_summary = sim_thread.join().unwrap();
-    assert_eq!(summary.robots_controlled, 3, "{summary:?}");
-    assert_eq!(summary.targets_reached, 3, "{summary:?}");
-    assert!(serve_summary.commands_applied > 300, "{serve_summary:?}");
-    assert_eq!(serve_summary.contacts.crashes, 0);
-}
-
-#[test]
-fn vision_loss_brakes_every_robot() {
-    let base = 42_190u16;
-    let mut scfg = serve_cfg(base);
-    // The simulator stops publishing after 1.5 s; the AI runs on for another second.
-    scfg.duration = Some(1.5);
-    let server = Server::bind(scfg).unwrap();
-    let never_sim = Arc::new(AtomicBool::new(false));
-    let sim_thread = {
-        let stop = never_sim.clone();
-        std::thread::spawn(move || server.run(&stop))
-    };
-    let mut cfg = run_cfg(Team::Blue, base, None);
-    cfg.duration = Some(2.5);
-    let never = AtomicBool::new(false);
-    let summary = runner::run(&cfg, &never, |_| {}).unwrap();
-    sim_thread.join().unwrap();
-    // About 0.8 s of cycles without vision after the 0.2 s timeout, one per 12.5 ms.
-    assert!(summary.vision_timeout_cycles >= 30, "{summary:?}");
-    assert!(summary.cycles > summary.vision_timeout_cycles);
-}
-
-#[test]
-fn ctrl_c_stops_run_cleanly_with_a_summary() {
-    let base = 42_210u16;
-    let server = Server::bind(serve_cfg(base)).unwrap();
-    let stop = Arc::new(AtomicBool::new(false));
-    let sim_thread = {
-        let stop = stop.clone();
-        std::thread::spawn(move || server.run(&stop))
-    };
-    let json = std::env::temp_dir().join(format!("sslplan-ctrlc-{}.json", std::process::id()));
-    let child = Command::new(env!("CARGO_BIN_EXE_sslplan"))
-        .args(["run", "--team", "blue", "--quiet", "--referee", "none"])
-        .args(["--vision", &format!("224.5.23.2:{base}")])
-        .args(["--sim", &format!("127.0.0.1:{}", base + 2)])
-        .args(["--json", json.to_str().unwrap()])
-        .spawn()
+    let port = free_port();
+    let out = Command::new(env!("CARGO_BIN_EXE_sslplan"))
+        .args(["run", "--team", "yellow", "--quiet", "--referee", "none"])
+        .args(["--vision", &format!("127.0.0.1:{}", free_port())])
+        .args(["--sim", &format!("127.0.0.1:{port}")])
+        .output()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let out = child.wait_with_output().unwrap();
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    let serve_summary = sim_thread.join().unwrap();
-    assert!(out.status.success(), "{out:?}");
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    assert!(r["cycles"].as_u64().unwrap() > 50, "{r}");
-    assert!(r["duration_s"].as_f64().unwrap() < 5.0, "{r}");
-    assert!(serve_summary.commands_applied > 0);
-    let _ = std::fs::remove_file(&json);
-}
-
-#[test]
-fn simulator_control_teleports_over_udp() {
-    let base = 42_230u16;
-    let scfg = serve_cfg(base);
-    let server = Server::bind(scfg).unwrap();
-    let stop = Arc::new(AtomicBool::new(false));
-    let sim_thread = {
-        let stop = stop.clone();
-        std::thread::spawn(move || server.run(&stop))
-    };
-    let rx = net::receiver(
-        SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base),
-        Ipv4Addr::LOCALHOST,
-        Some(Duration::from_millis(200)),
-    )
-    .unwrap();
-    let ctl = net::client(SocketAddrV4::new(Ipv4Addr::LOCALHOST, base + 1)).unwrap();
-    ctl.set_read_timeout(Some(Duration::from_millis(500)))
-        .unwrap();
-    let cmd = sslplan_ssl::wire::encode_simulator_command(&sslplan_ssl::wire::SimControl {
-        robots: vec![sslplan_ssl::wire::TeleportRobot {
-            team: Team::Yellow,
-            id: 2,
-            pos: Some(sslplan_world::DVec2::new(-1.25, 0.75)),
-            orientation: Some(1.0),
-            vel: None,
-            angular: None,
-            present: None,
-        }],
-        ..Default::default()
-    });
-    ctl.send(&cmd).unwrap();
-    let mut buf = [0u8; 65_536];
-    // The simulator answers with a SimulatorResponse (no errors).
-    let n = ctl.recv(&mut buf).unwrap();
-    let resp = proto::SimulatorResponse::decode(&buf[..n]).unwrap();
-    assert!(resp.errors.is_empty());
-    // Vision then shows the robot at its new place (mm on the wire, m after decoding).
-    let mut seen = None;
-    for _ in 0..200 {
-        let Ok(n) = rx.recv(&mut buf) else { continue };
-        let Ok(p) = sslplan_ssl::wire::decode_vision(&buf[..n]) else {
-            continue;
-        };
-        if let Some(d) = p.detection {
-            if let Some(r) = d
-                .robots
-                .iter()
-                .find(|r| r.team == Team::Yellow && r.id == 2)
-            {
-                if (r.pos - sslplan_world::DVec2::new(-1.25, 0.75)).length() < 0.02 {
-                    seen = Some(*r);
-                    break;
-                }
-            }
-        }
-    }
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    sim_thread.join().unwrap();
-    let r = seen.expect("teleported robot seen by vision");
-    assert!((r.orientation.unwrap() - 1.0).abs() < 0.05);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("127.0.0.1:{port}")), "{err}");
 }
