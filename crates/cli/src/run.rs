@@ -83,7 +83,11 @@ fn status_line(s: &Status) -> String {
         "" => String::new(),
         r => format!(" ({r})"),
     };
-    let lost = if s.vision_lost { " | NO VISION: braking" } else { "" };
+    let lost = if s.vision_lost {
+        " | NO VISION: braking"
+    } else {
+        ""
+    };
     let errors = match (&s.sim_error_code, s.sim_errors) {
         (Some(code), n) if n > 0 => format!(" | sim errors {n} ({code})"),
         _ => String::new(),
@@ -186,7 +190,10 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     if a.require_vision && summary.counters.vision_packets == 0 {
-        let why = summary.warnings.first().map_or("no vision packet", |w| w.as_str());
+        let why = summary
+            .warnings
+            .first()
+            .map_or("no vision packet", |w| w.as_str());
         anyhow::bail!("--require-vision: {why}");
     }
     Ok(())

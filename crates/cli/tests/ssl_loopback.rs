@@ -217,8 +217,11 @@ fn every_termination_signal_gives_stop_commands_and_the_summary() {
     for sig in ["INT", "TERM", "HUP"] {
         let mut f = Field::new(&format!("sig{sig}"));
         let targets = f.json.with_extension("targets.json");
-        std::fs::write(&targets, r#"{"0": {"x": 1.0, "y": 0.5}, "1": {"x": 1.0, "y": -0.5}}"#)
-            .unwrap();
+        std::fs::write(
+            &targets,
+            r#"{"0": {"x": 1.0, "y": 0.5}, "1": {"x": 1.0, "y": -0.5}}"#,
+        )
+        .unwrap();
         let child = f.spawn_run(&["--targets", targets.to_str().unwrap(), "--referee", "none"]);
         let moving = |c: &Vec<RobotCmd>| c.iter().any(|c| c.motion != Some(Motion::STOP));
         f.until("driving", 30.0, |f| f.received.iter().any(moving));
@@ -245,7 +248,10 @@ fn require_vision_fails_naming_the_address_and_the_fixes() {
     let out = child.wait_with_output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(&format!("127.0.0.1:{}", f.vision_port)), "{err}");
+    assert!(
+        err.contains(&format!("127.0.0.1:{}", f.vision_port)),
+        "{err}"
+    );
     assert!(err.contains("--iface") && err.contains("--vision"), "{err}");
     let s = f.summary();
     assert_eq!(s["vision_packets"], 0, "{s}");

@@ -31,8 +31,7 @@ use crate::referee::{Reason, RefereeConfig, RefereeWatch};
 use crate::runner::{Protocol, RunConfig, Targets};
 use crate::vclock::CameraClocks;
 use crate::wire::{
-    decode_grsim_status, decode_robot_control_response, decode_vision, Motion, RefCommand,
-    RobotCmd,
+    decode_grsim_status, decode_robot_control_response, decode_vision, Motion, RefCommand, RobotCmd,
 };
 use sslplan_world::{Field, RobotId, Team};
 use std::collections::{BTreeMap, VecDeque};
@@ -360,7 +359,9 @@ impl Live {
 
     /// Whether the run saw no vision packet within [`RunConfig::vision_grace`].
     pub fn vision_missing(&self) -> bool {
-        self.warnings.iter().any(|w| w.starts_with("no vision packet"))
+        self.warnings
+            .iter()
+            .any(|w| w.starts_with("no vision packet"))
     }
 
     fn record_arrivals(&mut self, now: f64) {

@@ -150,7 +150,11 @@ impl RefereeWatch {
         let s = decode_referee(bytes).inspect_err(|_| self.rejected += 1)?;
         let source = s.source.unwrap_or_default();
         let known = self.by_source.contains_key(&source) || self.by_source.len() < MAX_SOURCES;
-        let key = if known { source.clone() } else { "(others)".into() };
+        let key = if known {
+            source.clone()
+        } else {
+            "(others)".into()
+        };
         *self.by_source.entry(key).or_insert(0) += 1;
         let followed = self.followed.get_or_insert_with(|| source.clone());
         if *followed != source {

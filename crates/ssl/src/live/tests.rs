@@ -171,10 +171,16 @@ fn rows_are_reached_in_step_with_vision() {
     assert_eq!(s.timing.paced_by, "vision");
     assert_eq!(s.counters.deadline_misses, 0);
     // 100 Hz frames, one cycle per capture time (2 cameras merged into one cycle).
-    assert!((s.timing.frame_period.median_ms - 10.0).abs() < 0.1, "{s:?}");
+    assert!(
+        (s.timing.frame_period.median_ms - 10.0).abs() < 0.1,
+        "{s:?}"
+    );
     assert!((s.timing.loop_period.median_ms - 10.0).abs() < 0.1, "{s:?}");
     assert!(s.timing.loop_jitter.p99_ms < 0.1, "{s:?}");
-    assert!(s.counters.vision_cycles > 790 && s.counters.timer_cycles < 5, "{s:?}");
+    assert!(
+        s.counters.vision_cycles > 790 && s.counters.timer_cycles < 5,
+        "{s:?}"
+    );
     assert_eq!(s.bot_crashes, 0);
 }
 
@@ -184,10 +190,18 @@ fn a_robot_off_target_for_most_of_the_last_second_is_not_at_target() {
     b.run_until(7.0);
     // Robot 0 is carried off at 7.3 s (0.7 s before the end), robot 1 at 7.8 s.
     b.run_until(7.3);
-    let k0 = b.sim.robots.iter().position(|r| r.team == Team::Blue && r.id == 0);
+    let k0 = b
+        .sim
+        .robots
+        .iter()
+        .position(|r| r.team == Team::Blue && r.id == 0);
     b.sim.robots[k0.unwrap()].pos.x -= 1.0;
     b.run_until(7.8);
-    let k1 = b.sim.robots.iter().position(|r| r.team == Team::Blue && r.id == 1);
+    let k1 = b
+        .sim
+        .robots
+        .iter()
+        .position(|r| r.team == Team::Blue && r.id == 1);
     b.sim.robots[k1.unwrap()].pos.x -= 1.0;
     b.run_until(8.0);
     let s = b.live.summary(b.now);
@@ -279,7 +293,10 @@ fn slower_vision_is_followed_and_only_our_lateness_misses() {
     b.run_until(3.0);
     let s = b.live.summary(b.now);
     assert_eq!(s.counters.deadline_misses, 0, "{s:?}");
-    assert!((s.timing.frame_period.median_ms - 16.67).abs() < 0.1, "{s:?}");
+    assert!(
+        (s.timing.frame_period.median_ms - 16.67).abs() < 0.1,
+        "{s:?}"
+    );
     assert_eq!(s.timing.paced_by, "vision");
     // The same with 15 ms of processing per cycle: every cycle is late.
     let mut b = Bench::free_play();
@@ -298,7 +315,8 @@ fn with_a_referee_nothing_moves_before_its_first_packet_and_silence_is_stop() {
     assert_eq!(b.live.status(b.now).referee, "HALT");
     // NORMAL_START at 10 Hz from 2 s to 4 s: the robots drive.
     for k in 1..=20 {
-        b.live.on_referee(&referee(proto::referee::Command::NormalStart, "gc"), b.now);
+        b.live
+            .on_referee(&referee(proto::referee::Command::NormalStart, "gc"), b.now);
         b.run_until(2.0 + 0.1 * f64::from(k));
     }
     assert!(b.peak > 1.5, "{}", b.peak);
@@ -321,14 +339,19 @@ fn with_a_referee_nothing_moves_before_its_first_packet_and_silence_is_stop() {
 fn a_second_game_controller_is_counted_not_obeyed() {
     let mut b = Bench::new(RunConfig::new(Team::Blue));
     for k in 1..=60 {
-        b.live.on_referee(&referee(proto::referee::Command::Halt, "one"), b.now);
-        b.live.on_referee(&referee(proto::referee::Command::ForceStart, "two"), b.now);
+        b.live
+            .on_referee(&referee(proto::referee::Command::Halt, "one"), b.now);
+        b.live
+            .on_referee(&referee(proto::referee::Command::ForceStart, "two"), b.now);
         b.run_until(0.05 * f64::from(k));
     }
     assert!(b.peak < 1e-9);
     let s = b.live.summary(b.now);
     assert_eq!(s.referee.followed_source.as_deref(), Some("one"));
-    assert_eq!(s.referee.packets_by_source["two"], s.referee.ignored_packets);
+    assert_eq!(
+        s.referee.packets_by_source["two"],
+        s.referee.ignored_packets
+    );
 }
 
 #[test]
@@ -345,7 +368,11 @@ fn simulator_errors_are_counted_by_code() {
         .encode_to_vec()
     };
     for k in 0..30 {
-        b.live.on_sim_reply(&reply(if k % 3 == 0 { "UNREADABLE" } else { "VELOCITY_TYPE" }));
+        b.live.on_sim_reply(&reply(if k % 3 == 0 {
+            "UNREADABLE"
+        } else {
+            "VELOCITY_TYPE"
+        }));
     }
     for k in 0..100 {
         b.live.on_sim_reply(&reply(&format!("CODE_{k}")));
@@ -371,7 +398,10 @@ fn no_vision_gives_a_warning_naming_the_address() {
     b.run_until(2.1);
     assert!(b.live.vision_missing());
     let w = &b.live.summary(b.now).warnings[0];
-    assert!(w.contains("224.5.23.2:10020") && w.contains("127.0.0.1"), "{w}");
+    assert!(
+        w.contains("224.5.23.2:10020") && w.contains("127.0.0.1"),
+        "{w}"
+    );
     assert!(w.contains("--vision") && w.contains("--iface"), "{w}");
     assert_eq!(b.live.summary(b.now).counters.vision_packets, 0);
     b.run_until(5.0);

@@ -21,7 +21,8 @@ use proto::referee::Command as C;
 fn halt_until_the_first_packet_then_the_command() {
     let mut r = RefereeWatch::new(RefereeConfig::default());
     assert_eq!(r.mode(0.5), (RefCommand::Halt, Reason::WaitingForReferee));
-    r.on_packet(&packet(C::ForceStart, Some("gc")), 0.6).unwrap();
+    r.on_packet(&packet(C::ForceStart, Some("gc")), 0.6)
+        .unwrap();
     let (cmd, why) = r.mode(0.7);
     assert_eq!((cmd.name(), why), ("FORCE_START", Reason::Referee));
     let s = r.summary();
