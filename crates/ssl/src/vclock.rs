@@ -8,9 +8,11 @@
 //! is followed. A frame's local capture time is `t_capture - offset`: never later than its
 //! arrival, and in step with the camera's own capture times.
 //!
-//! A frame whose offset differs from its camera's by more than [`PLAUSIBLE`] is implausible
-//! and not used; when [`REBASE_AFTER`] consecutive frames of that camera agree on a new offset,
-//! the camera's clock has jumped and it moves to the new clock.
+//! A frame whose offset is more than [`PLAUSIBLE`] below its clock's (older than any plausible
+//! delay) or more than [`AHEAD`] above it (newer than the least delayed frame so far) is
+//! implausible and not used; when [`REBASE_AFTER`] consecutive frames of that camera agree on a
+//! new offset, the camera's clock has jumped and it moves to the new clock. So one frame
+//! stamped in the future cannot make every later frame look old.
 //!
 //! Cameras whose clocks agree share one offset (one source clock), so frames of one capture
 //! time map to one local time whatever their transport delays. At most [`MAX_CAMERAS`]
@@ -29,8 +31,10 @@
 //! assert!((t - t0 - 0.02).abs() < 1e-9);
 //! ```
 
-/// Largest plausible difference between a frame's offset and its clock's (s).
+/// Largest plausible extra delay of a frame: its offset below its clock's (s).
 pub const PLAUSIBLE: f64 = 0.5;
+/// Largest plausible delay improvement of a frame: its offset above its clock's (s).
+pub const AHEAD: f64 = 0.01;
 /// Consecutive frames agreeing on a new offset (within [`AGREE`]) that re-base a camera.
 pub const REBASE_AFTER: u32 = 5;
 /// Agreement of the frames that re-base a camera (s).
@@ -116,7 +120,8 @@ impl CameraClocks {
             Some(k) => k,
             None => self.insert(camera, sample, arrival),
         };
-        if (sample - self.clocks[self.cams[k].clock].offset).abs() > PLAUSIBLE {
+        let d = sample - self.clocks[self.cams[k].clock].offset;
+        if !(-PLAUSIBLE..=AHEAD).contains(&d) {
             let cam = &mut self.cams[k];
             let (offset, n) = match cam.candidate {
                 Some((o, n)) if (sample - o).abs() <= AGREE => (o.max(sample), n + 1),
@@ -147,7 +152,7 @@ impl CameraClocks {
         if let Some(k) = self
             .clocks
             .iter()
-            .position(|c| (offset - c.offset).abs() <= PLAUSIBLE)
+            .position(|c| (-PLAUSIBLE..=AHEAD).contains(&(offset - c.offset)))
         {
             return k;
         }
@@ -225,6 +230,21 @@ mod tests {
         let last = used.last().unwrap().unwrap();
         assert!((last - 1.19).abs() < 0.01, "{last}");
         assert_eq!(c.stats().clock_jumps, 1);
+    }
+
+    #[test]
+    fn one_frame_from_the_future_does_not_age_the_others() {
+        let mut c = CameraClocks::default();
+        for k in 0..10 {
+            c.map(0, 100.0 + k as f64 * 0.01, k as f64 * 0.01);
+        }
+        // 0.4 s ahead: refused, and the next frame maps to its arrival as before.
+        assert_eq!(c.map(0, 100.5, 0.1), None);
+        let t = c.map(0, 100.11, 0.11).unwrap();
+        assert!((t - 0.11).abs() < 1e-6, "{t}");
+        // A frame 5 ms less delayed than any before is used and lowers the delay estimate.
+        let t = c.map(0, 100.125, 0.12).unwrap();
+        assert!((t - 0.12).abs() < 1e-9, "{t}");
     }
 
     #[test]

@@ -126,6 +126,23 @@ impl Bench {
                 .all(|(_, c)| c.len() == n && c.iter().all(|c| c.motion == Some(Motion::STOP)))
     }
 
+    /// Largest distance between a filtered robot and the simulator's truth (m).
+    fn tracking_error(&self) -> f64 {
+        self.live
+            .world()
+            .robots
+            .iter()
+            .filter_map(|t| {
+                let r = self
+                    .sim
+                    .robots
+                    .iter()
+                    .find(|r| r.team == t.team && r.id == t.id)?;
+                Some((r.pos - t.pos).length())
+            })
+            .fold(0.0, f64::max)
+    }
+
     fn our_max_speed(&self) -> f64 {
         self.sim
             .robots
@@ -211,14 +228,41 @@ fn a_robot_off_target_for_most_of_the_last_second_is_not_at_target() {
 
 #[test]
 fn a_time_jumping_datagram_does_not_lower_the_command_rate() {
-    for bytes in [hex(T_1E15), hex(NO_T)] {
+    // Stamped 1e15 (a new camera), without a capture time, garbage, and a real camera's frame
+    // stamped 0.4 s in the future.
+    for case in 0..4 {
         let mut b = Bench::free_play();
         b.run_until(1.0);
+        let bytes = match case {
+            0 => hex(T_1E15),
+            1 => hex(NO_T),
+            2 => vec![0xff, 0x13, 0x37, 0x00],
+            _ => {
+                let mut p = b.sim.detection_packets().remove(0);
+                p.detection.as_mut().unwrap().t_capture = (b.stamp)(b.sim.time) + 0.4;
+                p.encode_to_vec()
+            }
+        };
         b.live.on_vision(&bytes, b.now);
         b.run_until(2.0);
-        // Back at the frame rate within 0.5 s, with every track kept.
-        assert!(b.cycles_in(1.5, 2.0) >= 49, "{}", b.cycles_in(1.5, 2.0));
+        // At the frame rate throughout (the target: back within 0.5 s), every track kept
+        // and where the simulator says.
+        assert!(
+            b.cycles_in(1.0, 1.5) >= 49,
+            "case {case}: {}",
+            b.cycles_in(1.0, 1.5)
+        );
+        assert!(
+            b.cycles_in(1.5, 2.0) >= 49,
+            "case {case}: {}",
+            b.cycles_in(1.5, 2.0)
+        );
         assert_eq!(b.live.world().robots.len(), 12);
+        assert!(
+            b.tracking_error() < 0.05,
+            "case {case}: {}",
+            b.tracking_error()
+        );
         assert_eq!(b.live.summary(b.now).filter.timed_out, 0);
     }
 }
