@@ -7,7 +7,7 @@
 use prost::Message;
 use sslplan_ssl::peer_sim::{PeerSim, PeerSimConfig};
 use sslplan_ssl::proto;
-use sslplan_ssl::wire::{decode_robot_control, Motion, RobotCmd};
+use sslplan_ssl::wire::{decode_grsim_commands, decode_robot_control, Motion, RobotCmd};
 use sslplan_world::{Division, Team};
 use std::net::UdpSocket;
 use std::path::PathBuf;
@@ -81,7 +81,11 @@ impl Field {
         std::thread::sleep(Duration::from_millis(5));
         let mut buf = [0u8; 65_536];
         while let Ok((n, from)) = self.commands.recv_from(&mut buf) {
-            if let Ok(cmds) = decode_robot_control(&buf[..n]) {
+            let grsim = decode_grsim_commands(&buf[..n]).ok().map(|(_, c)| c);
+            let cmds = grsim
+                .filter(|c| !c.is_empty())
+                .or(decode_robot_control(&buf[..n]).ok());
+            if let Some(cmds) = cmds {
                 self.sim.apply_commands(Team::Blue, &cmds);
                 let reply = proto::RobotControlResponse::default().encode_to_vec();
                 let _ = self.commands.send_to(&reply, from);
@@ -214,7 +218,8 @@ fn run_moves_robots_obeys_halt_brakes_without_vision_and_stops_on_sigterm() {
 
 #[test]
 fn every_termination_signal_gives_stop_commands_and_the_summary() {
-    for sig in ["INT", "TERM", "HUP"] {
+    // The last one speaks grSim's legacy packets, which the simulator here understands too.
+    for (sig, protocol) in [("INT", "ssl-sim"), ("TERM", "ssl-sim"), ("HUP", "grsim")] {
         let mut f = Field::new(&format!("sig{sig}"));
         let targets = f.json.with_extension("targets.json");
         std::fs::write(
@@ -222,7 +227,14 @@ fn every_termination_signal_gives_stop_commands_and_the_summary() {
             r#"{"0": {"x": 1.0, "y": 0.5}, "1": {"x": 1.0, "y": -0.5}}"#,
         )
         .unwrap();
-        let child = f.spawn_run(&["--targets", targets.to_str().unwrap(), "--referee", "none"]);
+        let child = f.spawn_run(&[
+            "--targets",
+            targets.to_str().unwrap(),
+            "--referee",
+            "none",
+            "--protocol",
+            protocol,
+        ]);
         let moving = |c: &Vec<RobotCmd>| c.iter().any(|c| c.motion != Some(Motion::STOP));
         f.until("driving", 30.0, |f| f.received.iter().any(moving));
         let before = f.received.len();
