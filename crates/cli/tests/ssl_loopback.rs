@@ -31,6 +31,8 @@ struct Field {
     vision_port: u16,
     referee_port: u16,
     vision_on: bool,
+    /// Commands come as grSim's legacy packets (else the simulation protocol).
+    grsim: bool,
     referee: Option<proto::referee::Command>,
     last_step: Instant,
     last_referee: Instant,
@@ -52,6 +54,7 @@ impl Field {
             vision_port: free_port(),
             referee_port: free_port(),
             vision_on: true,
+            grsim: false,
             referee: None,
             last_step: Instant::now(),
             last_referee: Instant::now(),
@@ -81,10 +84,11 @@ impl Field {
         std::thread::sleep(Duration::from_millis(5));
         let mut buf = [0u8; 65_536];
         while let Ok((n, from)) = self.commands.recv_from(&mut buf) {
-            let grsim = decode_grsim_commands(&buf[..n]).ok().map(|(_, c)| c);
-            let cmds = grsim
-                .filter(|c| !c.is_empty())
-                .or(decode_robot_control(&buf[..n]).ok());
+            let cmds = if self.grsim {
+                decode_grsim_commands(&buf[..n]).ok().map(|(_, c)| c)
+            } else {
+                decode_robot_control(&buf[..n]).ok()
+            };
             if let Some(cmds) = cmds {
                 self.sim.apply_commands(Team::Blue, &cmds);
                 let reply = proto::RobotControlResponse::default().encode_to_vec();
@@ -221,6 +225,7 @@ fn every_termination_signal_gives_stop_commands_and_the_summary() {
     // The last one speaks grSim's legacy packets, which the simulator here understands too.
     for (sig, protocol) in [("INT", "ssl-sim"), ("TERM", "ssl-sim"), ("HUP", "grsim")] {
         let mut f = Field::new(&format!("sig{sig}"));
+        f.grsim = protocol == "grsim";
         let targets = f.json.with_extension("targets.json");
         std::fs::write(
             &targets,
