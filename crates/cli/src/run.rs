@@ -72,7 +72,7 @@ pub struct Args {
     #[arg(long)]
     quiet: bool,
     /// Fail (exit non-zero, after stopping the robots and writing the summary) when no
-    /// vision packet arrives within the first 2 s.
+    /// usable vision frame arrives within the first 2 s.
     #[arg(long)]
     require_vision: bool,
 }
@@ -189,11 +189,8 @@ pub fn run(a: Args) -> Result<()> {
                 .with_context(|| format!("writing {}", path.display()))?;
         }
     }
-    if a.require_vision && summary.counters.vision_packets == 0 {
-        let why = summary
-            .warnings
-            .first()
-            .map_or("no vision packet", |w| w.as_str());
+    if a.require_vision && summary.vision_missing {
+        let why = summary.warnings.first().map_or("no vision", |w| w.as_str());
         anyhow::bail!("--require-vision: {why}");
     }
     Ok(())

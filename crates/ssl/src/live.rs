@@ -112,6 +112,8 @@ pub struct Live {
     warnings: Vec<String>,
     mode: (RefCommand, Reason),
     lost: bool,
+    checked_vision: bool,
+    vision_missing: bool,
 }
 
 impl Live {
@@ -164,6 +166,8 @@ impl Live {
             warnings: Vec::new(),
             mode: (RefCommand::Halt, Reason::WaitingForReferee),
             lost: true,
+            checked_vision: false,
+            vision_missing: false,
         }
     }
 
@@ -345,7 +349,24 @@ impl Live {
     }
 
     fn check_vision(&mut self, now: f64) {
-        if self.counters.vision_packets == 0 && now >= self.vision_grace && !self.vision_missing() {
+        if now < self.vision_grace || self.checked_vision {
+            return;
+        }
+        self.checked_vision = true;
+        self.vision_missing = self.last_frame.is_none();
+        let n = self.counters.vision_packets;
+        if n > 0 && self.last_frame.is_none() {
+            self.warnings.push(format!(
+                "{n} vision packets on {} in the first {:.1} s but no usable detection frame \
+                 ({} did not decode, {} had implausible capture times): is --vision the \
+                 vision source's address?",
+                self.vision_addr,
+                self.vision_grace,
+                self.counters.vision_rejected,
+                self.clocks.stats().implausible_frames
+            ));
+        }
+        if n == 0 {
             self.warnings.push(format!(
                 "no vision packet in the first {:.1} s on {}: is the vision source publishing \
                  there (SSL-Vision uses 224.5.23.2:10006, simulators usually 10020; set \
@@ -357,11 +378,9 @@ impl Live {
         }
     }
 
-    /// Whether the run saw no vision packet within [`RunConfig::vision_grace`].
+    /// Whether the run saw no usable detection frame within [`RunConfig::vision_grace`].
     pub fn vision_missing(&self) -> bool {
-        self.warnings
-            .iter()
-            .any(|w| w.starts_with("no vision packet"))
+        self.vision_missing
     }
 
     fn record_arrivals(&mut self, now: f64) {

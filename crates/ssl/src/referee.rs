@@ -62,6 +62,15 @@ impl Reason {
     }
 }
 
+/// The name shown for `cmd` in force for `reason`: the command's name, `"FREE_PLAY"`
+/// without a referee.
+pub fn display_name(cmd: RefCommand, reason: Reason) -> &'static str {
+    match reason {
+        Reason::NoReferee => "FREE_PLAY",
+        _ => cmd.name(),
+    }
+}
+
 /// One entry of the referee timeline.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TimelineEntry {
@@ -187,11 +196,7 @@ impl RefereeWatch {
                 self.dropped += 1;
             }
             self.timeline.push_back(TimelineEntry {
-                command: if reason == Reason::NoReferee {
-                    "FREE_PLAY"
-                } else {
-                    cmd.name()
-                },
+                command: display_name(cmd, reason),
                 stage: if stage < 0 { "" } else { stage_name(stage) },
                 reason,
                 t_s: now,

@@ -95,6 +95,8 @@ pub struct RunSummary {
     pub cycles: u64,
     /// Errors the simulator reported, by code.
     pub sim_errors: BTreeMap<String, u64>,
+    /// No usable detection frame within the vision grace (2 s): see `warnings`.
+    pub vision_missing: bool,
     /// Warnings (for example no vision in the first seconds).
     pub warnings: Vec<String>,
     /// Referee: sources, commands, timeline.
@@ -122,7 +124,8 @@ pub struct Status {
     pub loop_ms: f64,
     /// Longest cycle time over the last interval (ms).
     pub loop_max_ms: f64,
-    /// The referee command in force (`"STOP"`, `"BALL_PLACEMENT_YELLOW"`).
+    /// The referee command in force (`"STOP"`, `"BALL_PLACEMENT_YELLOW"`; `"FREE_PLAY"`
+    /// without a referee).
     pub referee: &'static str,
     /// Why that command is in force.
     pub reason: Reason,
@@ -190,7 +193,7 @@ impl Live {
                 1000.0 * i.busy_sum / i.cycles as f64
             },
             loop_max_ms: 1000.0 * i.busy_max,
-            referee: self.mode.0.name(),
+            referee: crate::referee::display_name(self.mode.0, self.mode.1),
             reason: self.mode.1,
             vision_lost: self.lost,
             sim_errors: i.sim_errors,
@@ -235,6 +238,7 @@ impl Live {
             counters: c,
             cycles: self.controller.stats().cycles,
             sim_errors: self.sim_errors.clone(),
+            vision_missing: self.vision_missing,
             warnings: self.warnings.clone(),
             referee: self.referee.summary(),
             clocks: self.clocks.stats(),

@@ -451,3 +451,19 @@ fn no_vision_gives_a_warning_naming_the_address() {
     b.run_until(5.0);
     assert_eq!(b.live.warnings().len(), 1);
 }
+
+#[test]
+fn only_garbage_on_the_vision_port_gives_a_warning_too() {
+    let mut b = Bench::free_play();
+    b.vision_on = false;
+    for k in 1..=210 {
+        b.live.on_vision(&[0xff, 0x13, 0x37], b.now);
+        b.run_until(0.01 * f64::from(k));
+    }
+    let w = b.live.warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("no usable detection frame") && w[0].contains("--vision"));
+    assert!(b.live.vision_missing());
+    assert!(b.live.summary(b.now).vision_missing);
+    assert_eq!(b.live.status(b.now).referee, "FREE_PLAY");
+}
