@@ -349,18 +349,19 @@ fn traj(a: TrajArgs) -> Result<()> {
         max_excess_over_bisection_s,
     };
     if a.json {
-        println!("{}", serde_json::to_string(&report)?);
+        crate::output::outln!("{}", serde_json::to_string(&report)?);
     } else {
-        println!(
+        crate::output::outln!(
             "sslplan bench traj: {} random requests (seed {}), median of {} repetitions, one core ({} time)",
             report.count, report.seed, report.reps, report.clock
         );
-        println!("  1D generation            {:8.1} ns", report.ns_per_1d);
-        println!(
+        crate::output::outln!("  1D generation            {:8.1} ns", report.ns_per_1d);
+        crate::output::outln!(
             "  2D generation            {:8.1} ns   ({:.0} trajectories per second)",
-            report.ns_per_2d, report.trajectories_per_second
+            report.ns_per_2d,
+            report.trajectories_per_second
         );
-        println!(
+        crate::output::outln!(
             "  2D by 60-step bisection  {:8.1} ns   (baseline, first {} requests; {:.1}x slower)",
             report.ns_per_2d_bisection,
             report.bisection_requests,
@@ -370,20 +371,20 @@ fn traj(a: TrajArgs) -> Result<()> {
             report.ns_per_2d_median_single,
             report.ns_per_1d_median_single,
         ) {
-            println!(
+            crate::output::outln!(
                 "  median single call       {m2:8.1} ns 2D, {m1:.1} ns 1D (time-stamp counter)"
             );
         }
-        println!("  sample (2D state)        {:8.1} ns", report.ns_per_sample);
-        println!(
+        crate::output::outln!("  sample (2D state)        {:8.1} ns", report.ns_per_sample);
+        crate::output::outln!(
             "  composition              {:8.1} ns",
             report.ns_per_composition
         );
-        println!(
+        crate::output::outln!(
             "  max sync error           {:8.1e} s   (|t_x - t_y|, degenerate axes excluded)",
             report.max_sync_error_s
         );
-        println!(
+        crate::output::outln!(
             "  max excess over bisection {:7.1e} s   (total time minus the baseline's)",
             report.max_excess_over_bisection_s
         );

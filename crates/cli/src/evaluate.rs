@@ -7,8 +7,11 @@ use sslplan_sim::eval::{evaluate, Evaluation, Summary};
 use sslplan_sim::scenario::{self, Scenario};
 use sslplan_sim::sim::Noise;
 use sslplan_sim::{ScenarioFile, SimConfig};
+use sslplan_trajectory::Compact;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
+
+use crate::output::{self, OutputFile};
 
 /// Arguments of `sslplan evaluate`.
 #[derive(clap::Args, Debug)]
@@ -85,11 +88,36 @@ pub struct Args {
     pub quiet: bool,
 }
 
+/// A target of one table row: its text and, where it can be decided from the summary,
+/// whether it is met. Planning-time targets are decided on the planning thread's CPU time,
+/// which other processes on a busy machine do not inflate.
+#[derive(Clone, Copy)]
+struct Target {
+    text: &'static str,
+    met: Option<fn(&Summary) -> bool>,
+}
+
+const NO_TARGET: Target = Target {
+    text: "-",
+    met: None,
+};
+
+const fn target(text: &'static str, met: fn(&Summary) -> bool) -> Target {
+    Target {
+        text,
+        met: Some(met),
+    }
+}
+
+const fn report(text: &'static str) -> Target {
+    Target { text, met: None }
+}
+
 /// What the paper (and the issue, for the paper's implementation on this machine) reports.
 struct Reference {
     paper: [&'static str; 6],
     paper_impl: [&'static str; 6],
-    target: [&'static str; 6],
+    target: [Target; 6],
 }
 
 fn reference(name: &str) -> Reference {
@@ -99,29 +127,55 @@ fn reference(name: &str) -> Reference {
             paper: ["always", "5.7 / 6.9 / 14", "0.3", "3.6", "-", "-"],
             paper_impl: ["1000/1000", "4.35 / 4.75 / 6.16", "1.01", "7.2", "0", "499"],
             target: [
-                "all",
-                "avg <= 4.75, max <= 7",
-                "<= 0.1",
-                "<= 0.5",
-                "0",
-                "<= 60",
+                target("all", |s| s.reached == s.runs),
+                target("avg <= 4.75, max <= 7", |s| {
+                    s.reach_time_s
+                        .is_some_and(|r| r.avg <= 4.75 && r.max <= 7.0)
+                }),
+                target("CPU <= 0.1", |s| s.planning_cpu_ms.avg <= 0.1),
+                target("CPU <= 0.5", |s| s.planning_cpu_ms.avg_of_run_max <= 0.5),
+                target("0", |s| s.collisions.contacts == 0),
+                target("<= 60", |s| s.wall_clock_s <= 60.0),
             ],
         },
         "wall" => Reference {
             paper: ["never", "-", "0.9", "6.1", "-", "-"],
             paper_impl: ["never", "-", "2.5", "-", "-", "-"],
-            target: ["report", "report", "<= 0.3", "-", "-", "-"],
+            target: [
+                report("report"),
+                report("report"),
+                target("CPU <= 0.3", |s| s.planning_cpu_ms.avg <= 0.3),
+                NO_TARGET,
+                NO_TARGET,
+                NO_TARGET,
+            ],
         },
         "rows" => Reference {
             paper: ["all (video)", "-", "4 (per robot)", "peaks 60", "-", "-"],
             paper_impl: ["-", "-", "-", "-", "-", "-"],
-            target: ["32/32", "-", "<= 0.2", "max call <= 2", "0 crashes", "-"],
+            target: [
+                target("32/32", |s| s.robots_reached == s.robots),
+                NO_TARGET,
+                target("CPU <= 0.2", |s| s.planning_cpu_ms.avg <= 0.2),
+                target("CPU max call <= 2", |s| s.planning_cpu_ms.max <= 2.0),
+                target("0 crashes", |s| s.collisions.bot_crashes == 0),
+                NO_TARGET,
+            ],
         },
         _ => Reference {
             paper: ["-"; 6],
             paper_impl: ["-"; 6],
-            target: ["-"; 6],
+            target: [NO_TARGET; 6],
         },
+    }
+}
+
+/// The target column: the target and whether this evaluation met it.
+fn verdict(t: &Target, s: &Summary) -> String {
+    match t.met {
+        Some(met) if met(s) => format!("{}: met", t.text),
+        Some(_) => format!("{}: MISSED", t.text),
+        None => t.text.to_string(),
     }
 }
 
@@ -152,13 +206,16 @@ pub fn table(s: &Summary) -> String {
         ("reached", reached, 0),
         ("reach time min / avg / max (s)", reach, 1),
         (
-            "planning per call: avg (ms)",
-            format!("{:.4}", s.planning_ms.avg),
+            "planning per call: avg, clock / CPU (ms)",
+            format!("{:.4} / {:.4}", s.planning_ms.avg, s.planning_cpu_ms.avg),
             2,
         ),
         (
-            "avg of each run's max (ms)",
-            format!("{:.3}", s.planning_ms.avg_of_run_max),
+            "avg of each run's max, clock / CPU (ms)",
+            format!(
+                "{:.3} / {:.3}",
+                s.planning_ms.avg_of_run_max, s.planning_cpu_ms.avg_of_run_max
+            ),
             3,
         ),
         (
@@ -243,12 +300,16 @@ pub fn table(s: &Summary) -> String {
     let w0 = 58;
     out.push_str(&format!(
         "{:<w0$} {:<32} {:<18} {:<22} {}\n",
-        "", "ours", "paper (ETDP 2019)", "paper's impl., here", "target"
+        "", "ours", "paper (ETDP 2019)", "paper's impl., here", "target: met or MISSED"
     ));
     for (name, ours, i) in rows {
         out.push_str(&format!(
             "{:<w0$} {:<32} {:<18} {:<22} {}\n",
-            name, ours, r.paper[i], r.paper_impl[i], r.target[i]
+            name,
+            ours,
+            r.paper[i],
+            r.paper_impl[i],
+            verdict(&r.target[i], s)
         ));
     }
     for (name, ours) in extra {
@@ -272,6 +333,71 @@ fn load_scenario(name: &str) -> Result<(String, MakeScenario)> {
     })
 }
 
+/// Upper bounds of the numeric flags: far beyond anything physical (vision noise is a few
+/// mm, SSL robots accelerate at a few m/s^2), so a unit error or a typo is rejected before
+/// anything runs instead of blowing up the planner's work. (flag, value, lowest, highest, unit)
+fn flag_bounds(args: &Args) -> [(&'static str, Option<f64>, f64, f64, &'static str); 8] {
+    use sslplan_sim::bounds::MAX_ROBOT_ACC;
+    [
+        ("--noise-pos", Some(args.noise_pos), 0.0, 1.0, "m"),
+        ("--noise-vel", Some(args.noise_vel), 0.0, 5.0, "m/s"),
+        (
+            "--opponent-acc",
+            args.opponent_acc,
+            0.0,
+            MAX_ROBOT_ACC,
+            "m/s^2",
+        ),
+        ("--opponent-horizon", args.opponent_horizon, 0.0, 5.0, "s"),
+        (
+            "--opponent-moving-horizon",
+            args.opponent_moving_horizon,
+            0.0,
+            5.0,
+            "s",
+        ),
+        (
+            "--opponent-speed-margin",
+            args.opponent_speed_margin,
+            0.0,
+            1.0,
+            "m per m/s",
+        ),
+        ("--own-margin", args.own_margin, 0.0, 0.5, "m"),
+        ("--time-limit", args.time_limit, 0.0, MAX_TIME_LIMIT_S, "s"),
+    ]
+}
+
+/// Longest `--time-limit` (s), as for scenario files.
+const MAX_TIME_LIMIT_S: f64 = 3600.0;
+/// Most worker threads.
+const MAX_THREADS: usize = 256;
+
+/// Checks every numeric flag against [`flag_bounds`] (`--time-limit` must be above 0).
+fn check_flags(args: &Args) -> Result<()> {
+    for (name, value, lo, hi, unit) in flag_bounds(args) {
+        let Some(v) = value else { continue };
+        let above_lo = if name == "--time-limit" {
+            v > lo
+        } else {
+            v >= lo
+        };
+        if !(v.is_finite() && above_lo && v <= hi) {
+            let low = if name == "--time-limit" { "(0" } else { "[0" };
+            bail!(
+                "{name} must be a number in {low}, {hi}] {unit}, got {}",
+                Compact(v)
+            );
+        }
+    }
+    if let Some(t) = args.threads {
+        if t > MAX_THREADS {
+            bail!("--threads must be at most {MAX_THREADS}, got {t}");
+        }
+    }
+    Ok(())
+}
+
 /// Runs `sslplan evaluate`.
 pub fn run(args: Args) -> Result<()> {
     let (name, make) = load_scenario(&args.scenario)?;
@@ -285,27 +411,7 @@ pub fn run(args: Args) -> Result<()> {
     if threads == 0 {
         bail!("--threads must be at least 1");
     }
-    for (n, v) in [
-        ("--noise-pos", args.noise_pos),
-        ("--noise-vel", args.noise_vel),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            bail!("{n} must be a finite number >= 0, got {v}");
-        }
-    }
-    for (n, v) in [
-        ("--opponent-acc", args.opponent_acc),
-        ("--opponent-horizon", args.opponent_horizon),
-        ("--opponent-moving-horizon", args.opponent_moving_horizon),
-        ("--opponent-speed-margin", args.opponent_speed_margin),
-        ("--own-margin", args.own_margin),
-    ] {
-        if let Some(v) = v {
-            if !(v.is_finite() && v >= 0.0) {
-                bail!("{n} must be a finite number >= 0, got {v}");
-            }
-        }
-    }
+    check_flags(&args)?;
     let mut params = PlannerParams::default();
     params.sampling = match args.sampling.as_str() {
         "systematic" => Sampling::Systematic,
@@ -336,11 +442,6 @@ pub fn run(args: Args) -> Result<()> {
         ..SimConfig::default()
     };
     let time_limit = args.time_limit;
-    if let Some(t) = time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time-limit must be a finite number > 0, got {t}");
-        }
-    }
     let make_final = move |seed: u64| {
         let mut s = make(seed);
         if let Some(t) = time_limit {
@@ -352,17 +453,21 @@ pub fn run(args: Args) -> Result<()> {
     make_final(args.seed)
         .validate()
         .map_err(|e| anyhow::anyhow!("scenario {name}: {e}"))?;
-    if let Some(dir) = &args.figures {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create figure directory {}", dir.display()))?;
-    }
-    let mut trace_file = match &args.trace {
-        Some(p) => Some(BufWriter::new(
-            std::fs::File::create(p)
-                .with_context(|| format!("cannot create trace file {}", p.display()))?,
-        )),
+    // Every output is checked (and created) before any run starts.
+    let figures_dir = match &args.figures {
+        Some(dir) => Some(output::create_dir(dir, "--figures")?),
         None => None,
     };
+    let json_file = match &args.json {
+        Some(p) => Some(OutputFile::create(p, "--json file")?),
+        None => None,
+    };
+    let mut trace_file = match &args.trace {
+        Some(p) => Some(OutputFile::create(p, "--trace file")?),
+        None => None,
+    };
+    let trace_path = trace_file.as_ref().map(|f| f.path().to_path_buf());
+    let mut trace_writer = trace_file.as_mut().map(|f| BufWriter::new(f.file()));
 
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -390,26 +495,32 @@ pub fn run(args: Args) -> Result<()> {
         config,
     };
     let tick = || bar.inc(1);
-    let (summary, results) = pool.install(|| {
-        evaluate(
-            &ev,
-            threads,
-            trace_file.as_mut().map(|f| f as &mut (dyn Write + Send)),
-            &tick,
-        )
-    })?;
+    let (summary, results) = pool
+        .install(|| {
+            evaluate(
+                &ev,
+                threads,
+                trace_writer.as_mut().map(|f| f as &mut (dyn Write + Send)),
+                &tick,
+            )
+        })
+        .with_context(|| match &trace_path {
+            Some(p) => format!("cannot write --trace file {}", p.display()),
+            None => "evaluation failed".into(),
+        })?;
+    drop(trace_writer);
     bar.finish_and_clear();
-    print!("{}", table(&summary));
-    if let Some(p) = &args.json {
-        let text = serde_json::to_string_pretty(&summary)?;
-        std::fs::write(p, text).with_context(|| format!("cannot write {}", p.display()))?;
+    // Files first, so that a closed standard output (`| head`) does not lose them.
+    if let Some(f) = json_file {
+        let text = serde_json::to_string_pretty(&summary)? + "\n";
+        f.write_all(text.as_bytes())?;
     }
-    if let Some(dir) = &args.figures {
+    if let Some(dir) = &figures_dir {
         let files = sslplan_sim::figures::write_figures(dir, &name, &ev, &results)
             .with_context(|| format!("cannot write figures into {}", dir.display()))?;
         for f in files {
-            eprintln!("wrote {}", f.display());
+            output::note!("wrote {}", f.display());
         }
     }
-    Ok(())
+    output::print(&table(&summary))
 }

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 mod bench;
 mod evaluate;
+mod output;
 mod rate;
 mod run;
 mod serve;
@@ -40,12 +41,14 @@ enum Command {
 }
 
 /// Runs the command; an error is printed as one clear message (with its causes), never as a
-/// backtrace, and the exit status is 1.
+/// backtrace, and the exit status is 1. When the reader of standard output went away (a
+/// closed pipe, `sslplan ... | head`), the program ends quietly with status 141.
 fn main() -> ExitCode {
     match dispatch(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if output::is_stdout_closed(&e) => ExitCode::from(output::EXIT_STDOUT_CLOSED),
         Err(e) => {
-            eprintln!("sslplan: error: {}", error_message(&e));
+            output::note!("sslplan: error: {}", error_message(&e));
             ExitCode::FAILURE
         }
     }

@@ -10,7 +10,10 @@ use sslplan_passing::heatmap::{self, HeatmapScene, DEFAULT_PX_PER_M};
 use sslplan_passing::{
     best_pass_target, pass_targets, Grid, Rater, Rating, RobotId, Situation, Strategy,
 };
+use sslplan_sim::file::json_message;
 use sslplan_world::DVec2;
+
+use crate::output::{self, JsonOut};
 
 /// Arguments of `sslplan rate`.
 #[derive(clap::Args, Debug)]
@@ -60,10 +63,11 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<
         .with_context(|| format!("cannot read {what} file {}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| {
         anyhow::anyhow!(
-            "{}:{}:{}: invalid {what}: {e}",
+            "{}:{}:{}: invalid {what}: {}",
             path.display(),
             e.line(),
-            e.column()
+            e.column(),
+            json_message(&e)
         )
     })
 }
@@ -73,15 +77,30 @@ pub fn run(args: Args) -> Result<()> {
     situation
         .validate()
         .map_err(|e| anyhow::anyhow!("{}: invalid situation: {e}", args.situation.display()))?;
-    let targets: Option<Vec<[f64; 2]>> = match &args.targets {
-        Some(path) => Some(read_json(path, "targets")?),
+    let targets: Option<Vec<DVec2>> = match &args.targets {
+        Some(path) => {
+            let list: Vec<[f64; 2]> = read_json(path, "targets")?;
+            let list: Vec<DVec2> = list.into_iter().map(DVec2::from).collect();
+            situation
+                .validate_targets(&list)
+                .map_err(|e| anyhow::anyhow!("{}: invalid targets: {e}", path.display()))?;
+            Some(list)
+        }
         None => None,
     };
     let field = situation.field_geometry();
-    let grid =
-        Grid::over(&field, args.grid).map_err(|e| anyhow::anyhow!("--grid {}: {e}", args.grid))?;
+    let grid = Grid::over(&field, args.grid).map_err(|e| anyhow::anyhow!("--grid: {e}"))?;
     let rater = Rater::new(&situation)
         .map_err(|e| anyhow::anyhow!("{}: invalid situation: {e}", args.situation.display()))?;
+    // Outputs are checked (and created) before anything is rated.
+    let json_out = match &args.json {
+        Some(p) => Some(JsonOut::create(p, "--json file")?),
+        None => None,
+    };
+    let heatmap_dir = match &args.heatmap {
+        Some(d) => Some(output::create_dir(d, "--heatmap")?),
+        None => None,
+    };
 
     let receivers = pass_targets(&rater, &situation.ours);
     let best = best_pass_target(&receivers);
@@ -94,7 +113,7 @@ pub fn run(args: Args) -> Result<()> {
     };
 
     match best {
-        Some((t, s)) => eprintln!(
+        Some((t, s)) => output::note!(
             "best pass target: robot {} at [{:.2}, {:.2}] m, {} (s_rgoal {:.3}, s_pass {:.3})",
             t.robot_id,
             t.pos.x,
@@ -106,16 +125,16 @@ pub fn run(args: Args) -> Result<()> {
             t.rating.s_rgoal,
             t.rating.s_pass
         ),
-        None => eprintln!("best pass target: none (no receiver besides the passer)"),
+        None => output::note!("best pass target: none (no receiver besides the passer)"),
     }
 
-    if let Some(path) = &args.json {
+    if let Some(json_out) = json_out {
         let points: Vec<Point> = match &targets {
             Some(list) => list
                 .iter()
-                .map(|&[x, y]| Point {
-                    pos: [x, y],
-                    rating: rater.rate(DVec2::new(x, y)),
+                .map(|&p| Point {
+                    pos: p.to_array(),
+                    rating: rater.rate(p),
                 })
                 .collect(),
             None => grid_ratings
@@ -139,16 +158,17 @@ pub fn run(args: Args) -> Result<()> {
             }),
         };
         let text = serde_json::to_string(&out)?;
-        if path.as_os_str() == "-" {
-            println!("{text}");
-        } else {
-            std::fs::write(path, text + "\n")
-                .with_context(|| format!("cannot write {}", path.display()))?;
-            eprintln!("wrote {} ({} points)", path.display(), out.points.len());
+        let file = match &json_out {
+            JsonOut::File(f) => Some(f.path().display().to_string()),
+            JsonOut::Stdout => None,
+        };
+        json_out.write(&text)?;
+        if let Some(f) = file {
+            output::note!("wrote {f} ({} points)", out.points.len());
         }
     }
 
-    if let Some(dir) = &args.heatmap {
+    if let Some(dir) = &heatmap_dir {
         let scene = HeatmapScene {
             situation: &situation,
             grid: &grid,
@@ -158,7 +178,7 @@ pub fn run(args: Args) -> Result<()> {
         };
         let files = heatmap::write_all(&scene, dir, DEFAULT_PX_PER_M)?;
         for f in files {
-            eprintln!("wrote {}", f.display());
+            output::note!("wrote {}", f.display());
         }
     }
     Ok(())

@@ -101,6 +101,11 @@ pub fn run(a: Args) -> Result<()> {
             .with_context(|| format!("reading targets file {}", a.targets))?;
         Targets::Map(parse_targets(&text).map_err(anyhow::Error::msg)?)
     };
+    // The summary's file is checked (and created) before the loop starts.
+    let json_out = match &a.json {
+        Some(p) => Some(crate::output::JsonOut::create(p, "--json file")?),
+        None => None,
+    };
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -136,14 +141,8 @@ pub fn run(a: Args) -> Result<()> {
             summary.deadline_misses
         );
     }
-    if let Some(path) = a.json {
-        let text = serde_json::to_string_pretty(&summary)?;
-        if path.as_os_str() == "-" {
-            println!("{text}");
-        } else {
-            std::fs::write(&path, text + "\n")
-                .with_context(|| format!("writing {}", path.display()))?;
-        }
+    if let Some(out) = json_out {
+        out.write(&serde_json::to_string_pretty(&summary)?)?;
     }
     Ok(())
 }

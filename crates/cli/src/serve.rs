@@ -167,7 +167,7 @@ fn serve(a: Args) -> Result<()> {
         summary.contacts.crashes
     );
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        crate::output::outln!("{}", serde_json::to_string_pretty(&summary)?);
     }
     Ok(())
 }

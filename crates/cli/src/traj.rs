@@ -182,14 +182,14 @@ pub fn run(_args: Args) -> Result<()> {
             ),
         };
         if let Some(reply) = reply {
-            writeln!(out, "{reply}").context("writing standard output")?;
+            writeln!(out, "{reply}").map_err(crate::output::stdout_error)?;
         }
         // Flush whenever no further input is waiting, so that a program talking to us
         // through pipes gets each answer without waiting for more requests.
         if input.buffer().is_empty() {
-            out.flush().context("writing standard output")?;
+            out.flush().map_err(crate::output::stdout_error)?;
         }
     }
-    out.flush().context("writing standard output")?;
+    out.flush().map_err(crate::output::stdout_error)?;
     Ok(())
 }

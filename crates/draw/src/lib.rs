@@ -117,6 +117,17 @@ pub mod colors {
     pub const LIGHT_BLUE: Color = Color::rgba(90, 160, 255, 255);
     /// Translucent red (obstacle zones).
     pub const OBSTACLE: Color = Color::rgba(230, 60, 60, 90);
+    /// The team colour convention of every sslplan picture (evaluation figures, heatmaps):
+    /// our team (the planner's, the rater's) is blue ...
+    pub const OURS: Color = BLUE;
+    /// ... and the opponents are yellow. Legends say so: [`OURS_LABEL`], [`OPPONENTS_LABEL`].
+    pub const OPPONENTS: Color = YELLOW;
+    /// Legend label of [`OURS`].
+    pub const OURS_LABEL: &str = "ours (blue)";
+    /// Legend label of [`OPPONENTS`].
+    pub const OPPONENTS_LABEL: &str = "opponents (yellow)";
+    /// A destination marker (ring and cross), apart from both team colours.
+    pub const DESTINATION: Color = CYAN;
 }
 
 /// The green-to-red colour scale: `t = 0` is green (good), `0.5` yellow, `1` red (bad);
@@ -601,26 +612,19 @@ impl Canvas {
         self.glyphs(x, y, text, color, scale, true);
     }
 
-    /// A title line in the top-left corner of the view, on a dark box; drawn at double size
+    /// The picture's title, as a caption at the top of the band below the view (so it
+    /// covers nothing drawn in the view; call it before the band's other text); double size
     /// when it fits the width.
     pub fn title(&mut self, text: &str) {
         let chars = text.chars().count() as u32;
-        let scale = if chars * GLYPH_PX * 2 + 12 <= self.width() {
+        let scale = if chars * GLYPH_PX * 2 + 16 <= self.width() {
             2
         } else {
             1
         };
-        let w = (chars * GLYPH_PX * scale + 12) as f32;
-        let h = (GLYPH_PX * scale + 10) as f32;
-        if let Some(r) = tiny_skia::Rect::from_xywh(0.0, 0.0, w, h) {
-            self.pixmap.fill_rect(
-                r,
-                &Self::paint(with_alpha(colors::DARK, 0.8)),
-                Transform::identity(),
-                None,
-            );
-        }
-        self.text_px(6.0, 5.0, text, colors::WHITE, scale);
+        let y = self.legend_cursor_y as f32;
+        self.text_px(8.0, y, text, colors::WHITE, scale);
+        self.legend_cursor_y += GLYPH_PX * scale + 8;
     }
 
     /// Text in the band below the view, below what the band already holds, wrapped at
@@ -746,8 +750,15 @@ impl Canvas {
         }
         self.text_px(x0 + w + 6.0, y + 2.0, high_label, colors::WHITE, 1);
         let xc = x0 + w + 18.0 + (high_label.chars().count() as u32 * GLYPH_PX) as f32;
-        self.text_px(xc, y + 2.0, caption, colors::WHITE, 1);
-        self.legend_cursor_y += 18;
+        let caption_w = (caption.chars().count() as u32 * GLYPH_PX) as f32;
+        if xc + caption_w + 8.0 <= self.width() as f32 {
+            self.text_px(xc, y + 2.0, caption, colors::WHITE, 1);
+            self.legend_cursor_y += 18;
+        } else {
+            // Too wide beside the bar: on the lines below it.
+            self.legend_cursor_y += 18;
+            self.band_text(caption);
+        }
     }
 
     /// A heatmap over `area` (m): `nx` by `ny` cells, each filled with
@@ -848,6 +859,24 @@ mod tests {
         let (_, y_hi) = c.to_px(DVec2::new(-3.0, 1.0));
         let (_, y_lo) = c.to_px(DVec2::new(-3.0, -1.0));
         assert!(y_hi < y_lo);
+    }
+
+    #[test]
+    fn the_title_covers_nothing_in_the_view() {
+        // A robot in the top-left corner, where a title box used to sit.
+        let view = Rect::from_corners(DVec2::new(0.0, 0.0), DVec2::new(4.0, 2.0));
+        let mut c = Canvas::new(view, 100.0, 60).unwrap();
+        let p = DVec2::new(0.3, 1.9);
+        c.robot(p, None, colors::OURS);
+        let before: Vec<u8> = c.pixmap().data()[..(c.width() * 200 * 4) as usize].to_vec();
+        c.title("Fig. 9: a long title that would have covered the robot");
+        let after = &c.pixmap().data()[..(c.width() * 200 * 4) as usize];
+        assert!(before == after, "the title changed pixels of the view");
+        // ... and it is drawn: the band below the view has white text pixels.
+        let band_white = (200..c.height())
+            .flat_map(|y| (0..c.width()).map(move |x| (x, y)))
+            .any(|(x, y)| rgba(&c, x, y) == (255, 255, 255));
+        assert!(band_white, "no title text in the band");
     }
 
     #[test]

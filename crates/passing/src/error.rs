@@ -4,7 +4,7 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RatingError {
     /// A parameter is out of range.
-    #[error("params.{key} = {value}: {why}")]
+    #[error("params.{key} = {}: {why}", sslplan_trajectory::Compact(*value))]
     Param {
         /// The parameter's JSON key.
         key: &'static str,
@@ -22,6 +22,6 @@ pub enum RatingError {
         why: String,
     },
     /// A grid cell size is unusable.
-    #[error("grid cell {0} m: must be finite and in [0.01, 3] m")]
+    #[error("grid cell {} m: must be finite and in [0.01, 3] m", sslplan_trajectory::Compact(*.0))]
     Cell(f64),
 }

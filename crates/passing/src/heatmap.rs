@@ -62,9 +62,40 @@ pub fn file_name(score: Score) -> String {
 /// File name of the raw values.
 pub const VALUES_FILE: &str = "heatmap_values.csv";
 
-/// Draws the heatmap of one score: cells coloured green (1, good) to red (0, bad), field
-/// lines, robots (ours blue with ids, opponents yellow), the ball (pass origin), the
-/// receivers' best targets (white rings) and `T_best` (magenta cross), a title and a legend.
+/// The smallest and largest value of `score` over `ratings` (NaN ignored); `(0, 0)` when
+/// there are none.
+pub fn value_range(ratings: &[Rating], score: Score) -> (f64, f64) {
+    let (lo, hi) = ratings
+        .iter()
+        .map(|r| score.of(r))
+        .filter(|v| !v.is_nan())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo <= hi {
+        (lo, hi)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// Where `v` lies on the colour scale of a map whose values span `[lo, hi]`: 0 (green, the
+/// top colour) for the best value `hi`, 1 (red) for the worst `lo`; a map of one value is
+/// all green.
+fn scale_position(v: f64, lo: f64, hi: f64) -> f64 {
+    if hi - lo > 1e-12 {
+        (hi - v) / (hi - lo)
+    } else {
+        0.0
+    }
+}
+
+/// Draws the heatmap of one score: cells coloured over the map's own range of values,
+/// green for its best value to red for its worst (the range is in the legend, so a map
+/// whose best value is 0.155 still shows where the best places are), field lines, robots
+/// (the team colours of every sslplan picture: ours blue with ids, opponents yellow), the
+/// ball (pass origin), the receivers' best targets (white rings) and `T_best` (magenta
+/// cross), a title and a legend.
 pub fn draw(scene: &HeatmapScene<'_>, score: Score, px_per_m: f64) -> Result<Canvas, HeatmapError> {
     let grid = scene.grid;
     if scene.ratings.len() != grid.len() {
@@ -74,9 +105,10 @@ pub fn draw(scene: &HeatmapScene<'_>, score: Score, px_per_m: f64) -> Result<Can
         });
     }
     let field = scene.situation.field_geometry();
-    let mut c = Canvas::for_field(&field, px_per_m, 64)?;
+    let mut c = Canvas::for_field(&field, px_per_m, 110)?;
     c.field(&field);
     let half = DVec2::splat(grid.cell / 2.0);
+    let (lo, hi) = value_range(scene.ratings, score);
     for (i, r) in scene.ratings.iter().enumerate() {
         let p = grid.center_of(i);
         let v = score.of(r);
@@ -85,15 +117,15 @@ pub fn draw(scene: &HeatmapScene<'_>, score: Score, px_per_m: f64) -> Result<Can
                 min: p - half,
                 max: p + half,
             },
-            color_scale(1.0 - v),
+            color_scale(scale_position(v, lo, hi)),
         );
     }
     field_lines(&mut c, scene);
     for o in &scene.situation.opponents {
-        c.robot(o.pos, None, colors::YELLOW);
+        c.robot(o.pos, None, colors::OPPONENTS);
     }
     for r in &scene.situation.ours {
-        c.robot(r.pos, Some(r.id), colors::BLUE);
+        c.robot(r.pos, Some(r.id), colors::OURS);
     }
     for t in scene.targets {
         c.ring(t.pos, 0.12, colors::WHITE, 2.0);
@@ -105,8 +137,8 @@ pub fn draw(scene: &HeatmapScene<'_>, score: Score, px_per_m: f64) -> Result<Can
     c.title(score.title());
     let mut legend = Legend::new();
     legend
-        .add(Symbol::Robot(colors::BLUE), "ours")
-        .add(Symbol::Robot(colors::YELLOW), "opponents")
+        .add(Symbol::Robot(colors::OURS), colors::OURS_LABEL)
+        .add(Symbol::Robot(colors::OPPONENTS), colors::OPPONENTS_LABEL)
         .add(Symbol::Dot(colors::BALL), "ball = pass origin")
         .add(Symbol::Ring(colors::WHITE), "best target per robot");
     let best_label = match scene.best {
@@ -122,7 +154,11 @@ pub fn draw(scene: &HeatmapScene<'_>, score: Score, px_per_m: f64) -> Result<Can
     };
     legend.add(Symbol::Cross(colors::MAGENTA), best_label);
     c.legend(&legend);
-    c.color_bar("1 good", "0 bad", score.key());
+    c.color_bar(
+        &format!("{hi:.3} best"),
+        &format!("{lo:.3} worst"),
+        &format!("{}, scaled to this map's range", score.key()),
+    );
     Ok(c)
 }
 

@@ -2,6 +2,7 @@
 //! This is the JSON the CLI reads (`sslplan rate --situation FILE`).
 
 use serde::{Deserialize, Serialize};
+use sslplan_trajectory::Compact;
 use sslplan_world::{DVec2, Division, Field, RobotId};
 
 use crate::error::RatingError;
@@ -63,24 +64,8 @@ impl Situation {
     /// Checks that every position lies inside the field boundary, velocities are plausible,
     /// robot ids are unique and parameters are in range. The error names the place.
     pub fn validate(&self) -> Result<(), RatingError> {
-        let boundary = self.field_geometry().boundary();
         let bad = |place: String, why: String| Err(RatingError::Situation { place, why });
-        let check_pos = |place: String, p: DVec2| {
-            if !p.is_finite() {
-                return bad(place, format!("position {p} is not finite"));
-            }
-            if !boundary.contains(p) {
-                return bad(
-                    place,
-                    format!(
-                        "position [{}, {}] m lies outside the field boundary \
-                         [{}, {}] x [{}, {}] m (positions are in metres)",
-                        p.x, p.y, boundary.min.x, boundary.max.x, boundary.min.y, boundary.max.y
-                    ),
-                );
-            }
-            Ok(())
-        };
+        let check_pos = |place: String, p: DVec2| self.check_position(place, p);
         check_pos("origin".into(), self.origin)?;
         if self.ours.len() > MAX_OURS {
             return bad(
@@ -109,10 +94,57 @@ impl Situation {
             if !(speed.is_finite() && speed <= MAX_OPPONENT_SPEED) {
                 return bad(
                     format!("opponents[{i}].vel"),
-                    format!("speed {speed} m/s is not finite or above {MAX_OPPONENT_SPEED} m/s"),
+                    format!(
+                        "speed {} m/s is not finite or above {MAX_OPPONENT_SPEED} m/s",
+                        Compact(speed)
+                    ),
                 );
             }
         }
         self.params.validate()
+    }
+
+    /// Checks that `p` is a finite position inside the field boundary (run-off area
+    /// included), the rule every position of a situation follows; `place` names it in the
+    /// error.
+    pub fn check_position(&self, place: String, p: DVec2) -> Result<(), RatingError> {
+        let boundary = self.field_geometry().boundary();
+        let bad = |why: String| Err(RatingError::Situation { place, why });
+        if !p.is_finite() {
+            return bad(format!("position {p} is not finite"));
+        }
+        if !boundary.contains(p) {
+            let c = Compact;
+            return bad(format!(
+                "position [{}, {}] m lies outside the field boundary [{}, {}] x [{}, {}] m \
+                 (positions are in metres)",
+                c(p.x),
+                c(p.y),
+                c(boundary.min.x),
+                c(boundary.max.x),
+                c(boundary.min.y),
+                c(boundary.max.y)
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks points to be rated (`targets[i]`) by the rule of [`Situation::check_position`]:
+    /// a point outside the field is reported, and nothing is to be rated.
+    ///
+    /// ```
+    /// use sslplan_passing::Situation;
+    /// use sslplan_world::DVec2;
+    /// let s: Situation = serde_json::from_str(
+    ///     r#"{"field":"division_b","origin":[0,0],"ours":[],"opponents":[]}"#).unwrap();
+    /// assert!(s.validate_targets(&[DVec2::new(1.0, 1.0)]).is_ok());
+    /// let e = s.validate_targets(&[DVec2::ZERO, DVec2::new(-100.0, 0.0)]).unwrap_err();
+    /// assert!(e.to_string().starts_with("targets[1]: position [-100, 0] m lies outside"));
+    /// ```
+    pub fn validate_targets(&self, targets: &[DVec2]) -> Result<(), RatingError> {
+        targets
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, &p)| self.check_position(format!("targets[{i}]"), p))
     }
 }

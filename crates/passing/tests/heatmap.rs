@@ -1,4 +1,5 @@
-//! Heatmap pictures: colours follow the values (green good, red bad), the CSV holds them.
+//! Heatmap pictures: colours follow the values (green the map's best, red its worst), the
+//! legend's promises hold in the PNG read back, the CSV holds the values.
 
 use sslplan_passing::heatmap::{self, HeatmapScene};
 use sslplan_passing::{best_pass_target, pass_targets, Grid, Rater, Score, Situation};
@@ -58,10 +59,12 @@ fn colours_follow_the_values() {
         })
         .max_by(|a, b| a.1.s_rgoal.total_cmp(&b.1.s_rgoal))
         .unwrap();
-    // drawn with the shared scale at 1 - value (0 green), so better than 0.5 is greener
-    // than red
+    // drawn on the map's own range: the best value of the map green, the worst red
     assert!(best.s_rgoal > 0.5);
-    let want = sslplan_draw::color_scale(1.0 - best.s_rgoal);
+    let all: Vec<f64> = ratings.iter().map(|r| r.s_rgoal).collect();
+    let hi = all.iter().copied().fold(f64::MIN, f64::max);
+    let lo = all.iter().copied().fold(f64::MAX, f64::min);
+    let want = sslplan_draw::color_scale((hi - best.s_rgoal) / (hi - lo));
     let (r, g) = pixel(grid.center_of(i));
     assert!(
         (i32::from(r) - i32::from(want.r)).abs() <= 2,
@@ -92,4 +95,102 @@ fn colours_follow_the_values() {
         .collect();
     assert!((line[7] - best.s_rgoal).abs() < 1e-4);
     assert!((line[0] - grid.center_of(i).x).abs() < 1e-3);
+}
+
+fn attack() -> Situation {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/situations/attack.json"
+    ))
+    .unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// The PNG of a map, decoded again, and a pixel reader at field points.
+fn png_pixels(canvas: &sslplan_draw::Canvas) -> impl Fn(DVec2) -> (u8, u8, u8) + '_ {
+    let png = canvas.encode_png().unwrap();
+    let back = tiny_skia::Pixmap::decode_png(&png).unwrap();
+    move |p: DVec2| {
+        let (x, y) = canvas.to_px(p);
+        let c = back.pixel(x as u32, y as u32).unwrap().demultiply();
+        (c.red(), c.green(), c.blue())
+    }
+}
+
+/// The legend's promise, checked in the PNG: every map's best cell is drawn in the colour
+/// scale's top colour (green) and its worst cell in the bottom colour (red), also for
+/// `s_rgoal` of the attack situation, whose best value is far below 1. Our robots are drawn
+/// blue and opponents yellow, as the legend says.
+#[test]
+fn best_and_worst_cells_are_drawn_in_the_end_colours_of_the_scale() {
+    let s = attack();
+    let rater = Rater::new(&s).unwrap();
+    let grid = Grid::over(&s.field_geometry(), 0.05).unwrap();
+    let ratings = grid.rate(&rater);
+    let scene = HeatmapScene {
+        situation: &s,
+        grid: &grid,
+        ratings: &ratings,
+        targets: &[],
+        best: None,
+    };
+    let top = sslplan_draw::color_scale(0.0);
+    let bottom = sslplan_draw::color_scale(1.0);
+    let robots: Vec<DVec2> = s
+        .ours
+        .iter()
+        .map(|r| r.pos)
+        .chain(s.opponents.iter().map(|o| o.pos))
+        .chain([s.origin])
+        .collect();
+    let f = s.field_geometry();
+    // A cell whose centre no robot, ball or field line covers.
+    let uncovered = |p: DVec2| {
+        robots.iter().all(|r| (*r - p).length() > 0.12)
+            && p.x.abs() > 0.06
+            && (p.length() - f.center_circle_radius).abs() > 0.06
+            && f.playing_area().grown(-0.06).contains(p)
+            && [f.own_defense_area(), f.opponent_defense_area()]
+                .iter()
+                .all(|da| !da.grown(0.06).contains(p) || da.grown(-0.06).contains(p))
+    };
+    for score in [Score::SRgoal, Score::SPass, Score::PGoal] {
+        let values: Vec<f64> = ratings.iter().map(|r| score.of(r)).collect();
+        let hi = values.iter().copied().fold(f64::MIN, f64::max);
+        let lo = values.iter().copied().fold(f64::MAX, f64::min);
+        assert!(hi > lo, "{score:?} is flat");
+        let canvas = heatmap::draw(&scene, score, 60.0).unwrap();
+        let pixel = png_pixels(&canvas);
+        let cells_of = |v: f64| {
+            (0..grid.len())
+                .filter(move |&i| values[i] == v)
+                .map(|i| grid.center_of(i))
+                .filter(|p| uncovered(*p))
+                .collect::<Vec<_>>()
+        };
+        let best = cells_of(hi);
+        assert!(!best.is_empty(), "{score:?}: every best cell is covered");
+        for p in best {
+            assert_eq!(
+                pixel(p),
+                (top.r, top.g, top.b),
+                "{score:?} best {hi} at {p}"
+            );
+        }
+        for p in cells_of(lo).into_iter().take(50) {
+            let want = (bottom.r, bottom.g, bottom.b);
+            assert_eq!(pixel(p), want, "{score:?} worst {lo} at {p}");
+        }
+        let ours = sslplan_draw::colors::OURS;
+        let theirs = sslplan_draw::colors::OPPONENTS;
+        // A robot's disc next to its centre (the centre holds the id).
+        let beside = DVec2::new(0.0, 0.06);
+        assert_eq!(pixel(s.ours[1].pos + beside), (ours.r, ours.g, ours.b));
+        assert_eq!(
+            pixel(s.opponents[0].pos + beside),
+            (theirs.r, theirs.g, theirs.b)
+        );
+    }
+    let (lo, hi) = heatmap::value_range(&ratings, Score::SRgoal);
+    assert!(hi < 0.5 && lo >= 0.0, "attack's s_rgoal range [{lo}, {hi}]");
 }

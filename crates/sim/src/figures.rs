@@ -23,14 +23,25 @@ use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::{Rect, ROBOT_RADIUS};
 use std::path::{Path, PathBuf};
 
+#[cfg(test)]
+mod tests;
+mod wall;
+
 /// Pixels per metre of the field-half pictures.
 const PX_PER_M: f64 = 90.0;
 
+/// The team colours of every sslplan picture: ours blue, opponents yellow.
 fn team_color(side: Side) -> Color {
     match side {
-        Side::Own => colors::YELLOW,
-        Side::Opponent => colors::BLUE,
+        Side::Own => colors::OURS,
+        Side::Opponent => colors::OPPONENTS,
     }
+}
+
+/// The legend entries of the two teams.
+fn team_legend(l: &mut Legend) {
+    l.add(Symbol::Robot(colors::OURS), colors::OURS_LABEL)
+        .add(Symbol::Robot(colors::OPPONENTS), colors::OPPONENTS_LABEL);
 }
 
 /// The half of the field the benchmarks use, with a little run-off around it.
@@ -139,8 +150,8 @@ fn draw_world(c: &mut Canvas, sim: &Sim, obstacles: Option<&ObstacleSet>) {
 }
 
 fn destination_marker(c: &mut Canvas, p: DVec2) {
-    c.ring(p, ROBOT_RADIUS, colors::YELLOW, 3.0);
-    c.cross(p, 5.0, colors::YELLOW, 2.0);
+    c.ring(p, ROBOT_RADIUS, colors::DESTINATION, 3.0);
+    c.cross(p, 5.0, colors::DESTINATION, 2.0);
 }
 
 /// What [`find_call`] finds: the simulation at the tick, the debug plan of robot 0, its
@@ -213,7 +224,7 @@ fn figure2(
 ) -> Result<(), DrawError> {
     let start = res.start_pos;
     let view = Rect::from_corners(start - DVec2::splat(3.8), start + DVec2::splat(3.8));
-    let mut c = Canvas::new(view, 80.0, 150)?;
+    let mut c = Canvas::new(view, 80.0, 170)?;
     draw_world(&mut c, sim, None);
     c.line(start, res.dest, with_alpha(colors::WHITE, 0.6), 1.5);
     destination_marker(&mut c, res.dest);
@@ -222,12 +233,12 @@ fn figure2(
         c.dot(*p, 7.0, if *free { colors::GREEN } else { colors::RED });
         c.dot(*p, 4.5, colors::LIGHT_BLUE);
     }
-    c.robot(start, Some(0), colors::YELLOW);
+    c.robot(start, Some(0), colors::OURS);
     c.ring(start, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
     c.title("Fig. 2: systematic intermediate destinations");
     let n_free = dests.iter().filter(|d| d.2).count();
     c.band_text(&format!(
-        "{} intermediate destinations around robot 0 (yellow 0, t = {:.2} s), oriented towards \
+        "{} intermediate destinations around robot 0 (blue 0, t = {:.2} s), oriented towards \
          the destination (line):",
         dests.len(),
         sim.time()
@@ -240,12 +251,33 @@ fn figure2(
     l.add(Symbol::Dot(colors::LIGHT_BLUE), "intermediate destination")
         .add(Symbol::Ring(colors::GREEN), "collision-free via it")
         .add(Symbol::Ring(colors::RED), "only colliding via it")
-        .add(Symbol::Ring(colors::YELLOW), "destination")
-        .add(Symbol::Robot(colors::YELLOW), "own")
-        .add(Symbol::Robot(colors::BLUE), "opponent")
-        .add(Symbol::Dot(colors::BALL), "ball");
+        .add(Symbol::Ring(colors::DESTINATION), "destination");
+    team_legend(&mut l);
+    l.add(Symbol::Dot(colors::BALL), "ball");
     c.legend(&l);
     c.save_png(path)
+}
+
+/// The view of figure 3: the intermediate destinations around the start, and the
+/// destination, with a margin.
+fn figure3_view(start: DVec2, dest: DVec2, params: &sslplan_planner::PlannerParams) -> Rect {
+    let reach = params.distance_offset
+        + params.distance_step * (params.num_distances.max(1) - 1) as f64
+        + 0.6;
+    let around = Rect::from_corners(start - DVec2::splat(reach), start + DVec2::splat(reach));
+    let at_dest = Rect::from_corners(dest - DVec2::splat(0.4), dest + DVec2::splat(0.4));
+    Rect::from_corners(around.min.min(at_dest.min), around.max.max(at_dest.max))
+}
+
+/// The selected plan as figure 3 draws it: the trajectory robot 0 follows (`driven`), and
+/// its first part continued to the end (`towards`), which ends at the selected
+/// intermediate destination; both sampled every 2 cm of time (points in m).
+fn selected_paths(res: &PlanResult) -> (Vec<DVec2>, Vec<DVec2>) {
+    let traj = res.trajectory;
+    let driven = sample(&traj, 0.0, traj.total_time(), 0.02);
+    let first = Composed2d::single(*traj.first());
+    let towards = sample(&first, 0.0, first.total_time(), 0.02);
+    (driven, towards)
 }
 
 fn figure3(
@@ -258,11 +290,10 @@ fn figure3(
     params: &sslplan_planner::PlannerParams,
 ) -> Result<(), DrawError> {
     let start = res.start_pos;
-    let reach = params.distance_offset
-        + params.distance_step * (params.num_distances.max(1) - 1) as f64
-        + 0.6;
-    let view = Rect::from_corners(start - DVec2::splat(reach), start + DVec2::splat(reach));
-    let mut c = Canvas::new(view, 110.0, 150)?;
+    let view = figure3_view(start, res.dest, params);
+    // At most about 1000 px on the longer side.
+    let px_per_m = (1000.0 / view.size().max_element()).min(110.0);
+    let mut c = Canvas::new(view, px_per_m, 170)?;
     c.fill_view(colors::DARK);
     draw_world(&mut c, sim, Some(set));
     destination_marker(&mut c, res.dest);
@@ -289,7 +320,7 @@ fn figure3(
     for (p, _, _) in destinations(cands) {
         c.dot(p, 4.0, colors::LIGHT_BLUE);
     }
-    // The best eight trajectories, best drawn last (on top).
+    // The best eight candidates of this call, best drawn last (on top).
     let mut ranked: Vec<&DebugCandidate> = cands.iter().collect();
     ranked.sort_by(|a, b| a.penalty.total.total_cmp(&b.penalty.total));
     ranked.truncate(8);
@@ -299,11 +330,16 @@ fn figure3(
             c.polyline(&pts, color_scale(i as f64 / 7.0), 2.5);
         }
     }
+    // The selected plan (it may be the previous call's, kept by hysteresis) on top: the
+    // driven trajectory and its first part continued to the intermediate destination.
+    let (driven, towards) = selected_paths(res);
     if let Some(p) = res.intermediate_destination {
+        c.dashed_polyline(&towards, colors::MAGENTA, 1.5, 6.0);
         c.ring(p, 0.12, colors::MAGENTA, 3.0);
         c.dot(p, 5.0, colors::MAGENTA);
     }
-    c.robot(start, Some(0), colors::YELLOW);
+    c.polyline(&driven, colors::MAGENTA, 3.0);
+    c.robot(start, Some(0), colors::OURS);
     c.ring(start, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
     c.title("Fig. 3: one planning call");
     c.band_text(&format!(
@@ -319,6 +355,10 @@ fn figure3(
         params.switch_step
     ));
     c.band_text("fewer rings where stepping stopped at the first collision-free candidate.");
+    c.band_text(
+        "Magenta: the selected trajectory (solid) and its first part continued to the selected \
+         intermediate destination (dashed).",
+    );
     c.color_bar(
         &format!("{best:.2} s"),
         &format!("{worst:.2} s"),
@@ -326,10 +366,12 @@ fn figure3(
     );
     let mut l = Legend::new();
     l.add(Symbol::Ring(colors::WHITE), "robot 0 now")
+        .add(Symbol::Line(colors::MAGENTA), "selected trajectory")
         .add(Symbol::Ring(colors::MAGENTA), "selected intermediate dest.")
         .add(Symbol::Dot(colors::LIGHT_BLUE), "intermediate destination")
-        .add(Symbol::Ring(colors::YELLOW), "destination")
+        .add(Symbol::Ring(colors::DESTINATION), "destination")
         .add(Symbol::Box(colors::OBSTACLE), "obstacle zones at t = 0");
+    team_legend(&mut l);
     c.legend(&l);
     c.save_png(path)
 }
@@ -384,63 +426,27 @@ fn figure4(
         .add(Symbol::Cross(colors::RED), "detected collision")
         .add(Symbol::Ring(colors::MAGENTA), "intermediate dest.")
         .add(Symbol::Line(colors::WHITE), "driven so far")
-        .add(Symbol::Ring(colors::YELLOW), "destination")
-        .add(Symbol::Box(colors::OBSTACLE), "obstacle zones")
-        .add(Symbol::Robot(colors::YELLOW), "own")
-        .add(Symbol::Robot(colors::BLUE), "opponent");
+        .add(Symbol::Ring(colors::DESTINATION), "destination")
+        .add(Symbol::Box(colors::OBSTACLE), "obstacle zones");
+    team_legend(&mut l);
     c.legend(&l);
     c.save_png(path)
 }
 
-fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result<(), DrawError> {
-    let s = scenario::wall();
-    let sim = Sim::new(&s, config, 0);
-    let mut c = Canvas::new(half_view(), PX_PER_M, 120)?;
-    draw_world(&mut c, &sim, None);
-    let path_pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
-    // Colour the path by time: green at the start to red at the end.
-    let n = path_pts.len();
-    let chunk = 25;
-    let mut i = 0;
-    while i + 1 < n {
-        let j = (i + chunk).min(n - 1);
-        c.polyline(
-            &path_pts[i..=j],
-            color_scale(i as f64 / (n.max(2) - 1) as f64),
-            2.0,
-        );
-        i = j;
+/// The planning call of figures 2 and 3: a call that searches intermediate destinations in
+/// open field (so the destinations around the robot show), in the random constellation of
+/// `seed` or the following ones; else the first searching call of `seed`'s constellation.
+fn open_field_call(seed: u64, config: SimConfig) -> Option<Call> {
+    let open_field = |_: &Sim, res: &PlanResult| half_view().grown(-2.0).contains(res.start_pos);
+    for k in 0..40u64 {
+        let sk = scenario::random(seed.wrapping_add(k));
+        if let Some(c) = find_call(&sk, config, 1500, open_field) {
+            if open_field(&c.0, &c.1) && c.1.kind != CandidateKind::Direct {
+                return Some(c);
+            }
+        }
     }
-    if let Some(p) = path_pts.last() {
-        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
-    }
-    if let Some(d) = s.robots[0].dest() {
-        destination_marker(&mut c, d);
-    }
-    c.title("Fig. 5: a wall of robots");
-    let outcome = match run.reach_time() {
-        Some(t) => format!("reached the destination after {t:.2} s"),
-        None => format!(
-            "did not reach within {:.0} s ({:.2} m short at the end)",
-            s.time_limit_s,
-            run.final_distance.first().copied().unwrap_or(f64::NAN)
-        ),
-    };
-    c.band_text(&format!(
-        "Robot 0 from (-4.5, -2.0) to (-1.5, -2.0): {outcome}."
-    ));
-    c.band_text("31 robots at x = -3.0 m, 0.25 m apart; the only gap is at the top edge.");
-    c.band_text(&format!(
-        "Contacts: {}; times the robot's center left the field (crossed a field line): {}.",
-        run.events.contacts, run.events.field_exits
-    ));
-    let mut l = Legend::new();
-    l.add(Symbol::Line(colors::GREEN), "path, start")
-        .add(Symbol::Line(colors::RED), "path, end")
-        .add(Symbol::Ring(colors::WHITE), "final position")
-        .add(Symbol::Ring(colors::YELLOW), "destination");
-    c.legend(&l);
-    c.save_png(path)
+    find_call(&scenario::random(seed), config, 1500, open_field)
 }
 
 /// The figure files, in order.
@@ -469,25 +475,7 @@ pub fn write_figures(
         .unwrap_or(scenario::DEFAULT_LIMITS);
     let mut files = Vec::new();
     let out = |f: &str| dir.join(f);
-    // Figures 2 and 3: a call in open field, so the destinations around the robot show.
-    let open_field = |sim: &Sim, res: &PlanResult| {
-        let v = half_view().grown(-2.0);
-        let _ = sim;
-        v.contains(res.start_pos)
-    };
-    // The constellation of the seed first, then the following ones, until a call searches in
-    // open field; else the first searching call of the seed's constellation.
-    let mut call = None;
-    for k in 0..40u64 {
-        let sk = scenario::random(seed.wrapping_add(k));
-        if let Some(c) = find_call(&sk, config, 1500, open_field) {
-            if open_field(&c.0, &c.1) && c.1.kind != CandidateKind::Direct {
-                call = Some(c);
-                break;
-            }
-        }
-    }
-    let call = call.or_else(|| find_call(&s, config, 1500, open_field));
+    let call = open_field_call(seed, config);
     if let Some((sim, res, cands, set)) = call {
         figure2(&out(FIGURE_FILES[0]), &sim, &res, &cands)?;
         files.push(out(FIGURE_FILES[0]));
@@ -521,7 +509,7 @@ pub fn write_figures(
     } else {
         Sim::new(&scenario::wall(), config, 0).run(|_| {})
     };
-    figure5(&out(FIGURE_FILES[3]), &wall_run, config)?;
+    wall::figure5(&out(FIGURE_FILES[3]), &wall_run, config)?;
     files.push(out(FIGURE_FILES[3]));
     Ok(files)
 }

@@ -262,7 +262,7 @@ impl ScenarioFile {
             path: path.to_string(),
             line: e.line(),
             column: e.column(),
-            message: strip_position(&e.to_string()),
+            message: json_message(&e),
         })?;
         let n_robots = file.robots.len();
         let scenario = file.to_scenario();
@@ -392,11 +392,13 @@ impl ScenarioFile {
     }
 }
 
-/// serde_json appends " at line L column C"; the error type already carries both.
-fn strip_position(msg: &str) -> String {
+/// The message of a JSON error without the " at line L column C" that serde_json appends
+/// (the error carries both as numbers, so callers print the place once, their way).
+pub fn json_message(e: &serde_json::Error) -> String {
+    let msg = e.to_string();
     match msg.rfind(" at line ") {
         Some(i) => msg[..i].to_string(),
-        None => msg.to_string(),
+        None => msg,
     }
 }
 

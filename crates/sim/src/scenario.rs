@@ -136,7 +136,7 @@ pub struct ScenarioError {
 }
 
 impl ScenarioError {
-    fn new(place: impl Into<String>, message: impl Into<String>) -> Self {
+    pub(crate) fn new(place: impl Into<String>, message: impl Into<String>) -> Self {
         ScenarioError {
             place: place.into(),
             message: message.into(),
@@ -162,6 +162,7 @@ impl Scenario {
         self.field
             .validate()
             .map_err(|m| ScenarioError::new("field", m))?;
+        crate::bounds::check(self)?;
         if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
             return Err(ScenarioError::new(
                 "time_limit_s",

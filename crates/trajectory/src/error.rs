@@ -30,18 +30,24 @@ impl fmt::Display for TrajError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             TrajError::NonFinite { name, value } => {
-                write!(f, "{name} must be a finite number, got {value}")
+                write!(
+                    f,
+                    "{name} must be a finite number, got {}",
+                    crate::Compact(*value)
+                )
             }
             TrajError::OutOfRange { name, value } => write!(
                 f,
-                "{name} must be at most {:e} in magnitude, got {value}",
-                crate::MAX_MAGNITUDE
+                "{name} must be at most {:e} in magnitude, got {}",
+                crate::MAX_MAGNITUDE,
+                crate::Compact(*value)
             ),
             TrajError::InvalidLimit { name, value } => write!(
                 f,
-                "{name} must be greater than 0 (between {:e} and {:e}), got {value}",
+                "{name} must be greater than 0 (between {:e} and {:e}), got {}",
                 crate::MIN_LIMIT,
-                crate::MAX_LIMIT
+                crate::MAX_LIMIT,
+                crate::Compact(*value)
             ),
         }
     }
