@@ -154,7 +154,8 @@ fn best_and_worst_cells_are_drawn_in_the_end_colours_of_the_scale() {
                 .iter()
                 .all(|da| !da.grown(0.06).contains(p) || da.grown(-0.06).contains(p))
     };
-    for score in [Score::SRgoal, Score::SPass, Score::PGoal] {
+    let mut tops = 0;
+    for score in [Score::SRgoal, Score::SPass, Score::PGoal, Score::PPass] {
         let values: Vec<f64> = ratings.iter().map(|r| score.of(r)).collect();
         let hi = values.iter().copied().fold(f64::MIN, f64::max);
         let lo = values.iter().copied().fold(f64::MAX, f64::min);
@@ -163,19 +164,28 @@ fn best_and_worst_cells_are_drawn_in_the_end_colours_of_the_scale() {
         let pixel = png_pixels(&canvas);
         let cells_of = |v: f64| {
             (0..grid.len())
-                .filter(move |&i| values[i] == v)
+                .filter(|&i| values[i] == v)
                 .map(|i| grid.center_of(i))
                 .filter(|p| uncovered(*p))
                 .collect::<Vec<_>>()
         };
-        let best = cells_of(hi);
-        assert!(!best.is_empty(), "{score:?}: every best cell is covered");
-        for p in best {
-            assert_eq!(
-                pixel(p),
-                (top.r, top.g, top.b),
-                "{score:?} best {hi} at {p}"
-            );
+        // The best cell no marker covers: drawn at its place on the map's range, which is
+        // the top colour itself when it is the map's best.
+        let (ib, vb) = (0..grid.len())
+            .filter(|&i| uncovered(grid.center_of(i)))
+            .map(|i| (i, values[i]))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let want = sslplan_draw::color_scale((hi - vb) / (hi - lo));
+        let got = pixel(grid.center_of(ib));
+        let near = |a: u8, b: u8| (i32::from(a) - i32::from(b)).abs() <= 1;
+        assert!(
+            near(got.0, want.r) && near(got.1, want.g) && near(got.2, want.b),
+            "{score:?}: best uncovered {vb} of [{lo}, {hi}] drawn {got:?}, want {want:?}"
+        );
+        if vb == hi {
+            tops += 1;
+            assert_eq!(got, (top.r, top.g, top.b), "{score:?}");
         }
         for p in cells_of(lo).into_iter().take(50) {
             let want = (bottom.r, bottom.g, bottom.b);
@@ -191,6 +201,7 @@ fn best_and_worst_cells_are_drawn_in_the_end_colours_of_the_scale() {
             (theirs.r, theirs.g, theirs.b)
         );
     }
+    assert!(tops >= 1, "no map with its best cell uncovered");
     let (lo, hi) = heatmap::value_range(&ratings, Score::SRgoal);
     assert!(hi < 0.5 && lo >= 0.0, "attack's s_rgoal range [{lo}, {hi}]");
 }

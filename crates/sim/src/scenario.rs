@@ -2,7 +2,7 @@
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-use sslplan_trajectory::Limits;
+use sslplan_trajectory::{Compact, Limits};
 use sslplan_world::constellation::{self, Constellation};
 use sslplan_world::{Field, ROBOT_RADIUS};
 
@@ -166,13 +166,13 @@ impl Scenario {
         if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
             return Err(ScenarioError::new(
                 "time_limit_s",
-                format!("must be finite and > 0, got {}", self.time_limit_s),
+                format!("must be finite and > 0, got {}", Compact(self.time_limit_s)),
             ));
         }
         if self.time_limit_s > 3600.0 {
             return Err(ScenarioError::new(
                 "time_limit_s",
-                format!("at most 3600 s, got {}", self.time_limit_s),
+                format!("at most 3600 s, got {}", Compact(self.time_limit_s)),
             ));
         }
         if self.robots.iter().filter(|r| r.is_planned()).count() == 0 {
@@ -194,7 +194,7 @@ impl Scenario {
                 } else {
                     Err(ScenarioError::new(
                         format!("{place}.{name}"),
-                        format!("must be finite, got [{}, {}]", v.x, v.y),
+                        format!("must be finite, got [{}, {}]", Compact(v.x), Compact(v.y)),
                     ))
                 }
             };
@@ -206,7 +206,8 @@ impl Scenario {
                     format!(
                         "[{}, {}] is outside the field (the robot must fit inside the \
                          boundary walls)",
-                        r.start.x, r.start.y
+                        Compact(r.start.x),
+                        Compact(r.start.y)
                     ),
                 ));
             }
@@ -215,7 +216,11 @@ impl Scenario {
                 if !inside.contains(dest) {
                     return Err(ScenarioError::new(
                         format!("{place}.dest"),
-                        format!("[{}, {}] is outside the field", dest.x, dest.y),
+                        format!(
+                            "[{}, {}] is outside the field",
+                            Compact(dest.x),
+                            Compact(dest.y)
+                        ),
                     ));
                 }
                 limits
@@ -237,7 +242,8 @@ impl Scenario {
                                 format!("{place}.start"),
                                 format!(
                                     "[{}, {}] is inside a defense area, which is an obstacle",
-                                    r.start.x, r.start.y
+                                    Compact(r.start.x),
+                        Compact(r.start.y)
                                 ),
                             ));
                         }
@@ -277,7 +283,11 @@ impl Scenario {
             if !self.field.boundary().contains(b.pos) {
                 return Err(ScenarioError::new(
                     "ball.pos",
-                    format!("[{}, {}] is outside the field", b.pos.x, b.pos.y),
+                    format!(
+                        "[{}, {}] is outside the field",
+                        Compact(b.pos.x),
+                        Compact(b.pos.y)
+                    ),
                 ));
             }
         }
