@@ -123,7 +123,8 @@ fn absurd_flags_are_rejected_before_any_run() {
         ("--threads", "100000"),
     ] {
         let mut args = base.to_vec();
-        args.extend([flag, value]);
+        let arg = format!("{flag}={value}");
+        args.push(&arg);
         rejects(&args, &[flag]);
     }
 }
@@ -142,7 +143,15 @@ fn rate_rejects_targets_outside_the_field_and_says_each_place_once() {
     let s = s.to_str().unwrap();
     let out_path = json.to_str().unwrap();
     let e = rejects(
-        &["rate", "--situation", s, "--targets", &outside, "--json", out_path],
+        &[
+            "rate",
+            "--situation",
+            s,
+            "--targets",
+            &outside,
+            "--json",
+            out_path,
+        ],
         &["targets[1]", "outside", "outside.json"],
     );
     assert!(!e.contains("targets[0]"), "{e}");
@@ -159,11 +168,22 @@ fn rate_rejects_targets_outside_the_field_and_says_each_place_once() {
         &["tg.json:1:2:"],
     );
     assert!(!e.contains("at line"), "{e}");
-    rejects(&["rate", "--situation", s, "--grid", "1e308"], &["--grid", "1e308"]);
+    rejects(
+        &["rate", "--situation", s, "--grid", "1e308"],
+        &["--grid", "1e308"],
+    );
     // Inside the field: rated.
     let inside = targets("inside.json", "[[1, 1], [-6.2, 4.7]]");
     let out = bin()
-        .args(["rate", "--situation", s, "--targets", &inside, "--json", "-"])
+        .args([
+            "rate",
+            "--situation",
+            s,
+            "--targets",
+            &inside,
+            "--json",
+            "-",
+        ])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
@@ -212,7 +232,10 @@ fn table_targets_are_judged_on_cpu_time() {
         .find(|l| l.starts_with("planning per call: avg"))
         .unwrap();
     let want = if cpu_avg <= 0.3 { "met" } else { "MISSED" };
-    assert!(row.ends_with(&format!("CPU <= 0.3: {want}")), "{row} (CPU avg {cpu_avg})");
+    assert!(
+        row.ends_with(&format!("CPU <= 0.3: {want}")),
+        "{row} (CPU avg {cpu_avg})"
+    );
     // Both clock and CPU figures are shown.
     assert!(row.contains(&format!("{cpu_avg:.4}")), "{row}");
 }

@@ -41,10 +41,14 @@ fn missing_parent_directories_of_outputs_are_created() {
         .unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
     let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("out/a/wall.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(d.join("out/a/wall.json")).unwrap()).unwrap();
     assert_eq!(v["scenario"], "wall");
-    assert!(std::fs::metadata(d.join("out/b/trace.jsonl")).unwrap().len() > 0);
+    assert!(
+        std::fs::metadata(d.join("out/b/trace.jsonl"))
+            .unwrap()
+            .len()
+            > 0
+    );
 
     let out = bin()
         .current_dir(&d)
@@ -96,7 +100,10 @@ fn wrong_kinds_of_output_paths_fail_before_any_work() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("--heatmap"), "{}", stderr(&out));
-    assert!(!stderr(&out).contains("best pass target"), "rated before the error");
+    assert!(
+        !stderr(&out).contains("best pass target"),
+        "rated before the error"
+    );
     let out = bin()
         .args(["rate", "--situation"])
         .arg(attack())
@@ -186,7 +193,12 @@ fn a_full_disk_is_an_error_naming_the_output() {
         eprintln!("no /dev/full on this system");
         return;
     }
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
     let out = bin()
         .args(["evaluate", "--quiet", "--scenario", "wall"])
         .stdout(full())
@@ -195,10 +207,20 @@ fn a_full_disk_is_an_error_naming_the_output() {
     no_panic(&out);
     assert_eq!(out.status.code(), Some(1));
     let e = stderr(&out);
-    assert!(e.contains("standard output") && e.contains("No space"), "{e}");
+    assert!(
+        e.contains("standard output") && e.contains("No space"),
+        "{e}"
+    );
 
     let out = bin()
-        .args(["evaluate", "--quiet", "--scenario", "wall", "--trace", "/dev/full"])
+        .args([
+            "evaluate",
+            "--quiet",
+            "--scenario",
+            "wall",
+            "--trace",
+            "/dev/full",
+        ])
         .output()
         .unwrap();
     no_panic(&out);

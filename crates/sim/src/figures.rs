@@ -293,7 +293,7 @@ fn figure3(
     let view = figure3_view(start, res.dest, params);
     // At most about 1000 px on the longer side.
     let px_per_m = (1000.0 / view.size().max_element()).min(110.0);
-    let mut c = Canvas::new(view, px_per_m, 170)?;
+    let mut c = Canvas::new(view, px_per_m, 240)?;
     c.fill_view(colors::DARK);
     draw_world(&mut c, sim, Some(set));
     destination_marker(&mut c, res.dest);

@@ -243,7 +243,7 @@ impl Scenario {
                                 format!(
                                     "[{}, {}] is inside a defense area, which is an obstacle",
                                     Compact(r.start.x),
-                        Compact(r.start.y)
+                                    Compact(r.start.y)
                                 ),
                             ));
                         }

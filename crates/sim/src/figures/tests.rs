@@ -47,7 +47,7 @@ fn figure3_selected_destination_is_on_a_drawn_trajectory_and_dest_in_frame() {
     figure3(&f, &sim, &res, &cands, &set, limits, &config.planner).unwrap();
     let png = decode(&f);
     let px = 1000.0 / view.size().max_element();
-    let canvas = Canvas::new(view, px.min(110.0), 170).unwrap();
+    let canvas = Canvas::new(view, px.min(110.0), 240).unwrap();
     assert_eq!(
         (png.width(), png.height()),
         (canvas.width(), canvas.height())
@@ -100,7 +100,7 @@ fn figure5_team_colours_as_the_legend_says() {
     let f = d.join("fig5.png");
     wall::figure5(&f, &run, SimConfig::default()).unwrap();
     let png = decode(&f);
-    let canvas = Canvas::new(half_view(), PX_PER_M, 150).unwrap();
+    let canvas = Canvas::new(half_view(), PX_PER_M, 190).unwrap();
     let beside = DVec2::new(0.0, 0.06);
     for r in s.robots.iter().filter(|r| !r.is_planned()) {
         let want = team_color(r.side);

@@ -61,7 +61,7 @@ pub(super) fn wall_caption(s: &crate::Scenario, path: &[DVec2]) -> String {
 pub(super) fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result<(), DrawError> {
     let s = scenario::wall();
     let sim = Sim::new(&s, config, 0);
-    let mut c = Canvas::new(super::half_view(), PX_PER_M, 150)?;
+    let mut c = Canvas::new(super::half_view(), PX_PER_M, 190)?;
     draw_world(&mut c, &sim, None);
     let path_pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
     // Colour the path by time: green at the start to red at the end.
