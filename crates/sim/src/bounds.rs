@@ -34,7 +34,7 @@ fn too_large(place: String, what: &str, value: f64, max: f64, unit: &str) -> Sce
 fn speed(place: String, v: DVec2) -> Result<(), ScenarioError> {
     // Finite components may still have an infinite length (1e308 each).
     let s = v.length();
-    if v.is_finite() && !(s <= MAX_ROBOT_SPEED) {
+    if v.is_finite() && s > MAX_ROBOT_SPEED {
         return Err(too_large(place, "speed", s, MAX_ROBOT_SPEED, "m/s"));
     }
     Ok(())
@@ -76,7 +76,7 @@ pub(crate) fn check(s: &Scenario) -> Result<(), ScenarioError> {
     }
     if let Some(b) = &s.ball {
         let v = b.vel.length();
-        if b.vel.is_finite() && !(v <= MAX_BALL_SPEED) {
+        if b.vel.is_finite() && v > MAX_BALL_SPEED {
             return Err(too_large(
                 "ball.vel".into(),
                 "speed",
