@@ -333,14 +333,16 @@ fn load_scenario(name: &str) -> Result<(String, MakeScenario)> {
     })
 }
 
-/// Upper bounds of the numeric flags: far beyond anything physical (vision noise is a few
-/// mm, SSL robots accelerate at a few m/s^2), so a unit error or a typo is rejected before
-/// anything runs instead of blowing up the planner's work. (flag, value, lowest, highest, unit)
+/// Upper bounds of the numeric flags: far beyond anything physical (SSL-Vision's position
+/// noise is a few mm, so 0.1 m is a stress test already; SSL robots accelerate at a few
+/// m/s^2), so a unit error or a typo is rejected before anything runs instead of blowing up
+/// the planner's work (1 m of noise made single planning calls search 10,000 trajectories).
+/// (flag, value, lowest, highest, unit)
 fn flag_bounds(args: &Args) -> [(&'static str, Option<f64>, f64, f64, &'static str); 8] {
     use sslplan_sim::bounds::MAX_ROBOT_ACC;
     [
-        ("--noise-pos", Some(args.noise_pos), 0.0, 1.0, "m"),
-        ("--noise-vel", Some(args.noise_vel), 0.0, 5.0, "m/s"),
+        ("--noise-pos", Some(args.noise_pos), 0.0, 0.1, "m"),
+        ("--noise-vel", Some(args.noise_vel), 0.0, 1.0, "m/s"),
         (
             "--opponent-acc",
             args.opponent_acc,
