@@ -5,6 +5,7 @@ use clap::{Args as ClapArgs, Subcommand, ValueEnum};
 use sslplan_ssl::net;
 use sslplan_ssl::peer_sim::PeerSimConfig;
 use sslplan_ssl::serve::{ServeConfig, Server};
+use sslplan_trajectory::Compact;
 use sslplan_world::Division;
 use std::net::Ipv4Addr;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -107,20 +108,22 @@ fn serve(a: Args) -> Result<()> {
         );
         sim.cameras = c;
     }
+    // SSL-Vision's noise is a few mm: 0.1 m is a stress test already.
     anyhow::ensure!(
-        a.noise.is_finite() && a.noise >= 0.0,
-        "--noise must be >= 0 m, got {}",
-        a.noise
+        a.noise.is_finite() && (0.0..=0.1).contains(&a.noise),
+        "--noise must be in [0, 0.1] m, got {}",
+        Compact(a.noise)
     );
     anyhow::ensure!(
         a.rate.is_finite() && a.rate > 0.0 && a.rate <= 1000.0,
         "--rate must be in (0, 1000] Hz, got {}",
-        a.rate
+        Compact(a.rate)
     );
     if let Some(d) = a.duration {
         anyhow::ensure!(
             d.is_finite() && d >= 0.0,
-            "--duration must be >= 0 s, got {d}"
+            "--duration must be >= 0 s, got {}",
+            Compact(d)
         );
     }
     sim.noise_pos = a.noise;

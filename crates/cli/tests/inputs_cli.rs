@@ -83,6 +83,10 @@ fn absurd_scenario_values_are_rejected_with_the_place() {
             r#"{"robots":[{"start":[-2,0],"dest":[2,0]}],"time_limit_s":1e308}"#,
             "time_limit_s",
         ),
+        (
+            r#"{"field":{"length":-1e308,"width":9,"defense_area_depth":1.8,"defense_area_width":3.6,"goal_width":1.8},"robots":[{"start":[-2,0],"dest":[2,0]}]}"#,
+            "-1e308",
+        ),
     ];
     for (i, (text, place)) in cases.iter().enumerate() {
         let f = d.join(format!("s{i}.json"));
@@ -127,6 +131,16 @@ fn absurd_flags_are_rejected_before_any_run() {
         args.push(&arg);
         rejects(&args, &[flag]);
     }
+}
+
+#[test]
+fn sim_serve_rejects_absurd_noise_before_binding() {
+    rejects(&["sim", "serve", "--noise", "1e308"], &["--noise", "1e308"]);
+    rejects(&["sim", "serve", "--noise", "2"], &["--noise", "0.1"]);
+    rejects(
+        &["sim", "serve", "--duration=-1e308"],
+        &["--duration", "-1e308"],
+    );
 }
 
 #[test]

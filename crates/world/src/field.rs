@@ -182,7 +182,10 @@ impl Field {
         ];
         for (name, v) in vals {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("field {name} must be finite and > 0, got {v}"));
+                return Err(format!(
+                    "field {name} must be finite and > 0, got {}",
+                    sslplan_trajectory::Compact(v)
+                ));
             }
         }
         if self.defense_area_depth >= self.length / 2.0 || self.defense_area_width > self.width {
@@ -191,7 +194,7 @@ impl Field {
         if !(self.boundary_width.is_finite() && self.boundary_width >= 0.0) {
             return Err(format!(
                 "boundary_width must be >= 0, got {}",
-                self.boundary_width
+                sslplan_trajectory::Compact(self.boundary_width)
             ));
         }
         Ok(())
