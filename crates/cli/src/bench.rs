@@ -2,10 +2,9 @@
 
 use anyhow::{ensure, Result};
 use clap::Subcommand;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d};
+use sslplan_traj_testkit::{bisection_2d, requests, Request, Workload};
+use sslplan_trajectory::{Composed2d, Limits, Request2d, Traj1d, Traj2d, TrajError};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -45,15 +44,6 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-#[derive(Clone, Copy)]
-struct Request {
-    s0: DVec2,
-    v0: DVec2,
-    s1: DVec2,
-    /// A uniform number in [0, 1) for sampling and switch times.
-    frac: f64,
-}
-
 /// The benchmark's figures (ns are medians over the repetitions).
 #[derive(Serialize)]
 struct Report {
@@ -64,6 +54,8 @@ struct Report {
     clock: &'static str,
     ns_per_1d: f64,
     ns_per_2d: f64,
+    /// 2D generation by `Traj2d::new_batch` (the single call above is its baseline).
+    ns_per_2d_batched: f64,
     trajectories_per_second: f64,
     ns_per_sample: f64,
     ns_per_composition: f64,
@@ -78,26 +70,6 @@ struct Report {
     max_sync_error_s: f64,
     /// Largest amount by which a 2D total time exceeds the bisection's (s); <= 0 is better.
     max_excess_over_bisection_s: f64,
-}
-
-fn requests(count: usize, seed: u64) -> Vec<Request> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let field =
-        |rng: &mut ChaCha8Rng| DVec2::new(rng.random_range(-6.0..6.0), rng.random_range(-4.5..4.5));
-    (0..count)
-        .map(|_| {
-            let s0 = field(&mut rng);
-            let s1 = field(&mut rng);
-            let speed = rng.random_range(0.0..3.0);
-            let dir = rng.random_range(0.0..core::f64::consts::TAU);
-            Request {
-                s0,
-                v0: DVec2::from_angle(dir) * speed,
-                s1,
-                frac: rng.random_range(0.0..1.0),
-            }
-        })
-        .collect()
 }
 
 /// Median of `reps` runs of `f`, each returning the ns per operation.
@@ -203,43 +175,11 @@ fn ns_per(ops: usize, start: Stopwatch) -> f64 {
     start.elapsed_ns() / ops as f64
 }
 
-/// The baseline: the split angle by plain 60-step bisection on the time difference.
-fn bisection_2d(r: &Request, l: Limits) -> Option<(Traj1d, Traj1d)> {
-    let axis = |s0: f64, v0: f64, s1: f64, share: f64| {
-        let share = share.max(1e-12);
-        Traj1d::new_unclamped(
-            s0,
-            v0,
-            s1,
-            Limits::new(l.vmax * share, l.amax * share).ok()?,
-        )
-        .ok()
-    };
-    let both = |alpha: f64| {
-        let (sin, cos) = alpha.sin_cos();
-        Some((
-            axis(r.s0.x, r.v0.x, r.s1.x, cos)?,
-            axis(r.s0.y, r.v0.y, r.s1.y, sin)?,
-        ))
-    };
-    let (mut lo, mut hi) = (0.0, core::f64::consts::FRAC_PI_2);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        let (x, y) = both(mid)?;
-        if x.total_time() > y.total_time() {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    both(0.5 * (lo + hi))
-}
-
 fn traj(a: TrajArgs) -> Result<()> {
     ensure!(a.count > 0, "--count must be at least 1");
     ensure!(a.reps > 0, "--reps must be at least 1");
     let limits = Limits::new(3.0, 3.0)?;
-    let reqs = requests(a.count, a.seed);
+    let reqs = requests(a.count, a.seed, Workload::Field);
     // Trajectories to sample and compose from: a pool that fits in cache, like a planner's.
     const POOL: usize = 4096;
     let pool: Vec<Traj2d> = reqs
@@ -261,6 +201,24 @@ fn traj(a: TrajArgs) -> Result<()> {
         let start = Stopwatch::start();
         for r in &reqs {
             black_box(Traj2d::new(black_box(r.s0), r.v0, r.s1, limits)).ok();
+        }
+        ns_per(n, start)
+    });
+    // Batches of a planner's size, in a buffer that stays in cache.
+    const BATCH: usize = 64;
+    let batch: Vec<Request2d> = reqs.iter().map(Request::request2d).collect();
+    let mut batch_out = vec![
+        Err(TrajError::NonFinite {
+            name: "",
+            value: 0.0
+        });
+        BATCH
+    ];
+    let ns_per_2d_batched = median(a.reps, || {
+        let start = Stopwatch::start();
+        for chunk in batch.chunks(BATCH) {
+            Traj2d::new_batch(black_box(chunk), &mut batch_out);
+            black_box(&batch_out);
         }
         ns_per(n, start)
     });
@@ -308,7 +266,7 @@ fn traj(a: TrajArgs) -> Result<()> {
     let ns_per_2d_bisection = median(a.reps, || {
         let start = Stopwatch::start();
         for r in &reqs[..nb] {
-            black_box(bisection_2d(black_box(r), limits));
+            black_box(bisection_2d(black_box(r.s0), r.v0, r.s1, limits));
         }
         ns_per(nb, start)
     });
@@ -325,7 +283,7 @@ fn traj(a: TrajArgs) -> Result<()> {
     let mut max_excess_over_bisection_s = f64::NEG_INFINITY;
     for r in &reqs[..nb] {
         let t = Traj2d::new(r.s0, r.v0, r.s1, limits)?;
-        if let Some((x, y)) = bisection_2d(r, limits) {
+        if let Some((x, y)) = bisection_2d(r.s0, r.v0, r.s1, limits) {
             let excess = t.total_time() - x.total_time().max(y.total_time());
             max_excess_over_bisection_s = max_excess_over_bisection_s.max(excess);
         }
@@ -338,6 +296,7 @@ fn traj(a: TrajArgs) -> Result<()> {
         clock: Stopwatch::kind(),
         ns_per_1d,
         ns_per_2d,
+        ns_per_2d_batched,
         trajectories_per_second: 1e9 / ns_per_2d,
         ns_per_sample,
         ns_per_composition,
@@ -359,6 +318,11 @@ fn traj(a: TrajArgs) -> Result<()> {
         println!(
             "  2D generation            {:8.1} ns   ({:.0} trajectories per second)",
             report.ns_per_2d, report.trajectories_per_second
+        );
+        println!(
+            "  2D generation, batched   {:8.1} ns   ({:.2}x the single call's speed)",
+            report.ns_per_2d_batched,
+            report.ns_per_2d / report.ns_per_2d_batched
         );
         println!(
             "  2D by 60-step bisection  {:8.1} ns   (baseline, first {} requests; {:.1}x slower)",

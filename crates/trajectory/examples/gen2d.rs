@@ -1,57 +1,23 @@
 //! A small driver for instruction counts and output comparisons of 2D generation.
 //!
 //! * `gen2d run [N]`: generates `N` (default 20,000) random 2D trajectories from the
-//!   `sslplan bench traj` distribution (positions uniform in the 12 x 9 m field, start speed
-//!   up to 3 m/s, vmax 3 m/s, amax 3 m/s^2, seed 2019) inside `run_2d`, then `N`
-//!   compositions inside `run_compose`. Count instructions with
-//!   `valgrind --tool=callgrind --toggle-collect='*run_2d*' target/release/examples/gen2d run`.
+//!   `sslplan bench traj` workload (`sslplan_traj_testkit::Workload::Field`, seed 2019)
+//!   inside `run_2d`, the same again with [`Traj2d::new_batch`] inside `run_2d_batched`,
+//!   then `N` compositions inside `run_compose`. Count instructions with
+//!   `valgrind --tool=callgrind --toggle-collect='*run_2d*' target/release/examples/gen2d run`
+//!   (or `'*run_2d_batched*'` for the batched path alone).
 //! * `gen2d dump [N] [wide]`: prints one line per request (total time, both axis times and
-//!   alpha, round-trip exact, and a hash of every part) to compare two builds; `wide` draws from a wider distribution
-//!   (positions in 40 x 40 m, start speed up to 6 m/s, random limits).
+//!   alpha, round-trip exact, and a hash of every part) to compare two builds; `wide` draws
+//!   from `Workload::Wide`. `gen2d dumpbatch [N] [wide]` prints the same from the batched
+//!   path.
 //! * `gen2d dump1d [N] [wide]`: the same for 1D trajectories (the x axes, full limits).
+//! * `gen2d time [N] [wide]`: a quick wall-clock comparison while iterating, single calls
+//!   against the batched path, alternated, medians of 9 (the figures to quote come from
+//!   `sslplan bench traj`, on the thread's CPU time).
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d};
+use sslplan_traj_testkit::{requests, Request, Workload};
+use sslplan_trajectory::{Composed2d, Request2d, Traj1d, Traj2d, TrajError};
 use std::hint::black_box;
-
-#[derive(Clone, Copy)]
-struct Request {
-    s0: DVec2,
-    v0: DVec2,
-    s1: DVec2,
-    limits: Limits,
-    frac: f64,
-}
-
-fn requests(n: usize, wide: bool) -> Vec<Request> {
-    let mut rng = ChaCha8Rng::seed_from_u64(2019);
-    (0..n)
-        .map(|_| {
-            let (w, h, vmax_speed) = if wide {
-                (20.0, 20.0, 6.0)
-            } else {
-                (6.0, 4.5, 3.0)
-            };
-            let s0 = DVec2::new(rng.random_range(-w..w), rng.random_range(-h..h));
-            let s1 = DVec2::new(rng.random_range(-w..w), rng.random_range(-h..h));
-            let speed = rng.random_range(0.0..vmax_speed);
-            let dir = rng.random_range(0.0..std::f64::consts::TAU);
-            let limits = if wide {
-                Limits::new(rng.random_range(0.1..8.0), rng.random_range(0.1..10.0)).unwrap()
-            } else {
-                Limits::new(3.0, 3.0).unwrap()
-            };
-            Request {
-                s0,
-                v0: DVec2::from_angle(dir) * speed,
-                s1,
-                limits,
-                frac: rng.random_range(0.0..1.0),
-            }
-        })
-        .collect()
-}
 
 #[inline(never)]
 fn run_2d(reqs: &[Request], out: &mut Vec<Traj2d>) {
@@ -60,6 +26,11 @@ fn run_2d(reqs: &[Request], out: &mut Vec<Traj2d>) {
             Traj2d::new(black_box(r.s0), r.v0, r.s1, r.limits).unwrap(),
         ));
     }
+}
+
+#[inline(never)]
+fn run_2d_batched(reqs: &[Request2d], out: &mut [Result<Traj2d, TrajError>]) {
+    black_box(Traj2d::new_batch(black_box(reqs), out));
 }
 
 #[inline(never)]
@@ -72,51 +43,95 @@ fn run_compose(reqs: &[Request], pool: &[Traj2d]) -> f64 {
     sum
 }
 
+/// Every bit of the parts, folded into one number.
+fn hash(parts: &[sslplan_trajectory::Part]) -> u64 {
+    let mut h: u64 = 0;
+    for p in parts {
+        for v in [p.t_start, p.s, p.v, p.a] {
+            h = (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    h
+}
+
+fn dump(trajs: &[Traj2d]) {
+    for t in trajs {
+        let parts: Vec<_> = t.x().parts().iter().chain(t.y().parts()).copied().collect();
+        println!(
+            "{:?} {:?} {:?} {:?} {:016x}",
+            t.total_time(),
+            t.x().total_time(),
+            t.y().total_time(),
+            t.alpha(),
+            hash(&parts)
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let mode = args.get(1).map_or("run", String::as_str);
     let n = args.get(2).map_or(20_000, |s| s.parse().expect("N"));
     let wide = args.get(3).is_some_and(|s| s == "wide");
-    let reqs = requests(n, wide);
+    let workload = if wide {
+        Workload::Wide
+    } else {
+        Workload::Field
+    };
+    let reqs = requests(n, 2019, workload);
+    let batch: Vec<Request2d> = reqs.iter().map(Request::request2d).collect();
     let mut out = Vec::with_capacity(n);
     run_2d(&reqs, &mut out);
+    let mut batched = vec![
+        Err(TrajError::NonFinite {
+            name: "",
+            value: 0.0
+        });
+        n
+    ];
+    run_2d_batched(&batch, &mut batched);
     match mode {
         "run" => {
             let sum = run_compose(&reqs, &out);
             let total: f64 = out.iter().map(Traj2d::total_time).sum();
             println!("{n} trajectories, total time {total:.6} s, compositions {sum:.6} s");
         }
-        "dump" => {
-            for t in &out {
-                // Every bit of both axes' parts, folded into one number.
-                let mut h: u64 = 0;
-                for p in t.x().parts().iter().chain(t.y().parts()) {
-                    for v in [p.t_start, p.s, p.v, p.a] {
-                        h = (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
-                    }
-                }
-                println!(
-                    "{:?} {:?} {:?} {:?} {h:016x}",
-                    t.total_time(),
-                    t.x().total_time(),
-                    t.y().total_time(),
-                    t.alpha()
-                );
-            }
+        "dump" => dump(&out),
+        "dumpbatch" => {
+            let trajs: Vec<Traj2d> = batched.into_iter().map(Result::unwrap).collect();
+            dump(&trajs);
         }
         "dump1d" => {
             // The x axis of each request as a 1D trajectory with the full limits.
             for r in &reqs {
                 let t = Traj1d::new(r.s0.x, r.v0.x, r.s1.x, r.limits).unwrap();
-                let mut h: u64 = 0;
-                for p in t.parts() {
-                    for v in [p.t_start, p.s, p.v, p.a] {
-                        h = (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
-                    }
-                }
-                println!("{:?} {h:016x}", t.total_time());
+                println!("{:?} {:016x}", t.total_time(), hash(t.parts()));
             }
         }
-        _ => panic!("mode: run, dump or dump1d"),
+        "time" => {
+            let (mut single, mut batch_ns) = (Vec::new(), Vec::new());
+            for _ in 0..9 {
+                let t0 = std::time::Instant::now();
+                for r in &batch {
+                    black_box(Traj2d::new(black_box(r.s0), r.v0, r.s1, r.limits)).ok();
+                }
+                single.push(t0.elapsed().as_secs_f64() * 1e9 / n as f64);
+                let t0 = std::time::Instant::now();
+                for (c, o) in batch.chunks(64).zip(batched.chunks_mut(64)) {
+                    run_2d_batched(c, o);
+                }
+                batch_ns.push(t0.elapsed().as_secs_f64() * 1e9 / n as f64);
+            }
+            let median = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
+            println!(
+                "single {:.1} ns, batched {:.1} ns per trajectory (wall, median of 9)",
+                median(single),
+                median(batch_ns)
+            );
+        }
+        _ => panic!("mode: run, dump, dumpbatch, dump1d or time"),
     }
 }

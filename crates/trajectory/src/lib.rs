@@ -24,12 +24,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod batch;
 mod compose;
 mod error;
 mod one_d;
 mod orientation;
 mod two_d;
 
+pub use batch::{Request2d, LANES};
 pub use compose::Composed2d;
 pub use error::TrajError;
 pub use glam::DVec2;

@@ -98,24 +98,7 @@ impl Traj2d {
     ///
     /// Errors: an input NaN, infinite or beyond [`crate::MAX_MAGNITUDE`], or invalid limits.
     pub fn new(s0: DVec2, v0: DVec2, s1: DVec2, limits: Limits) -> Result<Self, TrajError> {
-        // One branch for the common case (NaN fails every comparison); the checks in order
-        // only to name the first bad value.
-        let m = MAX_MAGNITUDE;
-        let ok = (s0.x.abs() <= m)
-            & (s0.y.abs() <= m)
-            & (v0.x.abs() <= m)
-            & (v0.y.abs() <= m)
-            & (s1.x.abs() <= m)
-            & (s1.y.abs() <= m);
-        if !ok {
-            check_finite("s0.x", s0.x)?;
-            check_finite("s0.y", s0.y)?;
-            check_finite("v0.x", v0.x)?;
-            check_finite("v0.y", v0.y)?;
-            check_finite("s1.x", s1.x)?;
-            check_finite("s1.y", s1.y)?;
-        }
-        limits.validate()?;
+        check_inputs(s0, v0, s1, limits)?;
         let v0 = clamp_overspeed_2d(v0, limits.vmax);
         // Built in place in the result (no copy of the 280-byte trajectory).
         let mut out = Ok(Self::EMPTY);
@@ -140,13 +123,32 @@ impl Traj2d {
     pub(crate) fn generate_into(&mut self, s0: DVec2, v0: DVec2, s1: DVec2, vmax: f64, amax: f64) {
         let x = Axis::new(s0.x, v0.x, s1.x);
         let y = Axis::new(s0.y, v0.y, s1.y);
+        let tan = fast_tan(&x, &y, vmax, amax);
+        self.build_verified(tan, s0, v0, s1, vmax, amax);
+    }
+
+    /// Builds both axes for the fast search's `tan` (from [`fast_tan`] or its batched
+    /// twin), verifies the synchronization and that the root is the fastest, and redoes the
+    /// split with the verified search where either check fails.
+    #[inline(always)]
+    pub(crate) fn build_verified(
+        &mut self,
+        tan: f64,
+        s0: DVec2,
+        v0: DVec2,
+        s1: DVec2,
+        vmax: f64,
+        amax: f64,
+    ) {
         let t = self;
-        t.tan = fast_tan(&x, &y, vmax, amax);
+        t.tan = tan;
         let (c, s) = t.build(s0, v0, s1, vmax, amax);
         if t.tan > 0.0 && t.tan < f64::INFINITY {
             // The fast search takes its last Newton step unverified and assumes a single
             // root; the axes just built verify both. (Degenerate splits, 0 or inf, are exact
             // or unsynchronizable by design.)
+            let x = Axis::new(s0.x, v0.x, s1.x);
+            let y = Axis::new(s0.y, v0.y, s1.y);
             let (tx, ty) = (t.x.total_time(), t.y.total_time());
             let err = (tx - ty).abs();
             let synced = err <= SYNC_CHECK;
@@ -261,6 +263,35 @@ pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
     v0
 }
 
+/// The input checks of [`Traj2d::new`]: every coordinate finite and within
+/// [`MAX_MAGNITUDE`], valid limits.
+#[inline]
+pub(crate) fn check_inputs(
+    s0: DVec2,
+    v0: DVec2,
+    s1: DVec2,
+    limits: Limits,
+) -> Result<(), TrajError> {
+    // One branch for the common case (NaN fails every comparison); the checks in order
+    // only to name the first bad value.
+    let m = MAX_MAGNITUDE;
+    let ok = (s0.x.abs() <= m)
+        & (s0.y.abs() <= m)
+        & (v0.x.abs() <= m)
+        & (v0.y.abs() <= m)
+        & (s1.x.abs() <= m)
+        & (s1.y.abs() <= m);
+    if !ok {
+        check_finite("s0.x", s0.x)?;
+        check_finite("s0.y", s0.y)?;
+        check_finite("v0.x", v0.x)?;
+        check_finite("v0.y", v0.y)?;
+        check_finite("s1.x", s1.x)?;
+        check_finite("s1.y", s1.y)?;
+    }
+    limits.validate()
+}
+
 /// Smallest share of the limits an axis gets (keeps the 1D limits > 0).
 const MIN_SHARE: f64 = 1e-12;
 const MAX_INV_SHARE: f64 = 1.0 / MIN_SHARE;
@@ -317,7 +348,7 @@ fn shares_and_inverses(tan: f64) -> (f64, f64, f64, f64) {
 
 /// One evaluation of both axis times at `tan alpha`.
 #[derive(Debug, Clone, Copy)]
-struct Eval {
+pub(crate) struct Eval {
     tan: f64,
     tx: f64,
     ty: f64,
@@ -340,15 +371,16 @@ impl Eval {
 }
 
 /// The synchronization problem of one 2D trajectory.
-struct Sync {
-    x: Axis,
-    y: Axis,
-    l: InvLimits,
+#[derive(Clone, Copy)]
+pub(crate) struct Sync {
+    pub x: Axis,
+    pub y: Axis,
+    pub l: InvLimits,
 }
 
 impl Sync {
     #[inline(always)]
-    fn eval(&self, tan: f64) -> Eval {
+    pub(crate) fn eval(&self, tan: f64) -> Eval {
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
         let t2 = 1.0 + tan * tan;
         let r = libm::sqrt(t2);
@@ -390,47 +422,12 @@ impl Sync {
     /// evaluations that the verified search needs.
     #[inline(always)]
     fn solve_fast(&self, guess: f64) -> f64 {
-        let (mut lo, mut hi) = (TAN_MIN, TAN_MAX);
-        let mut tan = if guess > lo && guess < hi {
-            guess
-        } else {
-            libm::sqrt(lo * hi)
-        };
-        // The evaluation with the smallest |f| so far (the first one to begin with).
-        let (mut best_f, mut best_tan) = (f64::INFINITY, tan);
-        let mut f_old = f64::INFINITY;
-        for it in 0..MAX_ITER {
-            let e = self.eval(tan);
-            let f = e.f();
-            let f_abs = f.abs();
-            if it == 0 || f_abs < best_f {
-                best_f = f_abs;
-                best_tan = tan;
-            }
-            if f_abs <= SYNC_TOL {
+        let mut search = FastSearch::new(guess);
+        loop {
+            if let Some(tan) = search.step(&self.eval(search.tan)) {
                 return tan;
             }
-            if f < 0.0 {
-                lo = tan;
-            } else {
-                hi = tan;
-            }
-            if hi - lo <= TAN_REL * hi {
-                break;
-            }
-            let newton = tan * exp_step(e.nz, e.nd);
-            let newton_ok = newton > lo && newton < hi && f_abs <= 0.5 * f_old;
-            if newton_ok && f_abs <= SYNC_ACCEPT {
-                return newton;
-            }
-            f_old = f_abs;
-            tan = if newton_ok {
-                newton
-            } else {
-                libm::sqrt(lo * hi)
-            };
         }
-        best_tan
     }
 
     /// The root of the time difference for `tan alpha` in `[lo, hi]`, where it is monotone
@@ -614,6 +611,82 @@ impl Sync {
     }
 }
 
+/// The state of the fast search ([`Sync::solve_fast`]) between two evaluations, so that
+/// [`Traj2d::new_batch`] can run several searches in lockstep with the same iterates.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FastSearch {
+    /// The next `tan alpha` to evaluate.
+    pub tan: f64,
+    lo: f64,
+    hi: f64,
+    /// The evaluation with the smallest |f| so far (the first one to begin with).
+    best_f: f64,
+    best_tan: f64,
+    f_old: f64,
+    evals: usize,
+}
+
+impl FastSearch {
+    /// Starts at `guess`, or the geometric middle of `[TAN_MIN, TAN_MAX]` outside it.
+    #[inline(always)]
+    pub(crate) fn new(guess: f64) -> Self {
+        let (lo, hi) = (TAN_MIN, TAN_MAX);
+        let tan = if guess > lo && guess < hi {
+            guess
+        } else {
+            libm::sqrt(lo * hi)
+        };
+        FastSearch {
+            tan,
+            lo,
+            hi,
+            best_f: f64::INFINITY,
+            best_tan: tan,
+            f_old: f64::INFINITY,
+            evals: 0,
+        }
+    }
+
+    /// Takes the evaluation `e` at `self.tan`: the result once the search stops, else
+    /// `None` with the next `tan` to evaluate. Stops after [`MAX_ITER`] evaluations at the
+    /// latest.
+    #[inline(always)]
+    pub(crate) fn step(&mut self, e: &Eval) -> Option<f64> {
+        let tan = self.tan;
+        let f = e.f();
+        let f_abs = f.abs();
+        if self.evals == 0 || f_abs < self.best_f {
+            self.best_f = f_abs;
+            self.best_tan = tan;
+        }
+        if f_abs <= SYNC_TOL {
+            return Some(tan);
+        }
+        if f < 0.0 {
+            self.lo = tan;
+        } else {
+            self.hi = tan;
+        }
+        let (lo, hi) = (self.lo, self.hi);
+        if hi - lo <= TAN_REL * hi {
+            return Some(self.best_tan);
+        }
+        let newton = tan * exp_step(e.nz, e.nd);
+        let newton_ok = newton > lo && newton < hi && f_abs <= 0.5 * self.f_old;
+        if newton_ok && f_abs <= SYNC_ACCEPT {
+            return Some(newton);
+        }
+        self.f_old = f_abs;
+        self.tan = if newton_ok {
+            newton
+        } else {
+            libm::sqrt(lo * hi)
+        };
+        self.evals += 1;
+        (self.evals >= MAX_ITER).then_some(self.best_tan)
+    }
+}
+
 /// `exp(dz)` for a Newton step `dz = nz / nd` in `ln tan alpha`: the fourth power of the
 /// (2, 2) Pade approximant at `dz / 4` (relative error about 1e-7 dz^5, so the iteration
 /// stays quadratic near the root), positive and increasing for `dz` clamped to [-12, 12].
@@ -672,7 +745,7 @@ fn tan_of_sin(k: f64) -> f64 {
 /// term neglected) and exact for rest to rest, refined by Newton steps on the model with
 /// that term; else from the distances including braking.
 #[inline]
-fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
+pub(crate) fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
     let (ax, ay) = (
         x.d * l.inv_vmax - x.u * l.inv_amax,
         y.d * l.inv_vmax - y.u * l.inv_amax,

@@ -2,7 +2,9 @@
 //! no allocation while they run. (The crate has no `alloc` dependency at all; this checks
 //! the std build too.)
 
-use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d, TrajOrientation};
+use sslplan_trajectory::{
+    Composed2d, DVec2, Limits, Request2d, Traj1d, Traj2d, TrajError, TrajOrientation,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -73,6 +75,34 @@ fn hot_paths_allocate_nothing() {
         }
     });
     assert_eq!(n, 0, "{n} allocations on the hot paths");
+    // The batched path, into a buffer the caller owns (a bad request among them).
+    let mut reqs: Vec<Request2d> = cases
+        .iter()
+        .map(|&(s0, v0, s1)| Request2d {
+            s0,
+            v0,
+            s1,
+            limits: l,
+        })
+        .collect();
+    reqs.push(Request2d {
+        s0: DVec2::NAN,
+        ..reqs[1]
+    });
+    let mut out = vec![
+        Err(TrajError::NonFinite {
+            name: "",
+            value: 0.0
+        });
+        reqs.len()
+    ];
+    let n = allocations(|| {
+        for _ in 0..100 {
+            std::hint::black_box(Traj2d::new_batch(&reqs, &mut out));
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in the batched path");
+    assert!(out[..cases.len()].iter().all(Result::is_ok) && out[cases.len()].is_err());
     // The counter works: a Vec allocates.
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))) > 0);
 }

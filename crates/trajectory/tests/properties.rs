@@ -126,37 +126,9 @@ fn check_1d_rel(
 }
 
 /// The 2D reference: plain 60-step bisection over alpha in [0, pi/2] on the time difference
-/// of the two axes, each a 1D trajectory with its share of the limits.
+/// of the two axes, each a 1D trajectory with its share of the limits (the shared baseline).
 fn bisection_2d(s0: DVec2, v0: DVec2, s1: DVec2, l: Limits) -> f64 {
-    let axis = |s0: f64, v0: f64, s1: f64, share: f64| {
-        let share = share.max(1e-12);
-        Traj1d::new_unclamped(
-            s0,
-            v0,
-            s1,
-            Limits::new(l.vmax * share, l.amax * share).unwrap(),
-        )
-        .unwrap()
-        .total_time()
-    };
-    let times = |alpha: f64| {
-        (
-            axis(s0.x, v0.x, s1.x, alpha.cos()),
-            axis(s0.y, v0.y, s1.y, alpha.sin()),
-        )
-    };
-    let (mut lo, mut hi) = (0.0, FRAC_PI_2);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        let (tx, ty) = times(mid);
-        if tx - ty > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let (tx, ty) = times(0.5 * (lo + hi));
-    tx.max(ty)
+    sslplan_traj_testkit::bisection_total_time(s0, v0, s1, l).unwrap()
 }
 
 /// The fastest synchronized split by brute force: the time difference on a dense grid of
