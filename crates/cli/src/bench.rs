@@ -54,8 +54,11 @@ struct Report {
     clock: &'static str,
     ns_per_1d: f64,
     ns_per_2d: f64,
-    /// 2D generation by `Traj2d::new_batch` (the single call above is its baseline).
+    /// 2D generation by `Traj2d::new_batch` in batches of 64 (the single call above is
+    /// its baseline).
     ns_per_2d_batched: f64,
+    /// Requests whose batched trajectory differs from the single call's in any bit (0).
+    batched_mismatches: usize,
     trajectories_per_second: f64,
     ns_per_sample: f64,
     ns_per_composition: f64,
@@ -280,6 +283,15 @@ fn traj(a: TrajArgs) -> Result<()> {
                 max_sync_error_s.max((t.x().total_time() - t.y().total_time()).abs());
         }
     }
+    let mut batched_mismatches = 0;
+    let mut out = batch_out.clone();
+    for chunk in batch.chunks(BATCH) {
+        Traj2d::new_batch(chunk, &mut out);
+        for (r, o) in chunk.iter().zip(&out) {
+            let single = Traj2d::new(r.s0, r.v0, r.s1, r.limits);
+            batched_mismatches += usize::from(o.as_ref().ok() != single.as_ref().ok());
+        }
+    }
     let mut max_excess_over_bisection_s = f64::NEG_INFINITY;
     for r in &reqs[..nb] {
         let t = Traj2d::new(r.s0, r.v0, r.s1, limits)?;
@@ -297,6 +309,7 @@ fn traj(a: TrajArgs) -> Result<()> {
         ns_per_1d,
         ns_per_2d,
         ns_per_2d_batched,
+        batched_mismatches,
         trajectories_per_second: 1e9 / ns_per_2d,
         ns_per_sample,
         ns_per_composition,
@@ -320,9 +333,10 @@ fn traj(a: TrajArgs) -> Result<()> {
             report.ns_per_2d, report.trajectories_per_second
         );
         println!(
-            "  2D generation, batched   {:8.1} ns   ({:.2}x the single call's speed)",
+            "  2D generation, batched   {:8.1} ns   ({:.2}x the single call's speed; {} differ)",
             report.ns_per_2d_batched,
-            report.ns_per_2d / report.ns_per_2d_batched
+            report.ns_per_2d / report.ns_per_2d_batched,
+            report.batched_mismatches
         );
         println!(
             "  2D by 60-step bisection  {:8.1} ns   (baseline, first {} requests; {:.1}x slower)",

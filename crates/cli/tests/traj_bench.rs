@@ -19,6 +19,7 @@ fn bench_traj_json_has_the_figures() {
     for key in [
         "ns_per_1d",
         "ns_per_2d",
+        "ns_per_2d_batched",
         "ns_per_sample",
         "ns_per_composition",
         "ns_per_2d_bisection",
@@ -35,6 +36,8 @@ fn bench_traj_json_has_the_figures() {
     // The accuracy figures are deterministic: synchronized, never slower than bisection.
     assert!(v["max_sync_error_s"].as_f64().unwrap() <= 1e-6);
     assert!(v["max_excess_over_bisection_s"].as_f64().unwrap() <= 1e-6);
+    // The batched path gives the single calls' trajectories, bit for bit.
+    assert_eq!(v["batched_mismatches"], 0);
 }
 
 #[test]
