@@ -53,6 +53,16 @@ fn same(a: &Result<Traj2d, TrajError>, b: &Result<Traj2d, TrajError>) -> bool {
     }
 }
 
+/// `cases` per property, unless `PROPTEST_CASES` asks for another number (longer runs).
+fn config(cases: u32) -> ProptestConfig {
+    let base = ProptestConfig::default();
+    if std::env::var_os("PROPTEST_CASES").is_some() {
+        base
+    } else {
+        ProptestConfig { cases, ..base }
+    }
+}
+
 fn placeholder(n: usize) -> Vec<Result<Traj2d, TrajError>> {
     vec![
         Err(TrajError::NonFinite {
@@ -64,7 +74,7 @@ fn placeholder(n: usize) -> Vec<Result<Traj2d, TrajError>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(config(256))]
 
     /// Every request of a batch gets exactly the single call's result, whatever its lane
     /// neighbours are; and no synchronized trajectory is slower than the bisection's.
