@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod compact;
+mod batch;
 mod compose;
 mod error;
 mod one_d;
@@ -32,6 +33,7 @@ mod orientation;
 mod two_d;
 
 pub use compact::Compact;
+pub use batch::{Request2d, LANES};
 pub use compose::Composed2d;
 pub use error::TrajError;
 pub use glam::DVec2;
