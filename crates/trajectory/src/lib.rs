@@ -24,16 +24,16 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-mod compact;
 mod batch;
+mod compact;
 mod compose;
 mod error;
 mod one_d;
 mod orientation;
 mod two_d;
 
-pub use compact::Compact;
 pub use batch::{Request2d, LANES};
+pub use compact::Compact;
 pub use compose::Composed2d;
 pub use error::TrajError;
 pub use glam::DVec2;
