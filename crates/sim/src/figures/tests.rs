@@ -37,14 +37,14 @@ fn figure3_selected_destination_is_on_a_drawn_trajectory_and_dest_in_frame() {
         .fold(f64::INFINITY, f64::min);
     assert!(nearest < 0.01, "{nearest} m from the nearest drawn point");
     assert!((driven[0] - res.start_pos).length() < 1e-9);
-    let view = figure3_view(res.start_pos, res.dest, &config.planner);
+    let view = figure3_view(res.start_pos, res.dest, &config.team.planner);
     assert!(view.grown(-0.3).contains(res.dest), "{view:?} {}", res.dest);
     assert!(view.contains(idest) && view.contains(res.start_pos));
 
     let d = scratch("fig3");
     let f = d.join("fig3.png");
     let limits = scenario::DEFAULT_LIMITS;
-    figure3(&f, &sim, &res, &cands, &set, limits, &config.planner).unwrap();
+    figure3(&f, &sim, &res, &cands, &set, limits, &config.team.planner).unwrap();
     let png = decode(&f);
     let px = 1000.0 / view.size().max_element();
     let canvas = Canvas::new(view, px.min(110.0), 240).unwrap();
