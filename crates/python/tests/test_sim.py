@@ -56,7 +56,7 @@ def test_bad_sim_input():
         sslplan.Sim(SCENARIO).set_destination(0, (0, 0), team="blue")
     with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
         sslplan.Sim(SCENARIO, colour=1)
-    with pytest.raises(ValueError, match="--noise-pos must be a finite number >= 0"):
+    with pytest.raises(ValueError, match="--noise-pos must be a number in"):
         sslplan.Sim(SCENARIO, noise_pos=-1.0)
     with pytest.raises(TypeError):
         sslplan.Sim(SCENARIO).step("many")

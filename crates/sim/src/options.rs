@@ -8,6 +8,7 @@ use crate::scenario::{self, Scenario};
 use crate::sim::{Noise, RunResult};
 use crate::{ScenarioFile, SimConfig};
 use sslplan_planner::{PlannerParams, Sampling, TeamModel};
+use sslplan_trajectory::Compact;
 use std::io::Write;
 
 /// Makes the scenario of one run from its seed.
@@ -150,14 +151,73 @@ fn invalid(msg: String) -> OptionsError {
     OptionsError::Invalid(msg)
 }
 
-fn check_non_negative(name: &str, v: f64) -> Result<(), OptionsError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(format!(
-            "{name} must be a finite number >= 0, got {v}"
-        )))
+/// Longest `--time-limit` (s), as for scenario files.
+const MAX_TIME_LIMIT_S: f64 = 3600.0;
+/// Most worker threads.
+const MAX_THREADS: usize = 256;
+
+/// Upper bounds of the numeric flags: far beyond anything physical (SSL-Vision's position
+/// noise is a few mm, so 0.1 m is a stress test already; SSL robots accelerate at a few
+/// m/s^2), so a unit error or a typo is rejected before anything runs instead of blowing up
+/// the planner's work (1 m of noise made single planning calls search 10,000 trajectories).
+/// (flag, value, lowest, highest, unit)
+fn flag_bounds(o: &EvalOptions) -> [(&'static str, Option<f64>, f64, f64, &'static str); 8] {
+    use crate::bounds::MAX_ROBOT_ACC;
+    [
+        ("--noise-pos", Some(o.noise_pos), 0.0, 0.1, "m"),
+        ("--noise-vel", Some(o.noise_vel), 0.0, 1.0, "m/s"),
+        (
+            "--opponent-acc",
+            o.opponent_acc,
+            0.0,
+            MAX_ROBOT_ACC,
+            "m/s^2",
+        ),
+        ("--opponent-horizon", o.opponent_horizon, 0.0, 5.0, "s"),
+        (
+            "--opponent-moving-horizon",
+            o.opponent_moving_horizon,
+            0.0,
+            5.0,
+            "s",
+        ),
+        (
+            "--opponent-speed-margin",
+            o.opponent_speed_margin,
+            0.0,
+            1.0,
+            "m per m/s",
+        ),
+        ("--own-margin", o.own_margin, 0.0, 0.5, "m"),
+        ("--time-limit", o.time_limit, 0.0, MAX_TIME_LIMIT_S, "s"),
+    ]
+}
+
+/// Checks every numeric flag against [`flag_bounds`] (`--time-limit` must be above 0).
+fn check_flags(o: &EvalOptions) -> Result<(), OptionsError> {
+    for (name, value, lo, hi, unit) in flag_bounds(o) {
+        let Some(v) = value else { continue };
+        let above_lo = if name == "--time-limit" {
+            v > lo
+        } else {
+            v >= lo
+        };
+        if !(v.is_finite() && above_lo && v <= hi) {
+            let low = if name == "--time-limit" { "(0" } else { "[0" };
+            return Err(invalid(format!(
+                "{name} must be a number in {low}, {hi}] {unit}, got {}",
+                Compact(v)
+            )));
+        }
     }
+    if let Some(t) = o.threads {
+        if t > MAX_THREADS {
+            return Err(invalid(format!(
+                "--threads must be at most {MAX_THREADS}, got {t}"
+            )));
+        }
+    }
+    Ok(())
 }
 
 impl EvalOptions {
@@ -174,28 +234,9 @@ impl EvalOptions {
         if threads == 0 {
             return Err(invalid("--threads must be at least 1".into()));
         }
-        check_non_negative("--noise-pos", self.noise_pos)?;
-        check_non_negative("--noise-vel", self.noise_vel)?;
-        for (n, v) in [
-            ("--opponent-acc", self.opponent_acc),
-            ("--opponent-horizon", self.opponent_horizon),
-            ("--opponent-moving-horizon", self.opponent_moving_horizon),
-            ("--opponent-speed-margin", self.opponent_speed_margin),
-            ("--own-margin", self.own_margin),
-        ] {
-            if let Some(v) = v {
-                check_non_negative(n, v)?;
-            }
-        }
+        check_flags(self)?;
         let config = self.config()?;
         let time_limit = self.time_limit;
-        if let Some(t) = time_limit {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(invalid(format!(
-                    "--time-limit must be a finite number > 0, got {t}"
-                )));
-            }
-        }
         let make = Box::new(move |seed: u64| {
             let mut s = make(seed);
             if let Some(t) = time_limit {
