@@ -65,18 +65,26 @@ fn figure5_caption_matches_the_drawn_path() {
     let path = &run.paths[0];
     let x = sslplan_world::constellation::WALL_X;
     let lowest = sslplan_world::constellation::WALL_Y0;
-    let y = crossing_y(path, x).expect("robot 0 passes the wall");
     let caption = wall_caption(&s, path);
-    // The drawn path, read independently: the point nearest to the wall's line.
-    let near = path
-        .iter()
-        .min_by(|a, b| (a.x - x).abs().total_cmp(&(b.x - x).abs()))
-        .unwrap();
-    assert!((near.y - y).abs() < 0.1, "{near} vs crossing at {y}");
-    if near.y < lowest {
-        assert!(caption.contains("below the wall's lower end"), "{caption}");
-    } else {
-        assert!(!caption.contains("below"), "{caption}");
+    match crossing_y(path, x) {
+        None => {
+            // The drawn path, read independently: it stays on the start's side of the wall.
+            assert!(path.iter().all(|p| p.x < x), "a path that crosses x = {x}");
+            assert!(caption.contains("does not pass"), "{caption}");
+        }
+        Some(y) => {
+            // The point of the drawn path nearest to the wall's line.
+            let near = path
+                .iter()
+                .min_by(|a, b| (a.x - x).abs().total_cmp(&(b.x - x).abs()))
+                .unwrap();
+            assert!((near.y - y).abs() < 0.1, "{near} vs crossing at {y}");
+            if near.y < lowest {
+                assert!(caption.contains("below the wall's lower end"), "{caption}");
+            } else {
+                assert!(!caption.contains("below"), "{caption}");
+            }
+        }
     }
     assert!(!caption.contains("the only gap"), "{caption}");
 
