@@ -3,7 +3,7 @@
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use sslplan_planner::{PlannerParams, Sampling};
-use sslplan_sim::eval::{evaluate, Evaluation, Summary};
+use sslplan_sim::eval::{evaluate_observed, Evaluation, Observed, Summary};
 use sslplan_sim::scenario::{self, Scenario};
 use sslplan_sim::sim::Noise;
 use sslplan_sim::{ScenarioFile, SimConfig};
@@ -83,6 +83,10 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Watch the runs in the browser as they are computed (`sslplan view`'s page), on this
+    /// address (default 127.0.0.1:8080); the view stays open after the evaluation.
+    #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
+    pub view: Option<std::net::SocketAddr>,
 }
 
 /// What the paper (and the issue, for the paper's implementation on this machine) reports.
@@ -389,13 +393,23 @@ pub fn run(args: Args) -> Result<()> {
         seed: args.seed,
         config,
     };
+    let view = match args.view {
+        Some(addr) => Some(crate::view::EvalView::start(addr, ev.config.dt)?),
+        None => None,
+    };
+    let observe = |run: usize, what: Observed<'_, '_>| {
+        if let Some(v) = &view {
+            v.observe(run, what);
+        }
+    };
     let tick = || bar.inc(1);
     let (summary, results) = pool.install(|| {
-        evaluate(
+        evaluate_observed(
             &ev,
             threads,
             trace_file.as_mut().map(|f| f as &mut (dyn Write + Send)),
             &tick,
+            view.is_some().then_some(&observe as sslplan_sim::eval::Observer<'_>),
         )
     })?;
     bar.finish_and_clear();
@@ -410,6 +424,9 @@ pub fn run(args: Args) -> Result<()> {
         for f in files {
             eprintln!("wrote {}", f.display());
         }
+    }
+    if let Some(v) = view {
+        v.linger();
     }
     Ok(())
 }

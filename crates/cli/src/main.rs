@@ -11,6 +11,7 @@ mod rate;
 mod run;
 mod serve;
 mod traj;
+mod view;
 
 /// sslplan: time-optimal trajectories, path planning, evaluation and pass rating for the
 /// RoboCup Small Size League.
@@ -37,6 +38,8 @@ enum Command {
     Evaluate(evaluate::Args),
     /// Rate pass targets of a situation (JSON), write ratings (JSON) and heatmaps (PNG).
     Rate(rate::Args),
+    /// Replay an `evaluate --trace` file in the browser (the live field view).
+    View(view::Args),
 }
 
 /// Runs the command; an error is printed as one clear message (with its causes), never as a
@@ -73,5 +76,6 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Run(a) => run::run(a),
         Command::Evaluate(a) => evaluate::run(a),
         Command::Rate(a) => rate::run(a),
+        Command::View(a) => view::run(a),
     }
 }

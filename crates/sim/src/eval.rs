@@ -3,9 +3,9 @@
 
 use crate::scenario::Scenario;
 use crate::sim::{RunResult, Sim, SimConfig, TickView};
+pub use crate::trace::trace_line;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fmt::Write as _;
 use std::io::Write;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -195,48 +195,48 @@ pub fn stalled(path: &[glam::DVec2], dest: glam::DVec2, reached: bool, dt: f64) 
     closest(window) > closest(before) - STALL_PROGRESS
 }
 
-/// Writes one trace line (the `--trace` format) for a tick of run `run`.
-pub fn trace_line(out: &mut String, run: usize, view: &TickView<'_>) {
-    let t = (view.t * 1e9).round() / 1e9;
-    let _ = write!(out, "{{\"run\":{run},\"t\":{t},\"robots\":[");
-    for (i, r) in view.robots.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(
-            out,
-            "{{\"id\":{},\"team\":\"{}\",\"pos\":[{},{}],\"vel\":[{},{}]}}",
-            r.id,
-            r.side.as_str(),
-            r.pos.x,
-            r.pos.y,
-            r.vel.x,
-            r.vel.y
-        );
-    }
-    match view.ball {
-        Some(b) => {
-            let _ = writeln!(out, "],\"ball\":{{\"pos\":[{},{}]}}}}", b.x, b.y);
-        }
-        None => {
-            let _ = writeln!(out, "],\"ball\":null}}");
-        }
-    }
+/// What an [`Observer`] is told about a run.
+#[derive(Debug, Clone, Copy)]
+pub enum Observed<'a, 'b> {
+    /// The run starts on this field.
+    Start(&'a sslplan_world::Field),
+    /// A tick (the start, then after every tick).
+    Tick(&'a TickView<'b>),
+    /// The run has ended.
+    Done,
 }
 
-/// Runs one scenario to the end; with `trace`, appends its trace lines.
+/// Watches the runs of an evaluation as they are computed (the live field view): called
+/// with the run number from the worker threads; it must not block for long.
+pub type Observer<'a> = &'a (dyn Fn(usize, Observed<'_, '_>) + Sync);
+
+/// Runs one scenario to the end; with `trace`, appends its trace lines; with `observe`,
+/// shows it every tick.
 pub fn run_one(
     scenario: &Scenario,
     config: SimConfig,
     seed: u64,
     run: usize,
-    trace: Option<&mut String>,
+    mut trace: Option<&mut String>,
+    observe: Option<Observer<'_>>,
 ) -> RunResult {
     let sim = Sim::new(scenario, config, seed);
-    match trace {
-        Some(out) => sim.run(|v| trace_line(out, run, v)),
-        None => sim.run(|_| {}),
+    let mut field = Some(scenario.field);
+    if let Some(o) = observe {
+        o(run, Observed::Start(&scenario.field));
     }
+    let res = sim.run(|v| {
+        if let Some(out) = trace.as_deref_mut() {
+            trace_line(out, run, v, field.take());
+        }
+        if let Some(o) = observe {
+            o(run, Observed::Tick(v));
+        }
+    });
+    if let Some(o) = observe {
+        o(run, Observed::Done);
+    }
+    res
 }
 
 /// What to evaluate.
@@ -285,6 +285,17 @@ pub fn evaluate(
     trace: Option<&mut (dyn Write + Send)>,
     progress: &(dyn Fn() + Sync),
 ) -> std::io::Result<(Summary, Vec<RunResult>)> {
+    evaluate_observed(ev, threads, trace, progress, None)
+}
+
+/// [`evaluate`], with every tick of every run shown to `observe` as it is computed.
+pub fn evaluate_observed(
+    ev: &Evaluation<'_>,
+    threads: usize,
+    trace: Option<&mut (dyn Write + Send)>,
+    progress: &(dyn Fn() + Sync),
+    observe: Option<Observer<'_>>,
+) -> std::io::Result<(Summary, Vec<RunResult>)> {
     let start = Instant::now();
     let want_trace = trace.is_some();
     let sink = trace.map(|out| {
@@ -307,6 +318,7 @@ pub fn evaluate(
                 seed,
                 r,
                 want_trace.then_some(&mut text),
+                observe,
             );
             if let Some(s) = &sink {
                 if let Ok(mut s) = s.lock() {

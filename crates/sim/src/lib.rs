@@ -14,3 +14,4 @@ pub use sim::{RunResult, Sim, SimConfig};
 pub mod eval;
 pub use eval::{evaluate, Evaluation, Summary};
 pub mod figures;
+pub mod trace;

@@ -181,6 +181,39 @@ pub struct TickView<'a> {
     pub robots: &'a [BodyState],
     /// Ball position (m), if there is a ball.
     pub ball: Option<DVec2>,
+    /// The plans made in the last tick, one per planner-controlled robot that planned
+    /// successfully (empty before the first tick).
+    pub plans: &'a [TickPlan],
+    /// Contacts that started in the last tick.
+    pub events: &'a [TickEvent],
+}
+
+/// One robot's plan of a tick, for traces and the field view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickPlan {
+    /// Index of the robot in [`TickView::robots`].
+    pub body: usize,
+    /// The destination asked for (m).
+    pub dest: DVec2,
+    /// The chosen trajectory's intermediate destination (m); `None` for the direct one.
+    pub intermediate_destination: Option<DVec2>,
+    /// The chosen trajectory, starting at the planning state (time 0 = the tick).
+    pub trajectory: Composed2d,
+    /// The planner's safety verdict.
+    pub safety: Safety,
+    /// Planning time of the call (ms, monotonic clock).
+    pub planning_ms: f64,
+}
+
+/// A contact between two robots that started in a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickEvent {
+    /// Indices of the two robots in [`TickView::robots`].
+    pub bodies: (usize, usize),
+    /// Where (m): the middle between the two centers.
+    pub pos: DVec2,
+    /// Whether the contact is a bot crash ([`CRASH_SPEED`]).
+    pub crash: bool,
 }
 
 /// The outcome of one run.
@@ -234,6 +267,8 @@ pub struct Sim {
     events: Events,
     paths: Vec<Vec<DVec2>>,
     obstacles: ObstacleSet,
+    tick_plans: Vec<TickPlan>,
+    tick_events: Vec<TickEvent>,
 }
 
 impl Clone for Sim {
@@ -255,6 +290,8 @@ impl Clone for Sim {
             paths: self.paths.clone(),
             // A scratch buffer, rebuilt every tick.
             obstacles: ObstacleSet::with_capacity(self.bodies.len() + 4),
+            tick_plans: self.tick_plans.clone(),
+            tick_events: self.tick_events.clone(),
         }
     }
 }
@@ -327,6 +364,8 @@ impl Sim {
             events: Events::default(),
             paths,
             obstacles: ObstacleSet::with_capacity(n + 4),
+            tick_plans: Vec::with_capacity(n),
+            tick_events: Vec::new(),
         }
     }
 
@@ -365,6 +404,8 @@ impl Sim {
             t: self.t,
             robots: &self.bodies,
             ball: self.ball_pos(),
+            plans: &self.tick_plans,
+            events: &self.tick_events,
         }
     }
 
@@ -479,6 +520,7 @@ impl Sim {
         }
         // 2. Planner-controlled robots follow their trajectories.
         let apply_safety = self.config.apply_safety;
+        self.tick_plans.clear();
         for (k, res, ms, cpu_ms, slow_ok) in outcomes {
             let c = &mut self.controllers[k];
             self.calls.planning_ms.push(ms);
@@ -502,6 +544,14 @@ impl Sim {
                     if matches!(r.safety, Safety::ReduceSpeed { .. }) && !slow_ok {
                         r.safety = Safety::Free;
                     }
+                    self.tick_plans.push(TickPlan {
+                        body: c.body,
+                        dest: c.dest,
+                        intermediate_destination: r.intermediate_destination,
+                        trajectory: r.trajectory,
+                        safety: r.safety,
+                        planning_ms: ms,
+                    });
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
                         // The command reaches the robot a tick late: this tick it still
@@ -588,6 +638,7 @@ impl Sim {
 
     fn detect_events(&mut self) {
         let n = self.bodies.len();
+        self.tick_events.clear();
         for i in 0..n {
             for j in (i + 1)..n {
                 let (a, b) = (&self.bodies[i], &self.bodies[j]);
@@ -598,9 +649,15 @@ impl Sim {
                 let was = self.contact[i * n + j];
                 if overlap && !was {
                     self.events.contacts += 1;
-                    if (a.vel - b.vel).length() > CRASH_SPEED {
+                    let crash = (a.vel - b.vel).length() > CRASH_SPEED;
+                    if crash {
                         self.events.bot_crashes += 1;
                     }
+                    self.tick_events.push(TickEvent {
+                        bodies: (i, j),
+                        pos: 0.5 * (a.pos + b.pos),
+                        crash,
+                    });
                 }
                 self.contact[i * n + j] = overlap;
             }

@@ -1,0 +1,151 @@
+//! `sslplan view TRACE.jsonl`: replays an `sslplan evaluate --trace` file in the browser;
+//! and the `--view [ADDR]` option of other commands, which starts the same server.
+
+use anyhow::{bail, Context, Result};
+use sslplan_sim::trace::read_trace;
+use sslplan_view::frame::{Hello, Message, FORMAT_VERSION};
+use sslplan_view::{replay, server, ViewServer};
+use sslplan_world::{Division, Field};
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+/// Most trace lines a replay loads (a `rows` run of 20 s has 2001).
+const MAX_TRACE_LINES: usize = 2_000_000;
+
+/// Arguments of `sslplan view`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The trace to replay (JSON lines of `sslplan evaluate --trace`).
+    pub trace: PathBuf,
+    /// Address to serve the page on; beyond loopback only when asked (with a warning).
+    #[arg(long, default_value = server::DEFAULT_LISTEN)]
+    pub listen: SocketAddr,
+    /// Field drawn for traces that do not name theirs (version 1): division-a or division-b.
+    #[arg(long, default_value = "division-a")]
+    pub field: String,
+}
+
+/// Starts the view server on `listen` for `hello`, printing where to open it.
+pub fn start(listen: SocketAddr, hello: Message) -> Result<ViewServer> {
+    if server::is_public(&listen) {
+        eprintln!(
+            "sslplan: warning: the view on {listen} is reachable from other machines \
+             (it has no authentication); use 127.0.0.1 to keep it local"
+        );
+    }
+    let view = ViewServer::start(listen, hello)?;
+    eprintln!("sslplan: field view at http://{}/", view.addr);
+    Ok(view)
+}
+
+/// The hello of a live source.
+pub fn live_hello(source: &str) -> Message {
+    Message::Hello(Hello {
+        version: FORMAT_VERSION,
+        source: source.into(),
+        timeline: None,
+    })
+}
+
+/// Runs `sslplan view`.
+pub fn run(args: Args) -> Result<()> {
+    let field = match args.field.as_str() {
+        "division-a" => Field::of(Division::DivisionA),
+        "division-b" => Field::of(Division::DivisionB),
+        other => bail!("--field must be division-a or division-b, got {other}"),
+    };
+    let file = std::fs::File::open(&args.trace)
+        .with_context(|| format!("cannot open trace {}", args.trace.display()))?;
+    let lines = read_trace(std::io::BufReader::new(file), MAX_TRACE_LINES)
+        .with_context(|| format!("cannot load trace {}", args.trace.display()))?;
+    if lines.is_empty() {
+        bail!("trace {} has no lines", args.trace.display());
+    }
+    eprintln!(
+        "sslplan: replaying {} ({} lines)",
+        args.trace.display(),
+        lines.len()
+    );
+    let view = start(args.listen, replay::hello(&lines))?;
+    replay::play(&lines, &view.sink, &view.controls, field);
+    Ok(())
+}
+
+/// `evaluate --view`: shows one run at a time as it is computed; the first run to start
+/// while none is shown is the one shown, to its end.
+pub struct EvalView {
+    sink: sslplan_view::FrameSink,
+    server: std::sync::Mutex<ViewServer>,
+    viewed: std::sync::atomic::AtomicUsize,
+    index: std::sync::atomic::AtomicUsize,
+    last: std::sync::Mutex<std::time::Instant>,
+    dt: f64,
+}
+
+const NONE: usize = usize::MAX;
+
+impl EvalView {
+    /// Starts the server on `listen` for an evaluation ticking every `dt` seconds.
+    pub fn start(listen: SocketAddr, dt: f64) -> Result<EvalView> {
+        let server = start(listen, live_hello("evaluate"))?;
+        Ok(EvalView {
+            sink: server.sink.clone(),
+            server: std::sync::Mutex::new(server),
+            viewed: NONE.into(),
+            index: 0.into(),
+            last: std::sync::Mutex::new(std::time::Instant::now()),
+            dt,
+        })
+    }
+
+    /// The observer of `sslplan_sim::eval::evaluate_observed`.
+    pub fn observe(&self, run: usize, what: sslplan_sim::eval::Observed<'_, '_>) {
+        use sslplan_sim::eval::Observed;
+        use std::sync::atomic::Ordering::SeqCst;
+        let sink = &self.sink;
+        match what {
+            Observed::Start(field) => {
+                if self.viewed.compare_exchange(NONE, run, SeqCst, SeqCst).is_ok() {
+                    sink.set_field(*field);
+                }
+            }
+            Observed::Tick(v) if self.viewed.load(SeqCst) == run => {
+                let realtime = sink.realtime();
+                // As fast as computed, frames are built at most twice the send rate (and
+                // whenever a contact happens, so that none is lost).
+                let due = {
+                    let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+                    let due = realtime
+                        || !v.events.is_empty()
+                        || last.elapsed().as_secs_f64() >= 0.5 / sslplan_view::hub::SEND_RATE_HZ;
+                    if due {
+                        *last = std::time::Instant::now();
+                    }
+                    due
+                };
+                if due {
+                    let line = sslplan_sim::trace::TraceLine::of(run, v, None);
+                    let i = self.index.fetch_add(1, SeqCst);
+                    sink.publish(sslplan_view::convert::frame_of(&line, i));
+                }
+                if realtime {
+                    std::thread::sleep(std::time::Duration::from_secs_f64(self.dt));
+                }
+            }
+            Observed::Tick(_) => {}
+            Observed::Done => {
+                let _ = self.viewed.compare_exchange(run, NONE, SeqCst, SeqCst);
+            }
+        }
+    }
+
+    /// Keeps serving until the process is interrupted.
+    pub fn linger(self) {
+        let server = self.server.into_inner().unwrap_or_else(|e| e.into_inner());
+        eprintln!(
+            "sslplan: evaluation done; the view stays at http://{}/ (Ctrl-C to end)",
+            server.addr
+        );
+        server.wait();
+    }
+}

@@ -1,0 +1,196 @@
+//! The stream's format: every message the server sends to the page, and every control the
+//! page sends back, as JSON. This module is the one definition of it; the page reads the
+//! same keys (`static/view.js`).
+//!
+//! Units are SI (m, s, rad, m/s); the field center is the origin, x along the length. The
+//! numbers are rounded to what a person can see (positions to 1 mm, velocities to 1 cm/s,
+//! trajectory points to 1 cm) so that a frame of 32 robots with their plans stays small.
+
+use serde::{Deserialize, Serialize};
+use sslplan_passing::Score;
+use sslplan_world::{Field, Team};
+
+/// The version of this format, sent in [`Hello`].
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A message from the server to the page. JSON objects tagged by `"type"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Message {
+    /// The first message on a connection.
+    Hello(Hello),
+    /// The field geometry; sent after [`Message::Hello`] and whenever it changes.
+    Field(Field),
+    /// One picture of the world.
+    Frame(Frame),
+    /// Pass ratings of the current frame on a coarse grid (when the layer is on).
+    Heatmap(Heatmap),
+}
+
+/// What the page is connected to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Hello {
+    /// [`FORMAT_VERSION`].
+    pub version: u32,
+    /// Where frames come from: `"replay"` (a trace file), `"evaluate"`, `"run"`, `"sim"`.
+    pub source: String,
+    /// A replay's timeline; `None` for live sources.
+    pub timeline: Option<Timeline>,
+}
+
+/// The frames a replay can show, for the scrub bar.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Timeline {
+    /// Number of frames (trace lines); [`Frame::index`] runs from 0 to `frames - 1`.
+    pub frames: usize,
+    /// Every run: its number and its first frame index.
+    pub runs: Vec<(usize, usize)>,
+}
+
+/// One picture of the world at a time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Position in a replay's timeline; for live sources a counter.
+    pub index: usize,
+    /// Run number (evaluations and traces; 0 otherwise).
+    pub run: usize,
+    /// Time (s): simulated time of the run, or time since the start of a live source.
+    pub t: f64,
+    /// Every robot seen.
+    pub robots: Vec<RobotFrame>,
+    /// Ball position (m), if there is a ball.
+    pub ball: Option<[f64; 2]>,
+    /// Contacts and bot crashes since the previous frame sent.
+    pub events: Vec<EventFrame>,
+    /// The replay is playing (`false`: paused); live sources always play.
+    pub playing: bool,
+    /// Replay speed (1 = real time).
+    pub speed: f64,
+}
+
+/// A robot in a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotFrame {
+    /// Team colour.
+    pub team: Team,
+    /// Robot id.
+    pub id: u32,
+    /// Position (m).
+    pub pos: [f64; 2],
+    /// Orientation (rad, counter-clockwise from +x).
+    pub o: f64,
+    /// Velocity (m/s).
+    pub vel: [f64; 2],
+    /// What its planner decided in this frame, for planner-controlled robots.
+    pub plan: Option<PlanFrame>,
+}
+
+/// A robot's plan in a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanFrame {
+    /// Destination (m).
+    pub dest: [f64; 2],
+    /// Intermediate destination (m); `None` for a direct trajectory.
+    pub idest: Option<[f64; 2]>,
+    /// The chosen trajectory as a polyline: flat `[t0, x0, y0, t1, x1, y1, ...]` with times
+    /// (s, from now) and positions (m); straight stretches are merged, so the page
+    /// interpolates time along a segment.
+    pub traj: Vec<f64>,
+    /// Safety verdict: `"free"`, `"reduce_speed"` or `"emergency_brake"`.
+    pub safety: sslplan_sim::trace::Verdict,
+    /// Planning time of the call (ms).
+    pub ms: f64,
+}
+
+/// A contact between two robots.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EventFrame {
+    /// `true` for a bot crash, `false` for a contact.
+    pub crash: bool,
+    /// Where (m).
+    pub pos: [f64; 2],
+    /// The two robots as (team, id).
+    pub robots: [(Team, u32); 2],
+}
+
+/// Pass ratings of one frame on a grid over the playing area.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Heatmap {
+    /// The frame rated ([`Frame::index`]).
+    pub index: usize,
+    /// Which score.
+    pub score: Score,
+    /// Cell size (m).
+    pub cell: f64,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Center of cell (0, 0) (m).
+    pub origin: [f64; 2],
+    /// Scores in `[0, 1]`, rounded to 0.01, cell `(ix, iy)` at `iy * nx + ix`.
+    pub values: Vec<f64>,
+    /// The best target `T_best` (equation 8), if any (m).
+    pub best: Option<[f64; 2]>,
+}
+
+/// A control from the page. JSON objects tagged by `"cmd"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "cmd", rename_all = "snake_case")]
+pub enum Control {
+    /// Play a replay.
+    Play,
+    /// Pause a replay.
+    Pause,
+    /// Step a paused replay by this many frames (negative: back).
+    Step {
+        /// Frames.
+        n: i64,
+    },
+    /// Replay speed (0.05 to 20; 1 = real time).
+    Speed {
+        /// Factor.
+        x: f64,
+    },
+    /// Jump to a frame of a replay.
+    Seek {
+        /// [`Frame::index`].
+        index: usize,
+    },
+    /// Pass rating layer: which score, `None` for off.
+    Heatmap {
+        /// `"s_rgoal"`, `"s_pass"` or null.
+        score: Option<Score>,
+    },
+    /// Live evaluation: real time (`true`) or as fast as computed.
+    Realtime {
+        /// On or off.
+        on: bool,
+    },
+}
+
+/// Rounds `v` to `digits` decimals (3: 1 mm for metres); a non-finite value becomes 0 so
+/// that the page never sees NaN (JSON has none).
+pub fn round_to(v: f64, digits: i32) -> f64 {
+    let scale = 10f64.powi(digits);
+    let r = (v * scale).round() / scale;
+    if r.is_finite() {
+        r
+    } else {
+        0.0
+    }
+}
+
+/// [`round_to`] for a point, as the `[x, y]` pair the format uses.
+pub fn point(v: glam::DVec2, digits: i32) -> [f64; 2] {
+    [round_to(v.x, digits), round_to(v.y, digits)]
+}
+
+impl Message {
+    /// The message as one line of JSON.
+    pub fn to_json(&self) -> String {
+        // The types hold only numbers, strings, options and arrays, and every number is
+        // finite (see `round_to`), so serializing cannot fail; the fallback is unreachable.
+        serde_json::to_string(self).unwrap_or_else(|_| String::from("{}"))
+    }
+}
