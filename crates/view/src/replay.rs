@@ -154,6 +154,9 @@ pub fn play(
     let mut p = Player::new(lines);
     let mut shown: Option<usize> = None;
     let mut last = Instant::now();
+    // Twice the send rate, so that the hub finds a fresh frame at each of its ticks.
+    let period = Duration::from_secs_f64(0.5 / crate::hub::SEND_RATE_HZ);
+    let mut next = last + period;
     let mut resend = 0u32;
     loop {
         loop {
@@ -172,7 +175,7 @@ pub fn play(
         let i = p.index();
         // A paused replay still sends its frame now and then (its state for the page).
         resend += 1;
-        if shown != Some(i) || resend >= 15 {
+        if shown != Some(i) || resend >= 30 {
             sink.set_field(field_at(lines, i, default_field));
             let moved_on = shown.filter(|&s| s < i && p.playing);
             if sink.publish(frame_at(lines, moved_on, &p)) {
@@ -180,6 +183,10 @@ pub fn play(
                 resend = 0;
             }
         }
-        std::thread::sleep(Duration::from_secs_f64(1.0 / 60.0));
+        let now = Instant::now();
+        if next > now {
+            std::thread::sleep(next - now);
+        }
+        next = (next + period).max(now);
     }
 }

@@ -12,7 +12,7 @@ const $ = (id) => document.getElementById(id);
 
 const state = {
   hello: null, field: null, frame: null, heatmap: null, events: [], eventsRun: -1,
-  frames: 0, received: [], draws: [], selected: null,
+  frames: 0, received: [], draws: [], selected: null, bytes: 0, textBytes: 0,
   view: { scale: 50, cx: 0, cy: 0, fitted: false }, fieldCache: null, heatCache: null,
 };
 
@@ -30,7 +30,9 @@ function connect() {
   socket = new WebSocket(`ws://${location.host}/ws?deflate=1`);
   socket.binaryType = "arraybuffer";
   socket.onmessage = (ev) => {
-    queue = queue.then(() => decode(ev.data)).then((text) => receive(JSON.parse(text)))
+    state.bytes += typeof ev.data === "string" ? ev.data.length : ev.data.byteLength;
+    queue = queue.then(() => decode(ev.data))
+      .then((text) => { state.textBytes += text.length; receive(JSON.parse(text)); })
       .catch((e) => console.error("sslplan view: bad message", e));
   };
   socket.onclose = () => { setStatus("disconnected; retrying"); setTimeout(connect, 1000); };
@@ -260,6 +262,11 @@ let scrubbing = false;
 function syncControls(f) {
   $("play").innerHTML = f.playing ? "&#10074;&#10074;" : "&#9654;";
   if (!scrubbing) $("timeline").value = String(f.index);
+  const sp = $("speed");
+  if (Number(sp.value) !== f.speed && document.activeElement !== sp) {
+    if (![...sp.options].some((o) => Number(o.value) === f.speed)) sp.add(new Option(String(f.speed)));
+    sp.value = [...sp.options].find((o) => Number(o.value) === f.speed).value;
+  }
 }
 
 function wire() {
@@ -313,6 +320,7 @@ function pick(px, py) {
 window.sslplanView = {
   state,
   toScreen,
+  send,
   // Draw rate over `seconds`: frames drawn and the median interval (ms).
   measure(seconds) {
     return new Promise((done) => {

@@ -1,0 +1,119 @@
+// End-to-end test of `sslplan view` in headless Chromium, driven over the DevTools protocol
+// with Node's own WebSocket (no npm packages). Run by scripts/test-browser.sh:
+//   node --experimental-websocket scripts/browser-test.mjs DEVTOOLS_PORT VIEW_URL TRACE SCREENSHOT
+// Checks: the first frame arrives; after a seek, the frame shown is the trace's line of that
+// index (robot positions to 1 mm); the canvas pixel at each robot's position (computed
+// here from the page's view transform) has the robot's team colour. Measures the draw rate
+// over 10 s of replay with 32 robots and the stream's bytes per second, and saves a
+// screenshot.
+import { readFileSync, writeFileSync } from "node:fs";
+
+const [devtoolsPort, viewUrl, tracePath, shotPath] = process.argv.slice(2);
+const fail = (msg) => { console.error(`browser test: FAIL: ${msg}`); process.exit(1); };
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function pageSocketUrl() {
+  for (let i = 0; i < 100; i++) {
+    try {
+      const list = await (await fetch(`http://127.0.0.1:${devtoolsPort}/json/list`)).json();
+      const page = list.find((t) => t.type === "page");
+      if (page) return page.webSocketDebuggerUrl;
+    } catch { /* not up yet */ }
+    await sleep(200);
+  }
+  fail("chromium's DevTools endpoint did not come up");
+}
+
+const ws = new WebSocket(await pageSocketUrl());
+await new Promise((ok, err) => { ws.onopen = ok; ws.onerror = () => err(new Error("devtools socket")); });
+let nextId = 1;
+const pending = new Map();
+ws.onmessage = (ev) => {
+  const m = JSON.parse(ev.data);
+  if (m.id && pending.has(m.id)) { pending.get(m.id)(m); pending.delete(m.id); }
+};
+const call = (method, params = {}) => new Promise((ok) => {
+  const id = nextId++;
+  pending.set(id, ok);
+  ws.send(JSON.stringify({ id, method, params }));
+});
+async function evaluate(expr) {
+  const r = await call("Runtime.evaluate", { expression: expr, awaitPromise: true, returnByValue: true });
+  if (r.result.exceptionDetails) fail(`page error: ${JSON.stringify(r.result.exceptionDetails)}`);
+  return r.result.result.value;
+}
+async function until(expr, what, ms = 20000) {
+  for (let t = 0; t < ms; t += 100) {
+    if (await evaluate(expr)) return;
+    await sleep(100);
+  }
+  fail(`timed out waiting for ${what}`);
+}
+
+await call("Page.enable");
+await call("Emulation.setDeviceMetricsOverride", { width: 1280, height: 860, deviceScaleFactor: 1, mobile: false });
+await call("Page.navigate", { url: viewUrl });
+await until("!!(window.sslplanView && sslplanView.state.frame && sslplanView.state.field)", "the first frame");
+
+const trace = readFileSync(tracePath, "utf8").split("\n").filter((l) => l.trim()).map((l) => JSON.parse(l));
+const robots = trace[0].robots.length;
+
+// 1. Draw rate and stream size over 10 s of replay from the start, one trace line per frame
+//    at 60 Hz (100 Hz trace at speed 0.6).
+await evaluate(`sslplanView.send({cmd:"speed",x:0.6}); sslplanView.send({cmd:"seek",index:0}); sslplanView.send({cmd:"play"}); true`);
+await sleep(300);
+const m = await evaluate(`(async () => {
+  const s = sslplanView.state, b0 = s.bytes, t0 = s.textBytes, f0 = s.frames, start = performance.now();
+  const draw = await sslplanView.measure(10);
+  const secs = (performance.now() - start) / 1000;
+  return { ...draw, stream_fps: (s.frames - f0) / secs, bytes_per_s: (s.bytes - b0) / secs,
+           json_bytes_per_s: (s.textBytes - t0) / secs };
+})()`);
+
+// 2. Seek to a frame in the middle and pause: the frame shown is that trace line.
+const index = Math.min(trace.length - 1, 120);
+await evaluate(`sslplanView.send({cmd:"pause"}); sslplanView.send({cmd:"seek",index:${index}}); true`);
+await until(`sslplanView.state.frame.index === ${index} && !sslplanView.state.frame.playing`, "the seek");
+await sleep(300);
+const shown = await evaluate(`(() => {
+  const s = sslplanView.state, c = document.getElementById("field");
+  return { frame: s.frame, view: s.view, w: c.width, h: c.height,
+           rect: c.getBoundingClientRect().toJSON() };
+})()`);
+const line = trace[index];
+if (shown.frame.robots.length !== line.robots.length) fail("robot count differs from the trace");
+const colour = { own: [0x2f, 0x6b, 0xff], opponent: [0xff, 0xd4, 0x00] };
+const team = { own: "blue", opponent: "yellow" };
+let checked = 0;
+for (const [i, r] of line.robots.entries()) {
+  const f = shown.frame.robots[i];
+  if (f.team !== team[r.team] || f.id !== r.id) fail(`robot ${i} is ${f.team} ${f.id}, the trace has ${r.team} ${r.id}`);
+  for (const k of [0, 1]) {
+    if (Math.abs(f.pos[k] - r.pos[k]) > 0.0006) fail(`robot ${r.team} ${r.id} at ${f.pos}, the trace has ${r.pos}`);
+  }
+  // Skip robots touching another: their circles overlap and either may be on top.
+  const near = line.robots.some((o, j) => j !== i && Math.hypot(o.pos[0] - r.pos[0], o.pos[1] - r.pos[1]) < 0.2);
+  if (near) continue;
+  // Screen position from the view transform (y up in the world, down on the canvas).
+  const v = shown.view;
+  const px = Math.round(shown.w / 2 + (r.pos[0] - v.cx) * v.scale);
+  const py = Math.round(shown.h / 2 - (r.pos[1] - v.cy) * v.scale);
+  const rgb = await evaluate(`Array.from(document.getElementById("field").getContext("2d").getImageData(${px}, ${py}, 1, 1).data)`);
+  const want = colour[r.team];
+  if (want.some((c, k) => Math.abs(c - rgb[k]) > 8)) {
+    fail(`pixel at robot ${r.team} ${r.id} (${px}, ${py}) is ${rgb.slice(0, 3)}, want ${want}`);
+  }
+  checked++;
+}
+if (checked < 8) fail(`only ${checked} robots could be checked`);
+
+// 3. The screenshot for the README.
+const shot = await call("Page.captureScreenshot", { format: "png" });
+writeFileSync(shotPath, Buffer.from(shot.result.data, "base64"));
+
+console.log(JSON.stringify({ robots, pixels_checked: checked, draw_fps: +m.fps.toFixed(1),
+  draw_median_interval_ms: +m.median_ms.toFixed(2), draw_seconds: +m.seconds.toFixed(1),
+  stream_fps: +m.stream_fps.toFixed(1), stream_bytes_per_s: Math.round(m.bytes_per_s),
+  stream_json_bytes_per_s: Math.round(m.json_bytes_per_s) }));
+ws.close();
+process.exit(0);
