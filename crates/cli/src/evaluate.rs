@@ -409,7 +409,8 @@ pub fn run(args: Args) -> Result<()> {
             threads,
             trace_file.as_mut().map(|f| f as &mut (dyn Write + Send)),
             &tick,
-            view.is_some().then_some(&observe as sslplan_sim::eval::Observer<'_>),
+            view.is_some()
+                .then_some(&observe as sslplan_sim::eval::Observer<'_>),
         )
     })?;
     bar.finish_and_clear();

@@ -105,7 +105,11 @@ impl EvalView {
         let sink = &self.sink;
         match what {
             Observed::Start(field) => {
-                if self.viewed.compare_exchange(NONE, run, SeqCst, SeqCst).is_ok() {
+                if self
+                    .viewed
+                    .compare_exchange(NONE, run, SeqCst, SeqCst)
+                    .is_ok()
+                {
                     sink.set_field(*field);
                 }
             }

@@ -159,7 +159,11 @@ fn mm(v: DVec2) -> DVec2 {
 /// [`TRAJ_MAX_SAMPLES`] samples, and its end point (m, rounded to 1 mm).
 pub fn sample_trajectory(traj: &Composed2d) -> Vec<DVec2> {
     let total = traj.total_time();
-    let total = if total.is_finite() { total.max(0.0) } else { 0.0 };
+    let total = if total.is_finite() {
+        total.max(0.0)
+    } else {
+        0.0
+    };
     let n = ((total / TRAJ_SAMPLE_DT).floor() as usize).min(TRAJ_MAX_SAMPLES - 1);
     let mut out: Vec<DVec2> = (0..=n)
         .map(|i| mm(traj.state(i as f64 * TRAJ_SAMPLE_DT).pos))
@@ -285,7 +289,10 @@ impl TraceLine {
         let field_ok = self.field.is_none_or(|f| f.validate().is_ok());
         self.t.is_finite()
             && field_ok
-            && self.robots.iter().all(|r| r.pos.is_finite() && r.vel.is_finite())
+            && self
+                .robots
+                .iter()
+                .all(|r| r.pos.is_finite() && r.vel.is_finite())
             && self.ball.is_none_or(|b| b.pos.is_finite())
             && self.plans.iter().all(|p| {
                 p.dest.is_finite()

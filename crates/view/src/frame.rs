@@ -194,3 +194,152 @@ impl Message {
         serde_json::to_string(self).unwrap_or_else(|_| String::from("{}"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use serde_json::Value;
+
+    fn robot(team: Team, id: u32, x: f64, y: f64, planned: bool) -> RobotFrame {
+        RobotFrame {
+            team,
+            id,
+            pos: [x, y],
+            o: 0.5,
+            vel: [0.1, -0.2],
+            plan: planned.then(|| PlanFrame {
+                dest: [1.0, 2.0],
+                idest: Some([0.5, 0.5]),
+                traj: vec![0.0, x, y, 1.5, 1.0, 2.0],
+                safety: sslplan_sim::trace::Verdict::ReduceSpeed,
+                ms: 0.123,
+            }),
+        }
+    }
+
+    /// The keys `static/view.js` reads, checked on the JSON text (not through serde).
+    #[test]
+    fn frame_json_has_the_keys_the_page_reads() {
+        let f = Frame {
+            index: 3,
+            run: 1,
+            t: 0.25,
+            robots: vec![robot(Team::Blue, 4, 1.0, -1.0, true)],
+            ball: Some([0.0, 0.1]),
+            events: vec![EventFrame {
+                crash: true,
+                pos: [0.2, 0.3],
+                robots: [(Team::Blue, 4), (Team::Yellow, 2)],
+            }],
+            playing: false,
+            speed: 2.0,
+        };
+        let v: Value = serde_json::from_str(&Message::Frame(f).to_json()).unwrap();
+        assert_eq!(v["type"], "frame");
+        assert_eq!(v["index"], 3);
+        let r = &v["robots"][0];
+        assert_eq!(r["team"], "blue");
+        assert_eq!(r["pos"][1], -1.0);
+        assert_eq!(r["plan"]["safety"], "reduce_speed");
+        assert_eq!(r["plan"]["traj"].as_array().unwrap().len(), 6);
+        assert_eq!(r["plan"]["idest"][0], 0.5);
+        assert_eq!(v["events"][0]["robots"][1][0], "yellow");
+        assert_eq!(v["ball"][1], 0.1);
+        let h: Value =
+            serde_json::from_str(&Message::Field(sslplan_world::Field::DIVISION_B).to_json())
+                .unwrap();
+        assert_eq!(h["type"], "field");
+        assert_eq!(h["length"], 9.0);
+        assert_eq!(h["boundary_width"], 0.3);
+    }
+
+    #[test]
+    fn controls_parse_from_what_the_page_sends() {
+        let p = |s: &str| serde_json::from_str::<Control>(s);
+        assert_eq!(p(r#"{"cmd":"play"}"#).unwrap(), Control::Play);
+        assert_eq!(
+            p(r#"{"cmd":"step","n":-1}"#).unwrap(),
+            Control::Step { n: -1 }
+        );
+        assert_eq!(
+            p(r#"{"cmd":"speed","x":0.6}"#).unwrap(),
+            Control::Speed { x: 0.6 }
+        );
+        assert_eq!(
+            p(r#"{"cmd":"seek","index":120}"#).unwrap(),
+            Control::Seek { index: 120 }
+        );
+        assert_eq!(
+            p(r#"{"cmd":"heatmap","score":"s_rgoal"}"#).unwrap(),
+            Control::Heatmap {
+                score: Some(Score::SRgoal)
+            }
+        );
+        assert_eq!(
+            p(r#"{"cmd":"heatmap","score":null}"#).unwrap(),
+            Control::Heatmap { score: None }
+        );
+        assert_eq!(
+            p(r#"{"cmd":"realtime","on":true}"#).unwrap(),
+            Control::Realtime { on: true }
+        );
+        for bad in [
+            r#"{"cmd":"rm"}"#,
+            r#"{"cmd":"seek","index":-1}"#,
+            "[]",
+            "{",
+            "",
+        ] {
+            assert!(p(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn non_finite_numbers_become_zero() {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e308] {
+            assert!(round_to(v, 3).is_finite());
+        }
+        assert_eq!(round_to(f64::NAN, 3), 0.0);
+    }
+
+    proptest! {
+        /// Rounding moves a value by at most half a unit, and its JSON has at most that
+        /// many decimals.
+        #[test]
+        fn rounding_is_within_half_a_unit(v in -20.0f64..20.0, digits in 0i32..5) {
+            let r = round_to(v, digits);
+            prop_assert!((r - v).abs() <= 0.5 * 10f64.powi(-digits) + 1e-12);
+            let text = serde_json::to_string(&r).unwrap();
+            let decimals = text.split('.').nth(1).map_or(0, |d| d.len());
+            prop_assert!(decimals <= digits.max(1) as usize, "{}", text);
+        }
+
+        /// Every message reads back as written.
+        #[test]
+        fn frames_round_trip(
+            robots in prop::collection::vec((any::<bool>(), 0u32..16, -6.0f64..6.0, -4.5f64..4.5, any::<bool>()), 0..32),
+            t in 0.0f64..100.0,
+        ) {
+            let f = Frame {
+                index: 7,
+                run: 2,
+                t: round_to(t, 4),
+                robots: robots
+                    .iter()
+                    .map(|&(b, id, x, y, p)| {
+                        let team = if b { Team::Blue } else { Team::Yellow };
+                        robot(team, id, round_to(x, 3), round_to(y, 3), p)
+                    })
+                    .collect(),
+                ball: None,
+                events: vec![],
+                playing: true,
+                speed: 1.0,
+            };
+            let m = Message::Frame(f);
+            let back: Message = serde_json::from_str(&m.to_json()).unwrap();
+            prop_assert_eq!(back, m);
+        }
+    }
+}

@@ -241,3 +241,55 @@ pub(crate) async fn run_hub(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::{Hello, FORMAT_VERSION};
+
+    fn frame(index: usize) -> Frame {
+        Frame {
+            index,
+            run: 0,
+            t: 0.0,
+            robots: vec![],
+            ball: None,
+            events: vec![],
+            playing: true,
+            speed: 1.0,
+        }
+    }
+
+    /// With nobody reading, the sink takes `SINK_CAPACITY` frames and drops the rest at
+    /// once (the producer never waits).
+    #[test]
+    fn a_full_sink_drops_instead_of_waiting() {
+        let hello = Message::Hello(Hello {
+            version: FORMAT_VERSION,
+            source: "test".into(),
+            timeline: None,
+        });
+        let w = wire(&hello);
+        let taken = (0..SINK_CAPACITY + 5)
+            .filter(|&i| w.sink.publish(frame(i)))
+            .count();
+        assert_eq!(taken, SINK_CAPACITY);
+        assert_eq!(w.sink.dropped(), 5);
+        // The hello is all a page would get so far.
+        assert_eq!(w.hub.greeting().len(), 1);
+        drop(w.frames);
+        assert!(!w.sink.publish(frame(99)), "a gone server drops too");
+    }
+
+    #[test]
+    fn packets_inflate_to_their_text() {
+        use std::io::Read;
+        let p = Packet::of(&Message::Frame(frame(3)));
+        let mut text = String::new();
+        flate2::read::DeflateDecoder::new(&p.deflated[..])
+            .read_to_string(&mut text)
+            .unwrap();
+        assert_eq!(text, p.text);
+        assert!(p.text.contains("\"index\":3"));
+    }
+}

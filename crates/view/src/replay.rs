@@ -71,7 +71,8 @@ impl Player {
     /// Acts on a control from the page.
     pub fn control(&mut self, c: Control) {
         let last = self.clock.len().saturating_sub(1);
-        let go = |p: &mut Player, i: usize| p.head = p.clock.get(i.min(last)).copied().unwrap_or(0.0);
+        let go =
+            |p: &mut Player, i: usize| p.head = p.clock.get(i.min(last)).copied().unwrap_or(0.0);
         match c {
             Control::Play => {
                 if self.index() >= last {
@@ -82,7 +83,9 @@ impl Player {
             Control::Pause => self.playing = false,
             Control::Step { n } => {
                 self.playing = false;
-                let i = (self.index() as i64).saturating_add(n).clamp(0, last as i64);
+                let i = (self.index() as i64)
+                    .saturating_add(n)
+                    .clamp(0, last as i64);
                 go(self, i as usize);
             }
             Control::Speed { x } if x.is_finite() => {
@@ -188,5 +191,77 @@ pub fn play(
             std::thread::sleep(next - now);
         }
         next = (next + period).max(now);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(run: usize, t: f64) -> TraceLine {
+        serde_json::from_str(&format!(
+            r#"{{"run":{run},"t":{t},"robots":[],"ball":null}}"#
+        ))
+        .unwrap()
+    }
+
+    /// Two runs of 11 lines, 10 ms apart: run 1 starts 0.5 s after run 0 ends.
+    fn two_runs() -> Vec<TraceLine> {
+        (0..2)
+            .flat_map(|r| (0..=10).map(move |k| line(r, k as f64 * 0.01)))
+            .collect()
+    }
+
+    #[test]
+    fn the_playhead_follows_the_wall_clock_times_the_speed() {
+        let lines = two_runs();
+        let mut p = Player::new(&lines);
+        assert_eq!(p.index(), 0);
+        p.advance(0.05);
+        assert_eq!(p.index(), 5);
+        p.control(Control::Speed { x: 2.0 });
+        p.advance(0.025);
+        assert_eq!(p.index(), 10);
+        // Run 0 ends at 0.1 s on the timeline, run 1 starts at 0.6 s.
+        p.advance(0.2);
+        assert_eq!(p.index(), 10);
+        p.advance(0.05);
+        assert_eq!(p.index(), 11);
+        p.advance(100.0);
+        assert_eq!(p.index(), 21);
+        assert!(!p.playing, "the end pauses");
+        p.control(Control::Play);
+        assert_eq!(p.index(), 0, "play at the end starts over");
+    }
+
+    #[test]
+    fn controls_step_seek_and_clamp() {
+        let lines = two_runs();
+        let mut p = Player::new(&lines);
+        p.control(Control::Seek { index: 15 });
+        assert_eq!(p.index(), 15);
+        p.control(Control::Step { n: -3 });
+        assert_eq!(p.index(), 12);
+        assert!(!p.playing, "stepping pauses");
+        p.advance(1.0);
+        assert_eq!(p.index(), 12);
+        p.control(Control::Step { n: -100 });
+        assert_eq!(p.index(), 0);
+        p.control(Control::Seek { index: 1000 });
+        assert_eq!(p.index(), 21);
+        p.control(Control::Speed { x: f64::NAN });
+        assert_eq!(p.speed, 1.0);
+        p.control(Control::Speed { x: 1e9 });
+        assert_eq!(p.speed, SPEED_RANGE.1);
+    }
+
+    #[test]
+    fn the_timeline_names_each_runs_first_frame() {
+        let Message::Hello(h) = hello(&two_runs()) else {
+            panic!("not a hello")
+        };
+        let tl = h.timeline.unwrap();
+        assert_eq!(tl.frames, 22);
+        assert_eq!(tl.runs, vec![(0, 0), (1, 11)]);
     }
 }

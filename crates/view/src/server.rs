@@ -265,7 +265,13 @@ mod tests {
 
     #[test]
     fn hosts_by_address_or_localhost_only() {
-        for ok in ["127.0.0.1:8080", "localhost:80", "[::1]:8080", "10.0.0.2", "LOCALHOST"] {
+        for ok in [
+            "127.0.0.1:8080",
+            "localhost:80",
+            "[::1]:8080",
+            "10.0.0.2",
+            "LOCALHOST",
+        ] {
             assert!(host_allowed(ok), "{ok}");
         }
         for bad in ["evil.example:8080", "127.0.0.1.evil.example", "", "[::1"] {
