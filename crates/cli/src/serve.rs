@@ -81,6 +81,10 @@ pub struct Args {
     /// Print the summary as JSON on stdout at the end.
     #[arg(long)]
     json: bool,
+    /// Watch the simulated world in the browser (`sslplan view`'s page) on this address
+    /// (default 127.0.0.1:8080).
+    #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
+    view: Option<std::net::SocketAddr>,
 }
 
 /// Runs `sim ...`.
@@ -156,7 +160,13 @@ fn serve(a: Args) -> Result<()> {
             .map(|p| format!(", grSim commands {p}"))
             .unwrap_or_default()
     );
-    let summary = server.run(&stop);
+    let summary = match a.view {
+        Some(addr) => {
+            let mut view = crate::view::SimView::start(addr)?;
+            server.run_observed(&stop, |sim| view.publish(sim))
+        }
+        None => server.run(&stop),
+    };
     eprintln!(
         "sim serve: {} frames, {:.1} s simulated, {} packets in ({} rejected), {} contacts, {} crashes",
         summary.frames,

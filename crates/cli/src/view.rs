@@ -153,3 +153,71 @@ impl EvalView {
         server.wait();
     }
 }
+
+/// `sim serve --view`: the simulator's ground truth, one frame per simulated frame.
+pub struct SimView {
+    server: ViewServer,
+    index: usize,
+    contacts_seen: usize,
+}
+
+impl SimView {
+    /// Starts the server on `listen`.
+    pub fn start(listen: SocketAddr) -> Result<SimView> {
+        Ok(SimView {
+            server: start(listen, live_hello("sim"))?,
+            index: 0,
+            contacts_seen: 0,
+        })
+    }
+
+    /// Publishes the world now (called once per simulated frame; never blocks).
+    pub fn publish(&mut self, sim: &sslplan_ssl::peer_sim::PeerSim) {
+        use sslplan_view::frame::{point, round_to, EventFrame, Frame, RobotFrame};
+        let sink = &self.server.sink;
+        sink.set_field(*sim.field());
+        let at = |(team, id): (sslplan_world::Team, u32)| {
+            sim.robots
+                .iter()
+                .find(|r| r.team == team && r.id == id)
+                .map(|r| r.pos)
+        };
+        let events: Vec<EventFrame> = sim.contact_log
+            [self.contacts_seen.min(sim.contact_log.len())..]
+            .iter()
+            .filter_map(|e| {
+                let (a, b) = (at(e.robots[0])?, at(e.robots[1])?);
+                Some(EventFrame {
+                    crash: e.closing_speed > sslplan_ssl::peer_sim::CRASH_SPEED,
+                    pos: point(0.5 * (a + b), 3),
+                    robots: e.robots,
+                })
+            })
+            .collect();
+        self.contacts_seen = sim.contact_log.len();
+        let frame = Frame {
+            index: self.index,
+            run: 0,
+            t: round_to(sim.time, 4),
+            robots: sim
+                .robots
+                .iter()
+                .filter(|r| r.present)
+                .map(|r| RobotFrame {
+                    team: r.team,
+                    id: r.id,
+                    pos: point(r.pos, 3),
+                    o: round_to(r.orientation, 2),
+                    vel: point(r.vel, 2),
+                    plan: None,
+                })
+                .collect(),
+            ball: Some(point(sim.ball_pos, 3)),
+            events,
+            playing: true,
+            speed: 1.0,
+        };
+        self.index += 1;
+        sink.publish(frame);
+    }
+}

@@ -196,7 +196,17 @@ impl Server {
     }
 
     /// Runs until `stop` is set or the configured duration has passed.
-    pub fn run(mut self, stop: &AtomicBool) -> ServeSummary {
+    pub fn run(self, stop: &AtomicBool) -> ServeSummary {
+        self.run_observed(stop, |_| {})
+    }
+
+    /// [`Server::run`], showing the world to `observe` after every frame (the live field
+    /// view; it must not block).
+    pub fn run_observed(
+        mut self,
+        stop: &AtomicBool,
+        mut observe: impl FnMut(&PeerSim),
+    ) -> ServeSummary {
         let mut out = ServeSummary::default();
         let rate = if self.cfg.vision_rate.is_finite() && self.cfg.vision_rate > 0.0 {
             self.cfg.vision_rate.min(1000.0)
@@ -239,6 +249,7 @@ impl Server {
             for _ in 0..substeps {
                 self.sim.step(dt);
             }
+            observe(&self.sim);
             let wall = start.elapsed().as_secs_f64();
             if last_geometry.is_none_or(|t| wall - t >= self.cfg.geometry_period) {
                 last_geometry = Some(wall);

@@ -35,6 +35,11 @@ function connect() {
       .then((text) => { state.textBytes += text.length; receive(JSON.parse(text)); })
       .catch((e) => console.error("sslplan view: bad message", e));
   };
+  socket.onopen = () => {
+    // A layer named in the address (?heatmap=s_rgoal) is on from the start.
+    const heat = new URLSearchParams(location.search).get("heatmap");
+    if (heat) { $("l-heat").value = heat; send({ cmd: "heatmap", score: heat }); }
+  };
   socket.onclose = () => { setStatus("disconnected; retrying"); setTimeout(connect, 1000); };
 }
 
@@ -128,7 +133,8 @@ function drawHeatmapTo(g) {
   const img = new ImageData(h.nx, h.ny);
   for (let iy = 0; iy < h.ny; iy++) for (let ix = 0; ix < h.nx; ix++) {
     const v = h.values[iy * h.nx + ix], k = 4 * ((h.ny - 1 - iy) * h.nx + ix);
-    img.data[k] = 255 * v; img.data[k + 1] = 60 + 120 * v; img.data[k + 2] = 255 * (1 - v); img.data[k + 3] = 150;
+    // 0 transparent, through red to yellow at 1.
+    img.data[k] = 255; img.data[k + 1] = 230 * v; img.data[k + 2] = 40 * v; img.data[k + 3] = 30 + 190 * v;
   }
   const small = new OffscreenCanvas(h.nx, h.ny);
   small.getContext("2d").putImageData(img, 0, 0);
@@ -253,7 +259,8 @@ function details(f) {
 
 function setupTimeline(tl) {
   const replay = !!tl;
-  for (const id of ["play", "back", "fwd", "speed", "timeline"]) $(id).disabled = !replay;
+  for (const id of ["play", "back", "fwd", "timeline"]) $(id).hidden = !replay;
+  $("speed").parentElement.hidden = !replay;
   $("realtime").parentElement.hidden = state.hello.source !== "evaluate";
   if (replay) $("timeline").max = String(Math.max(0, tl.frames - 1));
 }
