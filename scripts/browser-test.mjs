@@ -113,6 +113,7 @@ writeFileSync(shotPath, Buffer.from(shot.result.data, "base64"));
 
 console.log(JSON.stringify({ robots, pixels_checked: checked, draw_fps: +m.fps.toFixed(1),
   draw_median_interval_ms: +m.median_ms.toFixed(2), draw_seconds: +m.seconds.toFixed(1),
+  draw_js_ms_median: +m.draw_ms_median.toFixed(2), draw_js_ms_p99: +m.draw_ms_p99.toFixed(2),
   stream_fps: +m.stream_fps.toFixed(1), stream_bytes_per_s: Math.round(m.bytes_per_s),
   stream_json_bytes_per_s: Math.round(m.json_bytes_per_s) }));
 ws.close();

@@ -12,7 +12,7 @@ const $ = (id) => document.getElementById(id);
 
 const state = {
   hello: null, field: null, frame: null, heatmap: null, events: [], eventsRun: -1,
-  frames: 0, received: [], draws: [], selected: null, bytes: 0, textBytes: 0,
+  frames: 0, received: [], draws: [], selected: null, bytes: 0, textBytes: 0, drawMs: [],
   view: { scale: 50, cx: 0, cy: 0, fitted: false }, fieldCache: null, heatCache: null,
 };
 
@@ -208,6 +208,14 @@ function drawEvents() {
 }
 
 function draw(now) {
+  const t0 = performance.now();
+  drawOnce(now);
+  state.drawMs.push(performance.now() - t0);
+  if (state.drawMs.length > 600) state.drawMs.shift();
+  requestAnimationFrame(draw);
+}
+
+function drawOnce(now) {
   state.draws.push(now);
   while (state.draws.length && now - state.draws[0] > 1000) state.draws.shift();
   while (state.received.length && now - state.received[0] > 1000) state.received.shift();
@@ -227,7 +235,6 @@ function draw(now) {
     if ($("l-events").checked) drawEvents();
     status(f);
   }
-  requestAnimationFrame(draw);
 }
 
 // ---- status, details, controls -----------------------------------------------------
@@ -337,7 +344,9 @@ window.sslplanView = {
         if (t - times[0] < seconds * 1000) requestAnimationFrame(step);
         else {
           const d = times.slice(1).map((v, i) => v - times[i]).sort((a, b) => a - b);
-          done({ frames: times.length - 1, seconds: (t - times[0]) / 1000,
+          const ms = [...state.drawMs].sort((a, b) => a - b);
+          done({ draw_ms_median: ms[Math.floor(ms.length / 2)], draw_ms_p99: ms[Math.floor(ms.length * 0.99)],
+            frames: times.length - 1, seconds: (t - times[0]) / 1000,
             fps: (times.length - 1) / ((t - times[0]) / 1000), median_ms: d[Math.floor(d.length / 2)] });
         }
       };
