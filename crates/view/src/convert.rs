@@ -151,6 +151,34 @@ mod tests {
     }
 
     #[test]
+    fn plans_go_to_their_robots_and_trajectories_keep_their_times() {
+        let line: TraceLine = serde_json::from_str(
+            r#"{"v":2,"run":3,"t":1.5,
+            "robots":[{"id":1,"team":"own","pos":[0,0],"vel":[0,0]},
+                      {"id":1,"team":"opponent","pos":[1,1],"vel":[0,0]}],
+            "ball":{"pos":[0.5,0.5]},
+            "plans":[{"id":1,"team":"opponent","dest":[2,1],"idest":null,"traj_dt":0.1,
+                      "traj":[[1,1],[1.1,1],[1.2,1],[1.3,1.2],[1.35,1.25]],"traj_t":0.37,
+                      "safety":"emergency_brake","ms":0.25}],
+            "events":[]}"#,
+        )
+        .unwrap();
+        let f = frame_of(&line, 9);
+        assert_eq!((f.index, f.run, f.t), (9, 3, 1.5));
+        assert_eq!(f.robots[0].team, Team::Blue);
+        assert!(f.robots[0].plan.is_none());
+        assert_eq!(f.robots[1].team, Team::Yellow);
+        let p = f.robots[1].plan.as_ref().unwrap();
+        assert_eq!(p.dest, [2.0, 1.0]);
+        // Points (1,1) (1.1,1) (1.2,1) lie on one line: the middle one goes.
+        assert_eq!(
+            p.traj,
+            vec![0.0, 1.0, 1.0, 0.2, 1.2, 1.0, 0.3, 1.3, 1.2, 0.37, 1.35, 1.25]
+        );
+        assert_eq!(f.ball, Some([0.5, 0.5]));
+    }
+
+    #[test]
     fn a_straight_line_keeps_its_ends() {
         let pts: Vec<DVec2> = (0..10).map(|i| DVec2::new(i as f64 * 0.3, 1.0)).collect();
         assert_eq!(simplify(&pts, 0.01), vec![0, 9]);

@@ -281,6 +281,49 @@ mod tests {
         assert!(!w.sink.publish(frame(99)), "a gone server drops too");
     }
 
+    /// Frames published faster than the send rate are merged into one whose events are
+    /// all of theirs, in order.
+    #[test]
+    fn merged_frames_keep_every_event() {
+        use crate::frame::EventFrame;
+        use sslplan_world::Team;
+        let hello = Message::Hello(Hello {
+            version: FORMAT_VERSION,
+            source: "test".into(),
+            timeline: None,
+        });
+        let w = wire(&hello);
+        let mut pages = w.hub.stream.subscribe();
+        for i in 0..3 {
+            let mut f = frame(i);
+            f.events.push(EventFrame {
+                crash: i == 1,
+                pos: [i as f64, 0.0],
+                robots: [(Team::Blue, 0), (Team::Yellow, i as u32)],
+            });
+            assert!(w.sink.publish(f));
+        }
+        let sink = w.sink;
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_time()
+            .build()
+            .unwrap();
+        let got = rt.block_on(async move {
+            let hub = tokio::spawn(run_hub(w.hub, w.frames, w.field));
+            let p = pages.recv().await.unwrap();
+            drop(sink);
+            hub.await.unwrap();
+            p
+        });
+        let Message::Frame(f) = serde_json::from_str(&got.text).unwrap() else {
+            panic!("not a frame: {}", got.text)
+        };
+        assert_eq!(f.index, 2, "the newest frame is sent");
+        let xs: Vec<f64> = f.events.iter().map(|e| e.pos[0]).collect();
+        assert_eq!(xs, vec![0.0, 1.0, 2.0]);
+        assert!(f.events[1].crash && !f.events[0].crash);
+    }
+
     #[test]
     fn packets_inflate_to_their_text() {
         use std::io::Read;
