@@ -38,6 +38,7 @@ pub fn frame_of(line: &TraceLine, index: usize) -> Frame {
                 team: team_of(r.team),
                 id: r.id,
                 pos: point(r.pos, 3),
+                // The built-in simulator moves robots without turning them.
                 o: 0.0,
                 vel: point(r.vel, 2),
                 plan: plan_of(r.team, r.id),
