@@ -191,3 +191,39 @@ fn the_stream_starts_with_hello_then_field_and_carries_frames() {
         assert_eq!(f.robots, frame(0).robots);
     }
 }
+
+/// A page that never reads does not hold up the producer or the other pages: its own
+/// ring loses frames while another page keeps getting new ones.
+#[test]
+fn a_stalled_page_holds_up_nobody() {
+    let v = start();
+    let host = v.addr.to_string();
+    let (status, _, _stalled) = get(v.addr, "/ws", &host, UPGRADE);
+    assert_eq!(status, 101);
+    let (status, _, mut live) = get(v.addr, "/ws", &host, UPGRADE);
+    assert_eq!(status, 101);
+    // Big frames, to fill the stalled page's socket buffers quickly.
+    let big = |i: usize| {
+        let mut f = frame(i);
+        f.robots = (0..32)
+            .map(|k| RobotFrame {
+                id: k,
+                ..f.robots[0].clone()
+            })
+            .collect();
+        f
+    };
+    let mut newest = 0;
+    for i in 0..1500 {
+        v.sink.publish(big(i));
+        if i % 10 == 0 {
+            let (op, body) = read_message(&mut live);
+            assert_eq!(op, 1);
+            if let Ok(Message::Frame(f)) = serde_json::from_slice(&body) {
+                assert!(f.index >= newest, "frames arrive in order");
+                newest = f.index;
+            }
+        }
+    }
+    assert!(newest > 500, "the live page kept up: newest frame {newest}");
+}
