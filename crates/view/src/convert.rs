@@ -1,23 +1,15 @@
 //! From a trace line (the simulator's view of a tick, see `sslplan_sim::trace`) to a
-//! [`Frame`]: teams as colours (our team blue, the opponents yellow), plans attached to
+//! [`Frame`]: teams as colours ([`team_of`]: our team blue, the opponents yellow), plans attached to
 //! their robots, trajectories as short polylines.
 
 use crate::frame::{point, round_to, EventFrame, Frame, PlanFrame, RobotFrame};
 use glam::DVec2;
+pub use sslplan_sim::sim::team_of;
 use sslplan_sim::trace::{EventKind, TraceLine, TracePlan};
 use sslplan_sim::Side;
-use sslplan_world::Team;
 
 /// Largest distance (m) of a dropped trajectory sample from the polyline kept.
 pub const TRAJ_TOLERANCE: f64 = 0.01;
-
-/// The colour the view gives a simulator side: our team blue, the opponents yellow.
-pub fn team_of(side: Side) -> Team {
-    match side {
-        Side::Own => Team::Blue,
-        Side::Opponent => Team::Yellow,
-    }
-}
 
 /// The frame of trace line `line`, at timeline position `index`.
 pub fn frame_of(line: &TraceLine, index: usize) -> Frame {
@@ -122,6 +114,7 @@ fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+    use sslplan_world::Team;
 
     proptest! {
         /// Every dropped point lies within the tolerance of the kept polyline, checked by
