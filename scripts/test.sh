@@ -8,3 +8,4 @@ cargo test --workspace --locked --no-fail-fast
 # The trajectory crate must build without std for the robot's microcontroller.
 cargo build -p sslplan-trajectory --no-default-features --locked
 ./scripts/test-python.sh
+./scripts/test-browser.sh

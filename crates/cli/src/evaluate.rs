@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use sslplan_sim::eval::Summary;
+use sslplan_sim::eval::{Observed, Summary};
 use sslplan_sim::{EvalOptions, ScenarioSource};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -87,6 +87,10 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Watch the runs in the browser as they are computed (`sslplan view`'s page), on this
+    /// address (default 127.0.0.1:8080); the view stays open after the evaluation.
+    #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
+    pub view: Option<std::net::SocketAddr>,
 }
 
 /// A target of one table row: its text and, where it can be decided from the summary,
@@ -371,11 +375,22 @@ pub fn run(args: Args) -> Result<()> {
         b.set_prefix(format!("evaluate {name}"));
         b
     };
+    let view = match args.view {
+        Some(addr) => Some(crate::view::EvalView::start(addr, prepared.config.dt)?),
+        None => None,
+    };
+    let observe = |run: usize, what: Observed<'_, '_>| {
+        if let Some(v) = &view {
+            v.observe(run, what);
+        }
+    };
     let tick = || bar.inc(1);
     let (summary, results) = prepared
-        .run(
+        .run_observed(
             trace_writer.as_mut().map(|f| f as &mut (dyn Write + Send)),
             &tick,
+            view.is_some()
+                .then_some(&observe as sslplan_sim::eval::Observer<'_>),
         )
         .with_context(|| match &trace_path {
             Some(p) => format!("cannot write --trace file {}", p.display()),
@@ -396,5 +411,9 @@ pub fn run(args: Args) -> Result<()> {
             output::note!("wrote {}", f.display());
         }
     }
-    output::print(&table(&summary))
+    output::print(&table(&summary))?;
+    if let Some(v) = view {
+        v.linger();
+    }
+    Ok(())
 }

@@ -16,3 +16,4 @@ pub use eval::{evaluate, Evaluation, Summary};
 pub mod figures;
 pub mod options;
 pub use options::{EvalOptions, OptionsError, ScenarioSource};
+pub mod trace;

@@ -2,7 +2,7 @@
 //! [`Evaluation`] in one place, so the CLI and the Python package run the same code path and
 //! give the same errors.
 
-use crate::eval::{evaluate, Evaluation, Summary};
+use crate::eval::{evaluate_observed, Evaluation, Summary};
 use crate::file::FileError;
 use crate::scenario::{self, Scenario};
 use crate::sim::{Noise, RunResult};
@@ -319,11 +319,22 @@ impl Prepared {
         trace: Option<&mut (dyn Write + Send)>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<(Summary, Vec<RunResult>), OptionsError> {
+        self.run_observed(trace, progress, None)
+    }
+
+    /// [`Prepared::run`], with every tick of every run shown to `observe` as it is
+    /// computed (the live view of an evaluation).
+    pub fn run_observed(
+        &self,
+        trace: Option<&mut (dyn Write + Send)>,
+        progress: &(dyn Fn() + Sync),
+        observe: Option<crate::eval::Observer<'_>>,
+    ) -> Result<(Summary, Vec<RunResult>), OptionsError> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(self.threads)
             .build()
             .map_err(|e| OptionsError::Threads(e.to_string()))?;
         let ev = self.evaluation();
-        Ok(pool.install(|| evaluate(&ev, self.threads, trace, progress))?)
+        Ok(pool.install(|| evaluate_observed(&ev, self.threads, trace, progress, observe))?)
     }
 }

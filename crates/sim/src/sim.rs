@@ -144,6 +144,39 @@ pub struct TickView<'a> {
     pub robots: &'a [BodyState],
     /// Ball position (m), if there is a ball.
     pub ball: Option<DVec2>,
+    /// The plans made in the last tick, one per planner-controlled robot that planned
+    /// successfully (empty before the first tick).
+    pub plans: &'a [TickPlan],
+    /// Contacts that started in the last tick.
+    pub events: &'a [TickEvent],
+}
+
+/// One robot's plan of a tick, for traces and the field view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickPlan {
+    /// Index of the robot in [`TickView::robots`].
+    pub body: usize,
+    /// The destination asked for (m).
+    pub dest: DVec2,
+    /// The chosen trajectory's intermediate destination (m); `None` for the direct one.
+    pub intermediate_destination: Option<DVec2>,
+    /// The chosen trajectory, starting at the planning state (time 0 = the tick).
+    pub trajectory: Composed2d,
+    /// The planner's safety verdict.
+    pub safety: Safety,
+    /// Planning time of the call (ms, monotonic clock).
+    pub planning_ms: f64,
+}
+
+/// A contact between two robots that started in a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickEvent {
+    /// Indices of the two robots in [`TickView::robots`].
+    pub bodies: (usize, usize),
+    /// Where (m): the middle between the two centers.
+    pub pos: DVec2,
+    /// Whether the contact is a bot crash ([`CRASH_SPEED`]).
+    pub crash: bool,
 }
 
 /// The outcome of one run.
@@ -201,6 +234,8 @@ pub struct Sim {
     /// Scratch buffers, refilled every tick.
     snapshot: WorldSnapshot,
     requests: Vec<MoveRequest>,
+    tick_plans: Vec<TickPlan>,
+    tick_events: Vec<TickEvent>,
 }
 
 /// The team a side plays as in the snapshots: our team is blue, the other yellow.
@@ -293,6 +328,8 @@ impl Sim {
             calls: CallStats::default(),
             events: Events::default(),
             paths,
+            tick_plans: Vec::with_capacity(n),
+            tick_events: Vec::new(),
         }
     }
 
@@ -331,6 +368,8 @@ impl Sim {
             t: self.t,
             robots: &self.bodies,
             ball: self.ball_pos(),
+            plans: &self.tick_plans,
+            events: &self.tick_events,
         }
     }
 
@@ -463,6 +502,7 @@ impl Sim {
         }
         // 2. Planner-controlled robots follow their trajectories.
         let apply_safety = self.config.apply_safety;
+        self.tick_plans.clear();
         for (k, plan) in outcomes {
             let c = &mut self.controllers[k];
             self.calls.planning_ms.push(plan.clock_ms);
@@ -483,6 +523,14 @@ impl Sim {
                     if r.state_reset {
                         self.calls.state_resets += 1;
                     }
+                    self.tick_plans.push(TickPlan {
+                        body: c.body,
+                        dest: c.dest,
+                        intermediate_destination: r.intermediate_destination,
+                        trajectory: r.trajectory,
+                        safety: r.safety,
+                        planning_ms: plan.clock_ms,
+                    });
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
                         // The command reaches the robot a tick late: this tick it still
@@ -569,6 +617,7 @@ impl Sim {
 
     fn detect_events(&mut self) {
         let n = self.bodies.len();
+        self.tick_events.clear();
         for i in 0..n {
             for j in (i + 1)..n {
                 let (a, b) = (&self.bodies[i], &self.bodies[j]);
@@ -579,9 +628,15 @@ impl Sim {
                 let was = self.contact[i * n + j];
                 if overlap && !was {
                     self.events.contacts += 1;
-                    if (a.vel - b.vel).length() > CRASH_SPEED {
+                    let crash = (a.vel - b.vel).length() > CRASH_SPEED;
+                    if crash {
                         self.events.bot_crashes += 1;
                     }
+                    self.tick_events.push(TickEvent {
+                        bodies: (i, j),
+                        pos: 0.5 * (a.pos + b.pos),
+                        crash,
+                    });
                 }
                 self.contact[i * n + j] = overlap;
             }
