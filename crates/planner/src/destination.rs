@@ -3,8 +3,8 @@
 //! candidate can end inside one, which saves stepping candidates backwards from their end).
 
 use crate::obstacle::{ObstacleEntry, ObstacleSet, Shape};
-use crate::obstacle_samples::SampledObstacles;
-use crate::PlannerParams;
+use crate::obstacle_samples::{counts_for, SampledObstacles};
+use crate::{PlanRequest, PlannerParams};
 use glam::DVec2;
 use sslplan_trajectory::Limits;
 
@@ -42,16 +42,99 @@ pub(crate) fn destination_clear(
     true
 }
 
+/// Passes of [`project_destination`] at most (bounds the work when obstacles overlap).
+const PROJECTION_PASSES: usize = 4;
+
+/// The destination the planner plans to (section 2.6 and ours): the nearest point of the
+/// requested one that the robot may occupy now. Each pass moves it into the allowed area of
+/// every field border, out of every defense area ([`project_out_of_limits`]), then out of
+/// every robot or ball obstacle that counts for the robot as it is now (not its own, not
+/// one neglected by the priority map; other static shapes keep it): a circle is left
+/// radially, through the side facing the robot's position when the destination
+/// is its center; other shapes through their nearest side, `clearance` m beyond the border.
+/// Passes repeat until nothing moves, at most [`PROJECTION_PASSES`] times. So a robot asked
+/// for a point an obstacle occupies approaches it as closely as the obstacle allows and
+/// stops there; once the obstacle leaves, the next call plans to the requested point again.
+pub(crate) fn project_destination(
+    req: &PlanRequest,
+    obstacles: &ObstacleSet,
+    clearance: f64,
+) -> DVec2 {
+    let dest = req.dest;
+    let mut d = dest;
+    for _ in 0..PROJECTION_PASSES {
+        let limited = project_out_of_limits(d, obstacles, clearance);
+        let moved = project_out_of_blockers(limited, req, obstacles, clearance);
+        let done = moved == d;
+        d = moved;
+        if done {
+            break;
+        }
+    }
+    if d.is_finite() {
+        d
+    } else {
+        dest
+    }
+}
+
+/// Whether an entry limits where a robot may go at all (field border, defense areas).
+fn is_limit(e: &ObstacleEntry) -> bool {
+    matches!(
+        e,
+        ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
+    )
+}
+
+/// Whether an entry is something that may stand on a destination: a robot or the ball
+/// (its zone during STOP). Other shapes (static circles, rectangles, custom obstacles)
+/// keep the destination: a destination in them stays a back collision.
+fn is_blocker(e: &ObstacleEntry) -> bool {
+    matches!(
+        e,
+        ObstacleEntry::OwnRobot(_)
+            | ObstacleEntry::Opponent(_)
+            | ObstacleEntry::Ball(_)
+            | ObstacleEntry::BallRestriction(_)
+    )
+}
+
+/// Moves `d` out of every blocker ([`is_blocker`]) that counts for the robot, as it is now
+/// (at t = 0).
+fn project_out_of_blockers(
+    d: DVec2,
+    req: &PlanRequest,
+    obstacles: &ObstacleSet,
+    clearance: f64,
+) -> DVec2 {
+    let from = req.pos;
+    let mut d = d;
+    let blockers = obstacles.entries().iter();
+    for e in blockers.filter(|e| is_blocker(e) && counts_for(req, e)) {
+        let shape = e.shape_at(0.0);
+        if !shape.contains(d) {
+            continue;
+        }
+        d = match shape {
+            Shape::Circle { center, radius } => {
+                let away = [d - center, from - center, DVec2::X]
+                    .into_iter()
+                    .find(|v| v.length() > 1e-9)
+                    .unwrap_or(DVec2::X)
+                    .normalize();
+                center + away * (radius + clearance)
+            }
+            // Not reached by the built-in blockers (circles now); kept for any shape.
+            other => other.project_out(d, clearance),
+        };
+    }
+    d
+}
+
 /// Projects the destination out of defense areas and into the field border obstacle: first
 /// into the allowed area of every field border, then out of every defense area through the
 /// nearest side whose point is allowed by all of them (the nearest side when none is).
-pub(crate) fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
-    let is_limit = |e: &ObstacleEntry| {
-        matches!(
-            e,
-            ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-        )
-    };
+fn project_out_of_limits(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
     let allowed = |p: DVec2| {
         !obstacles
             .entries()
@@ -91,9 +174,5 @@ pub(crate) fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearanc
             d = best.unwrap_or(nearest);
         }
     }
-    if d.is_finite() {
-        d
-    } else {
-        dest
-    }
+    d
 }

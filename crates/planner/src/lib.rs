@@ -130,6 +130,7 @@
 #[doc = include_str!("../../../README.md")]
 mod readme_doctests {}
 
+mod border;
 mod bound;
 mod destination;
 mod error;

@@ -83,6 +83,14 @@ pub struct PlannerParams {
     pub collision_penalty: f64,
     /// Factor of the front collision duration, eq. (5). Default 3.0.
     pub front_collision_factor: f64,
+    /// Penalty of a trajectory that leaves the area the field border obstacles allow
+    /// further than its start does (s, ours; [`crate::Penalty::border`]), plus as much
+    /// again per metre beyond. It is added on top of eq. (2) to (5), checked over the whole
+    /// trajectory, not only the lookahead, and is larger than the penalty of any path that
+    /// stays in the area (eq. (1) to (5) add up to less than 100 s on any SSL field), so
+    /// the border is hard: the robot leaves the area only when every candidate does.
+    /// Default 1000.
+    pub border_penalty: f64,
     /// Systematic or random intermediate destinations. Default systematic (RoboCup 2018).
     pub sampling: Sampling,
     /// Angle step of the systematic destinations (rad). Default 0.4.
@@ -144,6 +152,7 @@ impl Default for PlannerParams {
             committed_moving_obstacles: false,
             collision_penalty: 5.0,
             front_collision_factor: 3.0,
+            border_penalty: 1000.0,
             sampling: Sampling::Systematic,
             angle_step: 0.4,
             num_angles: 15,
@@ -190,6 +199,7 @@ impl PlannerParams {
             ("committed_collision_time", self.committed_collision_time),
             ("collision_penalty", self.collision_penalty),
             ("front_collision_factor", self.front_collision_factor),
+            ("border_penalty", self.border_penalty),
             ("angle_step", self.angle_step),
             ("distance_offset", self.distance_offset),
             ("reset_position_threshold", self.reset_position_threshold),

@@ -8,7 +8,9 @@ use glam::DVec2;
 
 /// The penalty of eq. (1) to (6) from a candidate's collision stepping: `total_time` (s),
 /// its position at the lookahead (m; its target when it ends sooner), and the time of its
-/// first collision-free step `first_free_time` (s), from which eq. (4) counts.
+/// first collision-free step `first_free_time` (s), from which eq. (4) counts; plus the
+/// hard border term (ours) when the trajectory leaves the allowed area by `border_excess`
+/// m (> 0) more than its start.
 pub(crate) fn penalty_of(
     p: &PlannerParams,
     total_time: f64,
@@ -16,11 +18,15 @@ pub(crate) fn penalty_of(
     dest: DVec2,
     info: &CollisionInfo,
     first_free_time: f64,
+    border_excess: f64,
 ) -> Penalty {
     let t_cl = p.collision_lookahead;
     let front_present = info.front_collision_duration > 0.0;
-    let collision_present =
-        info.always_colliding || front_present || info.first_collision_time.is_some();
+    let crosses_border = border_excess > 0.0;
+    let collision_present = info.always_colliding
+        || front_present
+        || info.first_collision_time.is_some()
+        || crosses_border;
     let mut pen = Penalty {
         total_time, // eq. (1)
         ..Penalty::default()
@@ -39,12 +45,17 @@ pub(crate) fn penalty_of(
         // eq. (5)
         pen.front_collision = p.front_collision_factor * info.front_collision_duration;
     }
+    if crosses_border {
+        // ours: the hard border
+        pen.border = p.border_penalty * (1.0 + border_excess);
+    }
     // eq. (6)
     pen.total = pen.total_time
         + pen.collision
         + pen.far_collision
         + pen.first_collision
-        + pen.front_collision;
+        + pen.front_collision
+        + pen.border;
     pen
 }
 

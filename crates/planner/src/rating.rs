@@ -3,6 +3,7 @@
 //! before the switch time are stepped once and shared by every switch time of an
 //! intermediate destination, the start step by every candidate of the call.
 
+use crate::border::{excursion, BORDER_TOLERANCE};
 use crate::bound::lower_bound_2d;
 use crate::obstacle::ObstacleKind;
 use crate::obstacle_samples::SampledObstacles;
@@ -13,6 +14,7 @@ use crate::{
 };
 use glam::DVec2;
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+use sslplan_world::Rect;
 
 /// What stepping the current first trajectory found so far (shared by its switch times).
 #[derive(Debug, Clone, Copy, Default)]
@@ -98,6 +100,9 @@ pub(crate) struct Rater<'a> {
     pub(crate) dest_clear: bool,
     /// Where the continuation's grace starts ([`crate::penalty::grace_start`]).
     pub(crate) grace_start: f64,
+    /// The area the field border obstacles allow, and how far the start lies outside it
+    /// (m): a candidate leaving it further gets the border penalty ([`crate::border`]).
+    pub(crate) border: Option<(Rect, f64)>,
     pub(crate) counters: PlanCounters,
 }
 
@@ -303,6 +308,14 @@ impl Rater<'_> {
             traj.target()
         };
         let first_free_time = runs.first_free as f64 * dt;
+        let border_excess = self.border.map_or(0.0, |(area, at_start)| {
+            let e = excursion(traj, area) - at_start;
+            if e > BORDER_TOLERANCE {
+                e
+            } else {
+                0.0
+            }
+        });
         let pen = penalty_of(
             p,
             total,
@@ -310,6 +323,7 @@ impl Rater<'_> {
             self.dest,
             &info,
             first_free_time,
+            border_excess,
         );
         (pen, info)
     }

@@ -20,7 +20,12 @@ pub struct Penalty {
     pub first_collision: f64,
     /// Eq. (5): 3 x the front collision duration, unless always colliding (s).
     pub front_collision: f64,
-    /// Eq. (6): the sum.
+    /// Ours: the trajectory leaves the area of the field border obstacles by
+    /// `excess` m more than its start: [`crate::PlannerParams::border_penalty`] times
+    /// `1 + excess` (s); 0 when it stays. A present border crossing also counts as a
+    /// collision (eq. (2)).
+    pub border: f64,
+    /// Eq. (6): the sum (with the border term).
     pub total: f64,
 }
 

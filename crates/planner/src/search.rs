@@ -19,6 +19,7 @@
 //!   all switch times of one intermediate destination, and the start step by all
 //!   candidates ([`crate::rating`]).
 
+use crate::border::{allowed_area, point_excursion};
 use crate::destination::{destination_clear, project_destination};
 use crate::intermediate::{intermediate_destination, SwitchGrid, PRUNE_EPS};
 use crate::penalty::{continuation_penalty, grace_start};
@@ -95,7 +96,7 @@ pub(crate) fn plan(
     state.calls += 1;
     state.debug.clear();
     let start = state.assumed_start(params, req);
-    let dest = project_destination(req.dest, obstacles, params.destination_clearance);
+    let dest = project_destination(req, obstacles, params.destination_clearance);
     state.sampled.sample(params, req, obstacles)?;
     state.scratch.prepare(&state.sampled);
     let hysteresis = Hysteresis::of(params, state, req, start.reset);
@@ -119,6 +120,7 @@ pub(crate) fn plan(
         bound_valid: start_vel.length() <= req.limits.vmax + 1e-6,
         dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
         grace_start: hysteresis.grace_start,
+        border: allowed_area(obstacles).map(|a| (a, point_excursion(start.pos, a))),
         counters: Default::default(),
     };
     let direct = rate_direct(&mut rater, direct_traj, hysteresis.direct_continues);

@@ -3,7 +3,7 @@
 
 use sslplan_planner::{
     CandidateKind, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet, OpponentObstacle,
-    OwnRobotObstacle, PlanError, PlanRequest, Planner, PlannerParams,
+    OwnRobotObstacle, PlanError, PlanRequest, Planner, PlannerParams, Shape,
 };
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::constellation::random;
@@ -161,17 +161,38 @@ fn start_inside_an_obstacle_leaves_it_quickly_with_the_front_collision_it_has() 
 }
 
 #[test]
-fn destination_inside_a_robot_is_reached_with_a_back_collision_reported() {
-    let mut set = field_only();
+fn destination_inside_a_robot_moves_to_the_nearest_free_point() {
+    let params = PlannerParams::default();
+    let clearance = params.destination_clearance;
     let dest = DVec2::new(2.0, 0.0);
-    set.push(OwnRobotObstacle::standing(3, dest + DVec2::new(0.05, 0.0)));
-    let mut planner = Planner::default();
-    let req = PlanRequest::new(0, DVec2::new(0.5, 0.0), DVec2::ZERO, dest, lim());
+    // Off center: the nearest free point lies radially beyond the destination.
+    let center = dest + DVec2::new(0.05, 0.03);
+    let mut set = field_only();
+    set.push(OwnRobotObstacle::standing(3, center));
+    let radius = match set.entries()[1].shape_at(0.0) {
+        Shape::Circle { radius, .. } => radius,
+        s => panic!("a standing robot is a circle, got {s:?}"),
+    };
+    let mut planner = Planner::new(params);
+    let start = DVec2::new(0.5, 0.0);
+    let req = PlanRequest::new(0, start, DVec2::ZERO, dest, lim());
+    let r = planner.plan(&req, &set).unwrap();
+    let want = center + (dest - center).normalize() * (radius + clearance);
+    assert!((r.trajectory.target() - want).length() < 1e-9, "{:?}", r.dest);
+    assert!(r.collision.back_collision_duration == 0.0);
+    assert!(r.collision.first_collision_time.is_none());
+    // On the center: the side facing the robot.
+    let mut set = field_only();
+    set.push(OwnRobotObstacle::standing(3, dest));
+    let r = planner.plan(&req, &set).unwrap();
+    let want = dest + (start - dest).normalize() * (radius + clearance);
+    assert!((r.trajectory.target() - want).length() < 1e-9, "{:?}", r.dest);
+    // Its own obstacle does not move the destination; once the blocker is gone, the
+    // requested point is the destination again.
+    let mut set = field_only();
+    set.push(OwnRobotObstacle::standing(0, dest));
     let r = planner.plan(&req, &set).unwrap();
     assert!((r.trajectory.target() - dest).length() < 1e-9);
-    assert!(r.collision.back_collision_duration > 0.0);
-    assert!(r.collision.first_collision_time.is_none());
-    assert!(r.trajectory.position(0.3).is_finite());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! checks against `ObstacleSet::colliding`.
 
 use proptest::prelude::*;
-use sslplan_planner::{CandidateKind, ObstacleSet, PlanRequest, Planner, PlannerParams};
+use sslplan_planner::{CandidateKind, ObstacleSet, PlanRequest, Planner, PlannerParams, Shape};
 use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::constellation::random;
 use sslplan_world::DVec2;
@@ -31,10 +31,14 @@ fn independent_penalty(traj: &Composed2d, set: &ObstacleSet, dest: DVec2) -> f64
         flags.len()
     };
     let first = (front..back_start).find(|&k| flags[k]);
-    let present = always || front > 0 || first.is_some();
+    let border_excess = independent_border_excess(traj, set);
+    let present = always || front > 0 || first.is_some() || border_excess > 0.0;
     let mut p = total;
     if present {
         p += 5.0;
+    }
+    if border_excess > 0.0 {
+        p += 1000.0 * (1.0 + border_excess);
     }
     if total >= t_cl {
         p += (traj.position(t_cl) - dest).length();
@@ -46,6 +50,33 @@ fn independent_penalty(traj: &Composed2d, set: &ObstacleSet, dest: DVec2) -> f64
         p += 3.0 * front as f64 * dt;
     }
     p
+}
+
+/// How much further than its start the trajectory gets outside the field border obstacle's
+/// allowed area (m, by dense sampling; 0 up to the 1 mm tolerance).
+fn independent_border_excess(traj: &Composed2d, set: &ObstacleSet) -> f64 {
+    let Some(area) = set.entries().iter().find_map(|e| match e.shape_at(0.0) {
+        Shape::Outside { rect } => Some(rect),
+        _ => None,
+    }) else {
+        return 0.0;
+    };
+    let out = |p: DVec2| {
+        [area.min.x - p.x, p.x - area.max.x, area.min.y - p.y, p.y - area.max.y]
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let n = 20_000;
+    let total = traj.total_time();
+    let worst = (0..=n)
+        .map(|i| out(traj.position(total * i as f64 / n as f64)))
+        .fold(0.0, f64::max);
+    let excess = worst - out(traj.position(0.0));
+    if excess > 1e-3 {
+        excess
+    } else {
+        0.0
+    }
 }
 
 proptest! {
@@ -109,11 +140,13 @@ proptest! {
             && (d.t_switch - rd.t_switch).abs() < 1e-12));
         let p = rd.penalty;
         prop_assert!((p.total - (p.total_time + p.collision + p.far_collision
-            + p.first_collision + p.front_collision)).abs() < 1e-9);
+            + p.first_collision + p.front_collision + p.border)).abs() < 1e-9);
 
-        // Independent evaluation of the chosen trajectory's penalty.
+        // Independent evaluation of the chosen trajectory's penalty (dense sampling finds
+        // the border excursion to within 1e-6 m, which the border penalty scales by 1000).
         let ind = independent_penalty(&r.trajectory, &set, r.dest);
-        prop_assert!((ind - r.penalty.total).abs() < 1e-9,
+        let tol = if r.penalty.border > 0.0 { 1e-2 } else { 1e-9 };
+        prop_assert!((ind - r.penalty.total).abs() < tol,
             "independent {} planner {} ({:?})", ind, r.penalty.total, r.penalty);
     }
 }
