@@ -201,6 +201,10 @@ pub fn table(s: &Summary) -> String {
             "field exits (center beyond a field line)",
             s.field_exits.to_string(),
         ),
+        (
+            "time inside another robot: avg / max over runs (s)",
+            s.time_inside_s.map_or("-".into(), |t| format!("{:.2} / {:.2}", t.avg, t.max)),
+        ),
         ("runs with a stalled robot", s.stalled.to_string()),
         (
             "safety: slow-downs / emergency brakes (calls)",

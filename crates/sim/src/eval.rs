@@ -117,6 +117,8 @@ pub struct RunBrief {
     pub defense_area_entries: u32,
     /// Field exits (center beyond a field line).
     pub field_exits: u32,
+    /// Longest time a planner-controlled robot overlapped another robot (s).
+    pub time_inside_s: f64,
 }
 
 /// The summary of an evaluation (the JSON of `sslplan evaluate --json`).
@@ -167,6 +169,10 @@ pub struct Summary {
     pub defense_area_entries: u64,
     /// Times a planner-controlled robot's center left the field into the run-off area.
     pub field_exits: u64,
+    /// Time a planner-controlled robot overlapped another robot (s, per run its longest
+    /// robot's), over all runs; an overlap from the start counts (scenarios with
+    /// `allow_start_overlap`), and so does any contact's.
+    pub time_inside_s: Option<MinAvgMax>,
     /// Trajectories generated per call.
     pub trajectories_per_call: TrajectoriesPerCall,
     /// Safety verdicts, resets, errors.
@@ -412,6 +418,7 @@ pub fn summarize(
                 bot_crashes: r.events.bot_crashes,
                 defense_area_entries: r.events.defense_area_entries,
                 field_exits: r.events.field_exits,
+                time_inside_s: r.time_inside.iter().copied().fold(0.0, f64::max),
             }
         })
         .collect();
@@ -442,6 +449,7 @@ pub fn summarize(
         },
         defense_area_entries: sum_u(&|r| r.events.defense_area_entries),
         field_exits: sum_u(&|r| r.events.field_exits),
+        time_inside_s: MinAvgMax::of(&per_run.iter().map(|b| b.time_inside_s).collect::<Vec<_>>()),
         trajectories_per_call: TrajectoriesPerCall {
             avg: if traj.is_empty() {
                 0.0

@@ -7,7 +7,8 @@
 //!              "dest": [-0.25, 4.25], "vmax": 3.0, "amax": 3.0}],
 //!  "opponents": [{"pos": [-3, 0], "vel": [0, 0.5]}],
 //!  "ball": {"pos": [-2, 1], "vel": [0, 0]},
-//!  "time_limit_s": 30}
+//!  "time_limit_s": 30,
+//!  "allow_start_overlap": false}
 //! ```
 //!
 //! `field` is `"division_a"`, `"division_b"` or an object with `length`, `width`,
@@ -18,7 +19,9 @@
 //! `opponents` move with constant velocity `vel` (default rest), bouncing off the field
 //! border; an opponent with a `dest` is planner-controlled instead (its team plans with the
 //! other opponents as own robots), which lets a file describe two planning teams. `id` of an
-//! opponent defaults to its index. Unknown keys are errors, so typos do not pass silently.
+//! opponent defaults to its index. `allow_start_overlap` (default false) lets robots start
+//! overlapping each other (a start after a push or with vision noise); without it such a
+//! start is rejected. Unknown keys are errors, so typos do not pass silently.
 
 use crate::scenario::{
     BallSetup, Motion, RobotSetup, Scenario, ScenarioError, Side, DEFAULT_LIMITS,
@@ -241,6 +244,9 @@ pub struct ScenarioFile {
     /// Time limit (s); default 30.
     #[serde(default = "default_time_limit")]
     pub time_limit_s: f64,
+    /// Robots may overlap at the start ([`Scenario::allow_start_overlap`]); default false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub allow_start_overlap: bool,
 }
 
 fn default_field() -> FieldSpec {
@@ -333,6 +339,7 @@ impl ScenarioFile {
                 vel: v(b.vel),
             }),
             time_limit_s: self.time_limit_s,
+            allow_start_overlap: self.allow_start_overlap,
         }
     }
 
@@ -388,6 +395,7 @@ impl ScenarioFile {
                 vel: arr(b.vel),
             }),
             time_limit_s: s.time_limit_s,
+            allow_start_overlap: s.allow_start_overlap,
         })
     }
 }

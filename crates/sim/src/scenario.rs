@@ -90,6 +90,11 @@ pub struct Scenario {
     pub ball: Option<BallSetup>,
     /// A run that has not reached within this time (s) counts as not reached.
     pub time_limit_s: f64,
+    /// Robots may overlap each other at the start (after a push, from vision noise): the
+    /// start overlap check is off. An overlap present at the start is not a contact; the
+    /// time a planner-controlled robot spends overlapping another is
+    /// [`crate::sim::RunResult::time_inside`]. Default false.
+    pub allow_start_overlap: bool,
 }
 
 /// Default limits of planner-controlled robots in the benchmarks: 3 m/s, 3 m/s^2.
@@ -131,7 +136,8 @@ impl Scenario {
     }
 
     /// Checks the scenario can be run: finite numbers, a valid field, every robot and
-    /// destination inside the field, no two robots overlapping at the start, no robot
+    /// destination inside the field, no two robots overlapping at the start (unless
+    /// `allow_start_overlap`), no robot
     /// starting inside a defense area that is an obstacle, unique ids per side, valid limits
     /// and time limit. `place` of the error names the robot by its index in `robots`.
     pub fn validate(&self) -> Result<(), ScenarioError> {
@@ -230,7 +236,7 @@ impl Scenario {
                         ),
                     ));
                 }
-                if (o.start - r.start).length() < 2.0 * ROBOT_RADIUS {
+                if !self.allow_start_overlap && (o.start - r.start).length() < 2.0 * ROBOT_RADIUS {
                     return Err(ScenarioError::new(
                         format!("{place}.start"),
                         format!(
@@ -296,6 +302,7 @@ pub fn from_constellation(c: &Constellation) -> Scenario {
             vel: DVec2::ZERO,
         }),
         time_limit_s: DEFAULT_TIME_LIMIT_S,
+        allow_start_overlap: false,
     }
 }
 
@@ -358,6 +365,7 @@ pub fn rows(seed: u64, per_team: usize) -> Scenario {
             vel: DVec2::ZERO,
         }),
         time_limit_s: DEFAULT_TIME_LIMIT_S,
+        allow_start_overlap: false,
     }
 }
 

@@ -157,6 +157,9 @@ pub struct RunResult {
     pub paths: Vec<Vec<DVec2>>,
     /// Per planner-controlled robot: its destination (m).
     pub dests: Vec<DVec2>,
+    /// Per planner-controlled robot: time its circle overlapped another robot's (s, ticks
+    /// counted after they end), including an overlap present at the start.
+    pub time_inside: Vec<f64>,
     /// Simulated time at the end (s).
     pub end_time: f64,
     /// Planning calls.
@@ -191,6 +194,8 @@ pub struct Sim {
     t: f64,
     tick: u64,
     contact: Vec<bool>,
+    /// Per body: time overlapping another robot (s).
+    inside_s: Vec<f64>,
     in_defense: Vec<bool>,
     outside: Vec<bool>,
     pub(crate) calls: CallStats,
@@ -228,6 +233,19 @@ fn stationary(p: DVec2) -> Composed2d {
         Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::ZERO, l).expect("finite zero trajectory")
     });
     Composed2d::single(t)
+}
+
+/// Which pairs `(i, j)` (at `i * n + j`, `i < j`) of robots overlap at the start: these
+/// overlaps are not contacts (only scenarios with `allow_start_overlap` have any).
+fn start_overlaps(bodies: &[BodyState]) -> Vec<bool> {
+    let n = bodies.len();
+    let mut c = vec![false; n * n];
+    for i in 0..n {
+        for j in (i + 1)..n {
+            c[i * n + j] = (bodies[i].pos - bodies[j].pos).length() < 2.0 * ROBOT_RADIUS;
+        }
+    }
+    c
 }
 
 impl Sim {
@@ -269,6 +287,7 @@ impl Sim {
             .iter()
             .map(|c| vec![bodies[c.body].pos])
             .collect();
+        let contact = start_overlaps(&bodies);
         let mut model = config.team;
         model.defense_areas &= scenario.defense_areas;
         let team_planner = |side| {
@@ -287,7 +306,8 @@ impl Sim {
             ball,
             t: 0.0,
             tick: 0,
-            contact: vec![false; n * n],
+            contact,
+            inside_s: vec![0.0; n],
             in_defense: vec![false; n],
             outside: vec![false; n],
             calls: CallStats::default(),
@@ -530,7 +550,7 @@ impl Sim {
         self.t = ((self.tick + 1) as f64 * dt * 1e9).round() / 1e9;
         self.tick += 1;
         // 5. Events and reaching.
-        self.detect_events();
+        self.detect_events(dt);
         for (k, c) in self.controllers.iter_mut().enumerate() {
             let b = &self.bodies[c.body];
             self.paths[k].push(b.pos);
@@ -543,7 +563,7 @@ impl Sim {
         }
     }
 
-    fn detect_events(&mut self) {
+    fn detect_events(&mut self, dt: f64) {
         let n = self.bodies.len();
         for i in 0..n {
             for j in (i + 1)..n {
@@ -560,6 +580,13 @@ impl Sim {
                     }
                 }
                 self.contact[i * n + j] = overlap;
+                if overlap {
+                    for k in [i, j] {
+                        if self.bodies[k].planned {
+                            self.inside_s[k] += dt;
+                        }
+                    }
+                }
             }
         }
         let play = self.scenario.field.playing_area();
@@ -614,6 +641,11 @@ impl Sim {
                 .collect(),
             paths: self.paths.clone(),
             dests: self.controllers.iter().map(|c| c.dest).collect(),
+            time_inside: self
+                .controllers
+                .iter()
+                .map(|c| self.inside_s[c.body])
+                .collect(),
             end_time: self.t,
             calls: self.calls.clone(),
             events: self.events,

@@ -27,6 +27,7 @@ fn scenario(robots: Vec<RobotSetup>, ball: Option<BallSetup>) -> Scenario {
         robots,
         ball,
         time_limit_s: 30.0,
+        allow_start_overlap: false,
     };
     s.validate().unwrap();
     s
