@@ -1,0 +1,96 @@
+//! The hard cases of the scenario library (`scenarios/`, README "Hard cases"): each file
+//! run on the simulator with the default settings, its outcome checked against what the
+//! README documents, by computations from the executed motion (not from the planner).
+
+use glam::DVec2;
+use sslplan_sim::sim::REACH_DISTANCE;
+use sslplan_sim::{RunResult, ScenarioFile, Sim, SimConfig};
+use sslplan_world::{Field, ROBOT_RADIUS};
+use std::path::PathBuf;
+
+/// One tick of the run: every robot's position and velocity (m, m/s).
+type Tick = Vec<(DVec2, DVec2)>;
+
+/// Runs a library file with the default simulator settings; returns the result and every
+/// tick (the start included).
+fn run(file: &str) -> (RunResult, Vec<Tick>) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(file);
+    let scenario = ScenarioFile::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut ticks = Vec::new();
+    let result = Sim::new(&scenario, SimConfig::default(), 0).run(|v| {
+        ticks.push(v.robots.iter().map(|r| (r.pos, r.vel)).collect());
+    });
+    (result, ticks)
+}
+
+/// Gap between the bodies of robots 0 and 1 (m; negative when they overlap).
+fn gap(t: &Tick) -> f64 {
+    (t[0].0 - t[1].0).length() - 2.0 * ROBOT_RADIUS
+}
+
+#[test]
+fn blocked_destination_stops_at_the_obstacle_without_contact() {
+    // Robot 0 from (-3, 1) to (1, 1), where an opponent stands.
+    let (r, ticks) = run("blocked_destination.json");
+    assert_eq!(r.events.contacts, 0);
+    assert!(ticks.iter().all(|t| gap(t) >= 0.0));
+    let end = ticks.last().unwrap();
+    let g = gap(end);
+    assert!((0.0..=0.05).contains(&g), "ends {g} m from the opponent's edge");
+    assert!(end[0].1.length() < 1e-6, "ends at rest: {:?}", end[0].1);
+    // It got there: on the side it came from, no further from the point than the gap.
+    assert!(end[0].0.x < 1.0 && (end[0].0.y - 1.0).abs() < 1e-6);
+    assert!(r.reach_times[0].is_none());
+}
+
+#[test]
+fn blocked_destination_is_reached_once_the_obstacle_leaves() {
+    // The same, but the opponent walks off the destination at 0.5 m/s.
+    let (r, ticks) = run("blocked_destination_leaves.json");
+    assert_eq!(r.events.contacts, 0);
+    assert!(ticks.iter().all(|t| gap(t) >= 0.0));
+    assert!(r.reach_times[0].is_some(), "{:?}", r.final_distance);
+    assert!((ticks.last().unwrap()[0].0 - DVec2::new(1.0, 1.0)).length() < REACH_DISTANCE);
+}
+
+#[test]
+fn a_robot_starting_inside_leaves_by_the_quickest_way_and_goes_on() {
+    // Robot 0 starts 0.112 m from a standing opponent (the bodies overlap by 0.068 m).
+    let (r, ticks) = run("start_inside.json");
+    assert_eq!(r.events.contacts, 0, "the start overlap is not a contact");
+    assert!(r.reach_times[0].is_some());
+    // Never deeper: the gap grows tick after tick while they overlap.
+    let inside: Vec<f64> = ticks.iter().map(gap).take_while(|&g| g < 0.0).collect();
+    assert!(inside.windows(2).all(|w| w[1] >= w[0] - 1e-12), "{inside:?}");
+    // Quickest way out: from rest at 3 m/s^2 straight away it takes sqrt(2 d / a); the
+    // robot needs at most 25 % more (plus a tick for the first plan).
+    let depth = -gap(&ticks[0]);
+    let physical = (2.0 * depth / 3.0).sqrt();
+    let dt = 0.01;
+    assert!(
+        (r.time_inside[0] - inside.len() as f64 * dt).abs() < dt + 1e-9,
+        "time inside {} vs {} ticks",
+        r.time_inside[0],
+        inside.len()
+    );
+    assert!(
+        r.time_inside[0] <= 1.25 * physical + dt,
+        "{} s inside, physically {physical} s",
+        r.time_inside[0]
+    );
+    assert!(gap(ticks.last().unwrap()) > 0.0);
+}
+
+#[test]
+fn the_border_is_hard_when_an_opponent_blocks_the_way_along_it() {
+    // Along the bottom field line past two opponents: the way round lies on the field.
+    let (r, ticks) = run("border_squeeze.json");
+    assert_eq!(r.events.contacts, 0);
+    assert_eq!(r.events.field_exits, 0);
+    assert!(r.reach_times[0].is_some());
+    // The whole robot stays on the field (the default border margin), to the chord error.
+    let allowed = Field::DIVISION_A.playing_area().grown(-ROBOT_RADIUS + 1e-3);
+    assert!(ticks.iter().all(|t| allowed.contains(t[0].0)));
+}
