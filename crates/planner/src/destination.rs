@@ -48,8 +48,9 @@ const PROJECTION_PASSES: usize = 4;
 /// The destination the planner plans to (section 2.6 and ours): the nearest point of the
 /// requested one that the robot may occupy now. Each pass moves it into the allowed area of
 /// every field border, out of every defense area ([`project_out_of_limits`]), then out of
-/// every robot or ball obstacle that counts for the robot as it is now (not its own, not
-/// one neglected by the priority map; other static shapes keep it): a circle is left
+/// every standing robot or ball obstacle that counts for the robot as it is now (not its
+/// own, not one neglected by the priority map; moving ones and other static shapes keep
+/// it, see [`at_rest`]): a circle is left
 /// radially, through the side facing the robot's position when the destination
 /// is its center; other shapes through their nearest side, `clearance` m beyond the border.
 /// Passes repeat until nothing moves, at most [`PROJECTION_PASSES`] times. So a robot asked
@@ -99,7 +100,28 @@ fn is_blocker(e: &ObstacleEntry) -> bool {
     )
 }
 
-/// Moves `d` out of every blocker ([`is_blocker`]) that counts for the robot, as it is now
+/// A blocker counts as standing when its center moves less than this within
+/// [`REST_CHECK_TIME`] (m).
+const AT_REST: f64 = 0.01;
+/// See [`AT_REST`] (s).
+const REST_CHECK_TIME: f64 = 1.0;
+
+/// Whether the obstacle stands (its center moves less than [`AT_REST`] within
+/// [`REST_CHECK_TIME`]). A robot crossing the destination keeps it: the robot waits for it
+/// by the back collision instead of chasing a point that moves with the crossing robot.
+fn at_rest(e: &ObstacleEntry) -> bool {
+    let center = |s: Shape| match s {
+        Shape::Circle { center, .. } => Some(center),
+        Shape::Rect { rect, .. } => Some(rect.center()),
+        _ => None,
+    };
+    match (center(e.shape_at(0.0)), center(e.shape_at(REST_CHECK_TIME))) {
+        (Some(a), Some(b)) => (a - b).length() < AT_REST,
+        _ => true,
+    }
+}
+
+/// Moves `d` out of every standing blocker ([`is_blocker`]) that counts for the robot, as it is now
 /// (at t = 0).
 fn project_out_of_blockers(
     d: DVec2,
@@ -112,7 +134,7 @@ fn project_out_of_blockers(
     let blockers = obstacles.entries().iter();
     for e in blockers.filter(|e| is_blocker(e) && counts_for(req, e)) {
         let shape = e.shape_at(0.0);
-        if !shape.contains(d) {
+        if !shape.contains(d) || !at_rest(e) {
             continue;
         }
         d = match shape {

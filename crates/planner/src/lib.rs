@@ -44,7 +44,11 @@
 //!   of the back run, counted from the first free step. A collision is "present" (eq. (2))
 //!   with a front collision, an intermediate one, or when every step collides; a back
 //!   collision alone is reported ([`CollisionInfo::back_collision_duration`]) but not
-//!   penalized, since every path to that destination ends in it.
+//!   penalized, since every path to that destination ends in it. A destination a robot or
+//!   the ball stands on never gets there: it is moved to the nearest free point first
+//!   (ours, README "Blocked destinations").
+//! * The field border is hard (ours): a candidate leaving the allowed area further than its
+//!   start costs [`PlannerParams::border_penalty`] on top, more than any path inside.
 //! * Intermediate destinations (section 2.4): switch times `0.2, 0.4, ...` while below the
 //!   first trajectory's duration; stepping along one destination stops at its first
 //!   collision-free combination.

@@ -187,6 +187,11 @@ fn destination_inside_a_robot_moves_to_the_nearest_free_point() {
     let r = planner.plan(&req, &set).unwrap();
     let want = dest + (start - dest).normalize() * (radius + clearance);
     assert!((r.trajectory.target() - want).length() < 1e-9, "{:?}", r.dest);
+    // A robot crossing the destination does not move it (it would drag the goal along).
+    let mut set = field_only();
+    set.push(OpponentObstacle::new(dest, DVec2::new(0.0, 1.0)));
+    let r = planner.plan(&req, &set).unwrap();
+    assert!((r.trajectory.target() - dest).length() < 1e-9);
     // Its own obstacle does not move the destination; once the blocker is gone, the
     // requested point is the destination again.
     let mut set = field_only();
