@@ -203,7 +203,23 @@ pub fn table(s: &Summary) -> String {
         ),
         (
             "time inside another robot: avg / max over runs (s)",
-            s.time_inside_s.map_or("-".into(), |t| format!("{:.2} / {:.2}", t.avg, t.max)),
+            s.time_inside_s
+                .map_or("-".into(), |t| format!("{:.2} / {:.2}", t.avg, t.max)),
+        ),
+        (
+            "path length / straight distance: avg / max",
+            s.path_length_ratio
+                .map_or("-".into(), |t| format!("{:.3} / {:.3}", t.avg, t.max)),
+        ),
+        (
+            "intermediate destination switches per s: avg / max",
+            s.intermediate_switches_per_s
+                .map_or("-".into(), |t| format!("{:.2} / {:.2}", t.avg, t.max)),
+        ),
+        (
+            "min clearance to another robot: min / avg (m)",
+            s.min_clearance_m
+                .map_or("-".into(), |t| format!("{:.3} / {:.3}", t.min, t.avg)),
         ),
         ("runs with a stalled robot", s.stalled.to_string()),
         (

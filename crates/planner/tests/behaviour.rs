@@ -178,7 +178,11 @@ fn destination_inside_a_robot_moves_to_the_nearest_free_point() {
     let req = PlanRequest::new(0, start, DVec2::ZERO, dest, lim());
     let r = planner.plan(&req, &set).unwrap();
     let want = center + (dest - center).normalize() * (radius + clearance);
-    assert!((r.trajectory.target() - want).length() < 1e-9, "{:?}", r.dest);
+    assert!(
+        (r.trajectory.target() - want).length() < 1e-9,
+        "{:?}",
+        r.dest
+    );
     assert!(r.collision.back_collision_duration == 0.0);
     assert!(r.collision.first_collision_time.is_none());
     // On the center: the side facing the robot.
@@ -186,7 +190,11 @@ fn destination_inside_a_robot_moves_to_the_nearest_free_point() {
     set.push(OwnRobotObstacle::standing(3, dest));
     let r = planner.plan(&req, &set).unwrap();
     let want = dest + (start - dest).normalize() * (radius + clearance);
-    assert!((r.trajectory.target() - want).length() < 1e-9, "{:?}", r.dest);
+    assert!(
+        (r.trajectory.target() - want).length() < 1e-9,
+        "{:?}",
+        r.dest
+    );
     // A robot crossing the destination does not move it (it would drag the goal along).
     let mut set = field_only();
     set.push(OpponentObstacle::new(dest, DVec2::new(0.0, 1.0)));

@@ -62,9 +62,14 @@ fn independent_border_excess(traj: &Composed2d, set: &ObstacleSet) -> f64 {
         return 0.0;
     };
     let out = |p: DVec2| {
-        [area.min.x - p.x, p.x - area.max.x, area.min.y - p.y, p.y - area.max.y]
-            .into_iter()
-            .fold(0.0, f64::max)
+        [
+            area.min.x - p.x,
+            p.x - area.max.x,
+            area.min.y - p.y,
+            p.y - area.max.y,
+        ]
+        .into_iter()
+        .fold(0.0, f64::max)
     };
     let n = 20_000;
     let total = traj.total_time();

@@ -173,6 +173,15 @@ pub struct Summary {
     /// robot's), over all runs; an overlap from the start counts (scenarios with
     /// `allow_start_overlap`), and so does any contact's.
     pub time_inside_s: Option<MinAvgMax>,
+    /// Path quality (issue 11): the executed path's length over the straight distance from
+    /// its start to where it reached, per robot that reached (from more than 0.1 m away).
+    pub path_length_ratio: Option<MinAvgMax>,
+    /// Changes of the intermediate destination per second of driving (until reached, or
+    /// the whole run), per robot: the jitter of the plan.
+    pub intermediate_switches_per_s: Option<MinAvgMax>,
+    /// Smallest gap between a robot's body and another robot's over its run (m), per robot
+    /// that has company.
+    pub min_clearance_m: Option<MinAvgMax>,
     /// Trajectories generated per call.
     pub trajectories_per_call: TrajectoriesPerCall,
     /// Safety verdicts, resets, errors.
@@ -370,6 +379,42 @@ fn planning_stats<'a>(runs: impl Iterator<Item = &'a Vec<f64>>) -> PlanningMs {
     }
 }
 
+/// Path length over the straight distance between its ends (where it started and where
+/// it reached, within the reach distance of the destination) of every robot that reached
+/// from more than 0.1 m.
+fn path_ratios(results: &[RunResult]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for r in results {
+        for (path, reached) in r.paths.iter().zip(&r.reach_times) {
+            let (Some(&start), Some(&end)) = (path.first(), path.last()) else {
+                continue;
+            };
+            let straight = (end - start).length();
+            if reached.is_none() || straight <= 0.1 {
+                continue;
+            }
+            let length: f64 = path.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+            out.push(length / straight);
+        }
+    }
+    out
+}
+
+/// Intermediate destination changes per second of every robot, counted until it reached
+/// (the whole run when it did not).
+fn switch_rates(results: &[RunResult]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for r in results {
+        for (&n, reached) in r.intermediate_switches.iter().zip(&r.reach_times) {
+            let t = reached.unwrap_or(r.end_time);
+            if t > 0.0 {
+                out.push(n as f64 / t);
+            }
+        }
+    }
+    out
+}
+
 /// The summary of finished runs.
 pub fn summarize(
     ev: &Evaluation<'_>,
@@ -450,6 +495,15 @@ pub fn summarize(
         defense_area_entries: sum_u(&|r| r.events.defense_area_entries),
         field_exits: sum_u(&|r| r.events.field_exits),
         time_inside_s: MinAvgMax::of(&per_run.iter().map(|b| b.time_inside_s).collect::<Vec<_>>()),
+        path_length_ratio: MinAvgMax::of(&path_ratios(results)),
+        intermediate_switches_per_s: MinAvgMax::of(&switch_rates(results)),
+        min_clearance_m: MinAvgMax::of(
+            &results
+                .iter()
+                .flat_map(|r| r.min_clearance.iter().copied())
+                .filter(|g| g.is_finite())
+                .collect::<Vec<_>>(),
+        ),
         trajectories_per_call: TrajectoriesPerCall {
             avg: if traj.is_empty() {
                 0.0

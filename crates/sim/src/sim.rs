@@ -97,6 +97,9 @@ pub(crate) struct Controller {
     pub(crate) exec_t: f64,
     pub(crate) reached_at: Option<f64>,
     pub(crate) has_plan: bool,
+    /// The intermediate destination of the last plan, and how often it changed.
+    pub(crate) intermediate: Option<DVec2>,
+    pub(crate) switches: u32,
 }
 
 /// Per-call planning statistics of one run.
@@ -160,6 +163,12 @@ pub struct RunResult {
     /// Per planner-controlled robot: time its circle overlapped another robot's (s, ticks
     /// counted after they end), including an overlap present at the start.
     pub time_inside: Vec<f64>,
+    /// Per planner-controlled robot: how often the intermediate destination of its plan
+    /// changed from one call to the next (to another point, or to or from none).
+    pub intermediate_switches: Vec<u32>,
+    /// Per planner-controlled robot: the smallest gap between its body and another robot's
+    /// over the run (m, negative when they overlapped; infinite when alone).
+    pub min_clearance: Vec<f64>,
     /// Simulated time at the end (s).
     pub end_time: f64,
     /// Planning calls.
@@ -196,6 +205,8 @@ pub struct Sim {
     contact: Vec<bool>,
     /// Per body: time overlapping another robot (s).
     inside_s: Vec<f64>,
+    /// Per body: smallest gap to another robot's body so far (m).
+    min_gap: Vec<f64>,
     in_defense: Vec<bool>,
     outside: Vec<bool>,
     pub(crate) calls: CallStats,
@@ -275,6 +286,8 @@ impl Sim {
                     exec_t: 0.0,
                     reached_at: None,
                     has_plan: false,
+                    intermediate: None,
+                    switches: 0,
                 }),
                 Motion::ConstantVelocity => None,
             })
@@ -308,6 +321,7 @@ impl Sim {
             tick: 0,
             contact,
             inside_s: vec![0.0; n],
+            min_gap: vec![f64::INFINITY; n],
             in_defense: vec![false; n],
             outside: vec![false; n],
             calls: CallStats::default(),
@@ -479,6 +493,10 @@ impl Sim {
                     if r.state_reset {
                         self.calls.state_resets += 1;
                     }
+                    if c.has_plan && c.intermediate != r.intermediate_destination {
+                        c.switches += 1;
+                    }
+                    c.intermediate = r.intermediate_destination;
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
                         // The command reaches the robot a tick late: this tick it still
@@ -571,7 +589,11 @@ impl Sim {
                 if !(a.planned || b.planned) {
                     continue;
                 }
-                let overlap = (a.pos - b.pos).length() < 2.0 * ROBOT_RADIUS;
+                let gap = (a.pos - b.pos).length() - 2.0 * ROBOT_RADIUS;
+                let overlap = gap < 0.0;
+                for k in [i, j] {
+                    self.min_gap[k] = self.min_gap[k].min(gap);
+                }
                 let was = self.contact[i * n + j];
                 if overlap && !was {
                     self.events.contacts += 1;
@@ -645,6 +667,12 @@ impl Sim {
                 .controllers
                 .iter()
                 .map(|c| self.inside_s[c.body])
+                .collect(),
+            intermediate_switches: self.controllers.iter().map(|c| c.switches).collect(),
+            min_clearance: self
+                .controllers
+                .iter()
+                .map(|c| self.min_gap[c.body])
                 .collect(),
             end_time: self.t,
             calls: self.calls.clone(),

@@ -38,7 +38,10 @@ fn blocked_destination_stops_at_the_obstacle_without_contact() {
     assert!(ticks.iter().all(|t| gap(t) >= 0.0));
     let end = ticks.last().unwrap();
     let g = gap(end);
-    assert!((0.0..=0.05).contains(&g), "ends {g} m from the opponent's edge");
+    assert!(
+        (0.0..=0.05).contains(&g),
+        "ends {g} m from the opponent's edge"
+    );
     assert!(end[0].1.length() < 1e-6, "ends at rest: {:?}", end[0].1);
     // It got there: on the side it came from, no further from the point than the gap.
     assert!(end[0].0.x < 1.0 && (end[0].0.y - 1.0).abs() < 1e-6);
@@ -63,7 +66,10 @@ fn a_robot_starting_inside_leaves_by_the_quickest_way_and_goes_on() {
     assert!(r.reach_times[0].is_some());
     // Never deeper: the gap grows tick after tick while they overlap.
     let inside: Vec<f64> = ticks.iter().map(gap).take_while(|&g| g < 0.0).collect();
-    assert!(inside.windows(2).all(|w| w[1] >= w[0] - 1e-12), "{inside:?}");
+    assert!(
+        inside.windows(2).all(|w| w[1] >= w[0] - 1e-12),
+        "{inside:?}"
+    );
     // Quickest way out: from rest at 3 m/s^2 straight away it takes sqrt(2 d / a); the
     // robot needs at most 25 % more (plus a tick for the first plan).
     let depth = -gap(&ticks[0]);
@@ -93,4 +99,29 @@ fn the_border_is_hard_when_an_opponent_blocks_the_way_along_it() {
     // The whole robot stays on the field (the default border margin), to the chord error.
     let allowed = Field::DIVISION_A.playing_area().grown(-ROBOT_RADIUS + 1e-3);
     assert!(ticks.iter().all(|t| allowed.contains(t[0].0)));
+}
+
+#[test]
+fn path_metrics_match_the_executed_motion() {
+    let (r, ticks) = run("blocked_destination.json");
+    // The smallest gap over the run, from the ticks.
+    let min_gap = ticks.iter().map(gap).fold(f64::INFINITY, f64::min);
+    assert!((r.min_clearance[0] - min_gap).abs() < 1e-12);
+    // The direct trajectory all the way: no intermediate destination ever.
+    assert_eq!(r.intermediate_switches[0], 0);
+    // Straight along y = 1 once freed: the summary's path ratio is 1.
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/blocked_destination_leaves.json");
+    let scenario = ScenarioFile::load(&path).unwrap();
+    let ev = sslplan_sim::Evaluation {
+        name: "leaves".into(),
+        scenario: &|_| scenario.clone(),
+        runs: 1,
+        seed: 0,
+        config: SimConfig::default(),
+    };
+    let (summary, _) = sslplan_sim::evaluate(&ev, 1, None, &|| {}).unwrap();
+    let ratio = summary.path_length_ratio.unwrap();
+    assert!((ratio.max - 1.0).abs() < 1e-9, "{ratio:?}");
+    assert_eq!(summary.intermediate_switches_per_s.unwrap().max, 0.0);
 }
