@@ -97,6 +97,9 @@ pub(crate) struct Controller {
     pub(crate) exec_t: f64,
     pub(crate) reached_at: Option<f64>,
     pub(crate) has_plan: bool,
+    /// The intermediate destination of the last plan, and how often it changed.
+    pub(crate) intermediate: Option<DVec2>,
+    pub(crate) switches: u32,
 }
 
 /// Per-call planning statistics of one run.
@@ -190,6 +193,15 @@ pub struct RunResult {
     pub paths: Vec<Vec<DVec2>>,
     /// Per planner-controlled robot: its destination (m).
     pub dests: Vec<DVec2>,
+    /// Per planner-controlled robot: time its circle overlapped another robot's (s, ticks
+    /// counted after they end), including an overlap present at the start.
+    pub time_inside: Vec<f64>,
+    /// Per planner-controlled robot: how often the intermediate destination of its plan
+    /// changed from one call to the next (to another point, or to or from none).
+    pub intermediate_switches: Vec<u32>,
+    /// Per planner-controlled robot: the smallest gap between its body and another robot's
+    /// over the run (m, negative when they overlapped; infinite when alone).
+    pub min_clearance: Vec<f64>,
     /// Simulated time at the end (s).
     pub end_time: f64,
     /// Planning calls.
@@ -224,6 +236,10 @@ pub struct Sim {
     t: f64,
     tick: u64,
     contact: Vec<bool>,
+    /// Per body: time overlapping another robot (s).
+    inside_s: Vec<f64>,
+    /// Per body: smallest gap to another robot's body so far (m).
+    min_gap: Vec<f64>,
     in_defense: Vec<bool>,
     outside: Vec<bool>,
     pub(crate) calls: CallStats,
@@ -265,6 +281,19 @@ fn stationary(p: DVec2) -> Composed2d {
     Composed2d::single(t)
 }
 
+/// Which pairs `(i, j)` (at `i * n + j`, `i < j`) of robots overlap at the start: these
+/// overlaps are not contacts (only scenarios with `allow_start_overlap` have any).
+fn start_overlaps(bodies: &[BodyState]) -> Vec<bool> {
+    let n = bodies.len();
+    let mut c = vec![false; n * n];
+    for i in 0..n {
+        for j in (i + 1)..n {
+            c[i * n + j] = (bodies[i].pos - bodies[j].pos).length() < 2.0 * ROBOT_RADIUS;
+        }
+    }
+    c
+}
+
 impl Sim {
     /// A simulation of `scenario` (validated by the caller) whose noise comes from `seed`.
     pub fn new(scenario: &Scenario, config: SimConfig, seed: u64) -> Sim {
@@ -292,6 +321,8 @@ impl Sim {
                     exec_t: 0.0,
                     reached_at: None,
                     has_plan: false,
+                    intermediate: None,
+                    switches: 0,
                 }),
                 Motion::ConstantVelocity => None,
             })
@@ -304,6 +335,7 @@ impl Sim {
             .iter()
             .map(|c| vec![bodies[c.body].pos])
             .collect();
+        let contact = start_overlaps(&bodies);
         let mut model = config.team;
         model.defense_areas &= scenario.defense_areas;
         let team_planner = |side| {
@@ -322,7 +354,9 @@ impl Sim {
             ball,
             t: 0.0,
             tick: 0,
-            contact: vec![false; n * n],
+            contact,
+            inside_s: vec![0.0; n],
+            min_gap: vec![f64::INFINITY; n],
             in_defense: vec![false; n],
             outside: vec![false; n],
             calls: CallStats::default(),
@@ -531,6 +565,10 @@ impl Sim {
                         safety: r.safety,
                         planning_ms: plan.clock_ms,
                     });
+                    if c.has_plan && c.intermediate != r.intermediate_destination {
+                        c.switches += 1;
+                    }
+                    c.intermediate = r.intermediate_destination;
                     let b = &mut self.bodies[c.body];
                     if self.config.execution_delay && c.has_plan {
                         // The command reaches the robot a tick late: this tick it still
@@ -602,7 +640,7 @@ impl Sim {
         self.t = ((self.tick + 1) as f64 * dt * 1e9).round() / 1e9;
         self.tick += 1;
         // 5. Events and reaching.
-        self.detect_events();
+        self.detect_events(dt);
         for (k, c) in self.controllers.iter_mut().enumerate() {
             let b = &self.bodies[c.body];
             self.paths[k].push(b.pos);
@@ -615,7 +653,7 @@ impl Sim {
         }
     }
 
-    fn detect_events(&mut self) {
+    fn detect_events(&mut self, dt: f64) {
         let n = self.bodies.len();
         self.tick_events.clear();
         for i in 0..n {
@@ -624,7 +662,11 @@ impl Sim {
                 if !(a.planned || b.planned) {
                     continue;
                 }
-                let overlap = (a.pos - b.pos).length() < 2.0 * ROBOT_RADIUS;
+                let gap = (a.pos - b.pos).length() - 2.0 * ROBOT_RADIUS;
+                let overlap = gap < 0.0;
+                for k in [i, j] {
+                    self.min_gap[k] = self.min_gap[k].min(gap);
+                }
                 let was = self.contact[i * n + j];
                 if overlap && !was {
                     self.events.contacts += 1;
@@ -639,6 +681,13 @@ impl Sim {
                     });
                 }
                 self.contact[i * n + j] = overlap;
+                if overlap {
+                    for k in [i, j] {
+                        if self.bodies[k].planned {
+                            self.inside_s[k] += dt;
+                        }
+                    }
+                }
             }
         }
         let play = self.scenario.field.playing_area();
@@ -693,6 +742,17 @@ impl Sim {
                 .collect(),
             paths: self.paths.clone(),
             dests: self.controllers.iter().map(|c| c.dest).collect(),
+            time_inside: self
+                .controllers
+                .iter()
+                .map(|c| self.inside_s[c.body])
+                .collect(),
+            intermediate_switches: self.controllers.iter().map(|c| c.switches).collect(),
+            min_clearance: self
+                .controllers
+                .iter()
+                .map(|c| self.min_gap[c.body])
+                .collect(),
             end_time: self.t,
             calls: self.calls.clone(),
             events: self.events,
