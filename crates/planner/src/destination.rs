@@ -7,6 +7,7 @@ use crate::obstacle_samples::SampledObstacles;
 use crate::PlannerParams;
 use glam::DVec2;
 use sslplan_trajectory::Limits;
+use sslplan_world::RobotId;
 
 /// Whether every step's obstacles stay clear of the destination by more than a trajectory
 /// can be away from it in its last two collision steps (it ends at rest with acceleration at
@@ -45,12 +46,18 @@ pub(crate) fn destination_clear(
 /// Projects the destination out of defense areas and into the field border obstacle: first
 /// into the allowed area of every field border, then out of every defense area through the
 /// nearest side whose point is allowed by all of them (the nearest side when none is).
-pub(crate) fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
+/// Areas that exempt robot `id` (its own defense area for the goalkeeper) are skipped.
+pub(crate) fn project_destination(
+    dest: DVec2,
+    id: RobotId,
+    obstacles: &ObstacleSet,
+    clearance: f64,
+) -> DVec2 {
     let is_limit = |e: &ObstacleEntry| {
         matches!(
             e,
             ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-        )
+        ) && !e.as_obstacle().exempts(id)
     };
     let allowed = |p: DVec2| {
         !obstacles
@@ -68,7 +75,7 @@ pub(crate) fn project_destination(dest: DVec2, obstacles: &ObstacleSet, clearanc
     for e in obstacles.entries() {
         if let (ObstacleEntry::DefenseArea(_), Shape::Rect { rect, margin }) = (e, e.shape_at(0.0))
         {
-            if !e.shape_at(0.0).contains(d) {
+            if !e.shape_at(0.0).contains(d) || e.as_obstacle().exempts(id) {
                 continue;
             }
             let r = rect.grown(margin + clearance);

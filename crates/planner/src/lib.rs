@@ -152,7 +152,7 @@ pub use error::PlanError;
 pub use obstacle::{
     BallObstacle, BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle,
     FieldBorderObstacle, Obstacle, ObstacleEntry, ObstacleKind, ObstacleSet, OpponentObstacle,
-    OwnRobotObstacle, RectObstacle, RobotTag, Shape,
+    OwnRobotObstacle, RectObstacle, RobotTag, RuleZoneObstacle, Shape,
 };
 pub use params::{
     PlannerParams, Sampling, MAX_CIRCLE_OBSTACLES, MAX_INTERMEDIATES, MAX_STEPS, MAX_SWITCH_TIMES,

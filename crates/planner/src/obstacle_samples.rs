@@ -68,8 +68,12 @@ pub(crate) struct SampledObstacles {
 }
 
 /// Whether the obstacle counts for the planning robot: not its own obstacle, not one of a
-/// planner-controlled robot of lower priority (priority map, section 2.6).
+/// planner-controlled robot of lower priority (priority map, section 2.6), not a rule zone
+/// that exempts it.
 fn counts_for(req: &PlanRequest, e: &ObstacleEntry) -> bool {
+    if e.as_obstacle().exempts(req.id) {
+        return false;
+    }
     if let Some(tag) = e.as_obstacle().robot_tag() {
         if tag.id == req.id || tag.priority.is_some_and(|p| p < req.priority) {
             return false;

@@ -95,7 +95,7 @@ pub(crate) fn plan(
     state.calls += 1;
     state.debug.clear();
     let start = state.assumed_start(params, req);
-    let dest = project_destination(req.dest, obstacles, params.destination_clearance);
+    let dest = project_destination(req.dest, req.id, obstacles, params.destination_clearance);
     state.sampled.sample(params, req, obstacles)?;
     state.scratch.prepare(&state.sampled);
     let hysteresis = Hysteresis::of(params, state, req, start.reset);

@@ -174,9 +174,29 @@ fn shape_hit(shape: &Shape, prev: DVec2, p: DVec2, swept: bool) -> bool {
             segment_meets_circle(prev - center, p - prev, radius * radius)
         }
         Shape::Rect { rect, margin } => segment_meets_rounded_rect(prev, p, rect, margin),
+        Shape::Capsule { a, b, radius } => segments_closer_than(prev, p, a, b, radius),
         // The allowed area is convex: the segment leaves it exactly when an end does.
         Shape::Outside { .. } => shape.contains(prev),
     }
+}
+
+/// Whether the segments `p0`-`p1` and `q0`-`q1` come strictly closer than `radius` (m):
+/// they cross, or an end of one is closer than `radius` to the other (the distance of two
+/// segments that do not cross is attained at an end of one of them).
+#[inline]
+fn segments_closer_than(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2, radius: f64) -> bool {
+    use crate::obstacle::closest_on_segment;
+    let r2 = radius * radius;
+    let near =
+        |x: DVec2, a: DVec2, b: DVec2| (x - closest_on_segment(x, a, b)).length_squared() < r2;
+    if near(p0, q0, q1) || near(p1, q0, q1) || near(q0, p0, p1) || near(q1, p0, p1) {
+        return true;
+    }
+    // Proper crossing: the ends of each lie strictly on both sides of the other.
+    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    let (d1, d2) = (cross(q0, q1, p0), cross(q0, q1, p1));
+    let (d3, d4) = (cross(p0, p1, q0), cross(p0, p1, q1));
+    radius > 0.0 && d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
 /// Whether the segment from `a` to `b` meets the rectangle grown by `margin` with rounded

@@ -119,6 +119,15 @@ fn draw_obstacles(c: &mut Canvas, set: &ObstacleSet, t: f64) {
                     c.fill_rect(r, with_alpha(colors::BLACK, 0.25));
                 }
             }
+            Shape::Capsule { a, b, radius } => {
+                // Discs along the segment, closer than the radius to each other.
+                let n = ((b - a).length() / radius.max(0.05))
+                    .ceil()
+                    .clamp(1.0, 200.0) as usize;
+                for i in 0..=n {
+                    c.disc(a.lerp(b, i as f64 / n as f64), radius, colors::OBSTACLE);
+                }
+            }
             Shape::Empty => {}
         }
     }

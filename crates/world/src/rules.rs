@@ -9,3 +9,8 @@ pub const STOP_SPEED: f64 = 1.5;
 /// Distance every robot keeps from the ball during STOP and from the ball of an
 /// opponent's free kick (m, from the robot's edge).
 pub const STOP_BALL_DISTANCE: f64 = 0.5;
+/// How far behind the ball every robot but the kicker and the defending goalkeeper stays
+/// during a penalty kick (m, along the field's length, away from the defended goal).
+pub const PENALTY_BEHIND_BALL: f64 = 1.0;
+/// How far the ball must move to be in play after a kick-off, free kick or penalty kick (m).
+pub const BALL_MOVED_DISTANCE: f64 = 0.05;

@@ -57,9 +57,13 @@ pub struct BallSnapshot {
     pub vel: DVec2,
 }
 
-/// The referee state as far as it matters for motion. `Halt`: every robot stops. `Stop`:
-/// robots keep off the ball and drive slowly. `Play`: no constraint beyond the field.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// The referee state as far as it matters for motion (SSL rules 2025, section 5 "Game
+/// States"). The motion constraints of each state are the team model's; see
+/// `sslplan_planner::team` and the README's table "Game states and their motion constraints".
+/// States with a ball constraint "until the ball moves" (kick-off, free kick, penalty) are
+/// the caller's to end: it switches to [`GameState::Play`] once the ball has moved (the rules:
+/// 0.05 m).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum GameState {
@@ -70,6 +74,36 @@ pub enum GameState {
     /// Normal play (also free play without a referee).
     #[default]
     Play,
+    /// Ball placement by `by` to `target` (m): the other robots keep 0.5 m from the ball,
+    /// the target and the segment between them (SSL rules: ball placement).
+    BallPlacement {
+        /// The placing team.
+        by: Team,
+        /// Where the ball is to be placed (m).
+        target: glam::DVec2,
+    },
+    /// Kick-off of `by`, from PREPARE_KICKOFF until the ball moves: robots in their own
+    /// half and outside the center circle, except the kicker of `by` (SSL rules: kick-off).
+    Kickoff {
+        /// The kicking team.
+        by: Team,
+    },
+    /// Free kick of `by` until the ball moves: the other team keeps 0.5 m from the ball
+    /// (SSL rules: free kick).
+    FreeKick {
+        /// The kicking team.
+        by: Team,
+    },
+    /// Penalty kick of `by`, from PREPARE_PENALTY until the ball moves: every robot but the
+    /// kicker and the defending goalkeeper 1 m behind the ball, the goalkeeper on its goal
+    /// line (SSL rules: penalty kick).
+    Penalty {
+        /// The kicking team.
+        by: Team,
+    },
+    /// Timeout, half time, the game's end or any break: robots stop as in HALT unless the
+    /// team model allows free movement.
+    Stopped,
 }
 
 /// Everything a team planner needs of the world at one moment (SI units).
@@ -87,6 +121,16 @@ pub struct WorldSnapshot {
     /// The referee state that matters for motion.
     #[serde(default)]
     pub game: GameState,
+    /// Whether blue defends the goal at positive x (the referee's
+    /// `blue_team_on_positive_half`); default false: blue's goal at negative x.
+    #[serde(default)]
+    pub blue_on_positive_half: bool,
+    /// Blue's goalkeeper id, if the referee named one.
+    #[serde(default)]
+    pub blue_goalkeeper: Option<RobotId>,
+    /// Yellow's goalkeeper id, if the referee named one.
+    #[serde(default)]
+    pub yellow_goalkeeper: Option<RobotId>,
 }
 
 impl WorldSnapshot {
@@ -98,6 +142,27 @@ impl WorldSnapshot {
             robots: Vec::new(),
             ball: None,
             game: GameState::Play,
+            blue_on_positive_half: false,
+            blue_goalkeeper: None,
+            yellow_goalkeeper: None,
+        }
+    }
+
+    /// The sign of the x coordinate of `team`'s own goal: +1.0 when it defends the
+    /// positive half, -1.0 otherwise.
+    pub fn own_goal_sign(&self, team: Team) -> f64 {
+        if (team == Team::Blue) == self.blue_on_positive_half {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// `team`'s goalkeeper id, if named.
+    pub fn goalkeeper(&self, team: Team) -> Option<RobotId> {
+        match team {
+            Team::Blue => self.blue_goalkeeper,
+            Team::Yellow => self.yellow_goalkeeper,
         }
     }
 

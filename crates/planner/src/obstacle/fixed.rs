@@ -1,9 +1,9 @@
-//! Obstacles that never move: circles, rectangles, defense areas, the field border and the
-//! restricted circle around the ball.
+//! Obstacles that never move: circles, rectangles, defense areas, the field border, the
+//! restricted circle around the ball and the referee's forbidden zones.
 
 use super::{finite_or, Obstacle, ObstacleEntry, ObstacleKind, Shape};
 use glam::DVec2;
-use sslplan_world::{Rect, ROBOT_RADIUS};
+use sslplan_world::{Rect, RobotId, ROBOT_RADIUS};
 
 /// A static circle (m). Collides strictly inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +43,8 @@ pub struct DefenseAreaObstacle {
     /// Margin (m). [`DefenseAreaObstacle::new`] uses the robot radius plus 0.05 m, so the
     /// robot's body stays 5 cm outside.
     pub margin: f64,
+    /// The goalkeeper allowed inside (its planner skips the area), if any.
+    pub keeper: Option<RobotId>,
 }
 
 impl DefenseAreaObstacle {
@@ -54,12 +56,23 @@ impl DefenseAreaObstacle {
         DefenseAreaObstacle {
             area,
             margin: Self::DEFAULT_MARGIN,
+            keeper: None,
         }
     }
 
     /// The defense area `area` with an explicit margin (m).
     pub fn with_margin(area: Rect, margin: f64) -> Self {
-        DefenseAreaObstacle { area, margin }
+        DefenseAreaObstacle {
+            area,
+            margin,
+            keeper: None,
+        }
+    }
+
+    /// The same area, allowed to goalkeeper `keeper`.
+    pub fn with_keeper(mut self, keeper: Option<RobotId>) -> Self {
+        self.keeper = keeper;
+        self
     }
 }
 
@@ -98,6 +111,66 @@ impl BallRestrictionObstacle {
     /// `center` (m).
     pub fn new(center: DVec2, radius: f64) -> Self {
         BallRestrictionObstacle { center, radius }
+    }
+}
+
+/// A zone the rules of the current game state forbid (design: one static [`Shape`], a
+/// circle, a rectangle with a margin or a capsule around a segment), for every robot of the
+/// team except up to two named ones (the placer, the kicker, the goalkeeper), whose planners
+/// skip it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RuleZoneObstacle {
+    /// The forbidden region (m, to the robot's center).
+    pub shape: Shape,
+    /// Robots the zone does not apply to.
+    pub except: [Option<RobotId>; 2],
+}
+
+impl RuleZoneObstacle {
+    /// The points closer than `radius` (m) to the segment from `a` to `b` (m): a capsule,
+    /// a circle when `a == b`.
+    pub fn capsule(a: DVec2, b: DVec2, radius: f64) -> Self {
+        RuleZoneObstacle {
+            shape: Shape::Capsule {
+                a,
+                b,
+                radius: finite_or(radius, 0.0).max(0.0),
+            },
+            except: [None; 2],
+        }
+    }
+
+    /// The rectangle `rect` grown by `margin` (m).
+    pub fn rect(rect: Rect, margin: f64) -> Self {
+        RuleZoneObstacle {
+            shape: Shape::Rect {
+                rect,
+                margin: finite_or(margin, 0.0).max(0.0),
+            },
+            except: [None; 2],
+        }
+    }
+
+    /// The same zone, not applying to `ids`.
+    pub fn except(mut self, ids: [Option<RobotId>; 2]) -> Self {
+        self.except = ids;
+        self
+    }
+}
+
+impl Obstacle for RuleZoneObstacle {
+    #[inline]
+    fn shape_at(&self, _t: f64) -> Shape {
+        self.shape
+    }
+    fn kind(&self) -> ObstacleKind {
+        ObstacleKind::RuleZone
+    }
+    fn exempts(&self, id: RobotId) -> bool {
+        self.except.contains(&Some(id))
+    }
+    fn into_entry(self) -> ObstacleEntry {
+        ObstacleEntry::RuleZone(self)
     }
 }
 
@@ -143,6 +216,9 @@ impl Obstacle for DefenseAreaObstacle {
     }
     fn kind(&self) -> ObstacleKind {
         ObstacleKind::DefenseArea
+    }
+    fn exempts(&self, id: RobotId) -> bool {
+        self.keeper == Some(id)
     }
     fn into_entry(self) -> ObstacleEntry {
         ObstacleEntry::DefenseArea(self)

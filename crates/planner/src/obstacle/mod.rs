@@ -9,7 +9,8 @@
 //! Built-in obstacles:
 //! * static: [`CircleObstacle`], [`RectObstacle`], [`DefenseAreaObstacle`] (rectangle plus a
 //!   margin), [`FieldBorderObstacle`] (everything outside the field minus a margin),
-//!   [`BallRestrictionObstacle`] (the circle around the ball, for example 0.5 m in STOP);
+//!   [`BallRestrictionObstacle`] (the circle around the ball, for example 0.5 m in STOP),
+//!   [`RuleZoneObstacle`] (a zone the game state forbids: circle, rectangle or capsule);
 //! * [`OwnRobotObstacle`]: one of our robots along its planned [`Composed2d`](sslplan_trajectory::Composed2d), with a margin
 //!   growing with its speed, and its place in the priority map (section 2.6);
 //! * [`OpponentObstacle`]: a circle moved along the opponent's velocity whose radius grows
@@ -29,11 +30,12 @@ mod set;
 mod shape;
 
 pub use fixed::{
-    BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle, FieldBorderObstacle, RectObstacle,
+    BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle, FieldBorderObstacle,
+    RectObstacle, RuleZoneObstacle,
 };
 pub use moving::{BallObstacle, OpponentObstacle, OwnRobotObstacle};
 pub use set::{ObstacleEntry, ObstacleSet};
-pub use shape::Shape;
+pub use shape::{closest_on_segment, Shape};
 
 use glam::DVec2;
 use sslplan_world::RobotId;
@@ -49,6 +51,8 @@ pub enum ObstacleKind {
     FieldBorder,
     /// The restricted circle around the ball.
     BallRestriction,
+    /// A zone the current game state forbids ([`RuleZoneObstacle`]).
+    RuleZone,
     /// One of our robots.
     OwnRobot,
     /// An opponent robot.
@@ -102,6 +106,11 @@ pub trait Obstacle: Send + Sync + std::fmt::Debug {
     /// The robot this obstacle stands for, if it is one of ours (priority map).
     fn robot_tag(&self) -> Option<RobotTag> {
         None
+    }
+
+    /// Whether the obstacle does not apply to our robot `id` (a rule zone's named robots).
+    fn exempts(&self, _id: RobotId) -> bool {
+        false
     }
 
     /// Wraps the obstacle for an [`ObstacleSet`]. Built-in obstacles are stored inline

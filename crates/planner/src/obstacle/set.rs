@@ -2,7 +2,8 @@
 
 use super::{
     BallObstacle, BallRestrictionObstacle, CircleObstacle, DefenseAreaObstacle,
-    FieldBorderObstacle, Obstacle, OpponentObstacle, OwnRobotObstacle, RectObstacle, Shape,
+    FieldBorderObstacle, Obstacle, OpponentObstacle, OwnRobotObstacle, RectObstacle,
+    RuleZoneObstacle, Shape,
 };
 use glam::DVec2;
 
@@ -21,6 +22,8 @@ pub enum ObstacleEntry {
     FieldBorder(FieldBorderObstacle),
     /// [`BallRestrictionObstacle`].
     BallRestriction(BallRestrictionObstacle),
+    /// [`RuleZoneObstacle`].
+    RuleZone(RuleZoneObstacle),
     /// [`OwnRobotObstacle`].
     OwnRobot(OwnRobotObstacle),
     /// [`OpponentObstacle`].
@@ -41,6 +44,7 @@ impl ObstacleEntry {
             ObstacleEntry::DefenseArea(o) => o,
             ObstacleEntry::FieldBorder(o) => o,
             ObstacleEntry::BallRestriction(o) => o,
+            ObstacleEntry::RuleZone(o) => o,
             ObstacleEntry::OwnRobot(o) => o,
             ObstacleEntry::Opponent(o) => o,
             ObstacleEntry::Ball(o) => o,
@@ -57,6 +61,7 @@ impl ObstacleEntry {
             ObstacleEntry::DefenseArea(o) => o.shape_at(t),
             ObstacleEntry::FieldBorder(o) => o.shape_at(t),
             ObstacleEntry::BallRestriction(o) => o.shape_at(t),
+            ObstacleEntry::RuleZone(o) => o.shape_at(t),
             ObstacleEntry::OwnRobot(o) => o.shape_at(t),
             ObstacleEntry::Opponent(o) => o.shape_at(t),
             ObstacleEntry::Ball(o) => o.shape_at(t),
@@ -74,6 +79,7 @@ impl ObstacleEntry {
                 | ObstacleEntry::DefenseArea(_)
                 | ObstacleEntry::FieldBorder(_)
                 | ObstacleEntry::BallRestriction(_)
+                | ObstacleEntry::RuleZone(_)
         )
     }
 }

@@ -24,6 +24,16 @@ pub enum Shape {
         /// Margin around it (m), >= 0.
         margin: f64,
     },
+    /// Collides strictly closer than `radius` to the segment from `a` to `b` (a capsule; a
+    /// circle when `a == b`).
+    Capsule {
+        /// One end of the segment (m).
+        a: DVec2,
+        /// The other end (m).
+        b: DVec2,
+        /// Radius (m), >= 0.
+        radius: f64,
+    },
     /// Collides strictly outside the rectangle (the field border).
     Outside {
         /// The allowed area (m).
@@ -43,6 +53,9 @@ impl Shape {
                 let q = (rect.min - p).max(DVec2::ZERO) + (p - rect.max).max(DVec2::ZERO);
                 rect.contains(p) || q.length_squared() < margin * margin
             }
+            Shape::Capsule { a, b, radius } => {
+                (p - closest_on_segment(p, a, b)).length_squared() < radius * radius
+            }
             Shape::Outside { rect } => !rect.contains(p),
         }
     }
@@ -55,6 +68,7 @@ impl Shape {
             Shape::Empty => f64::INFINITY,
             Shape::Circle { center, radius } => (p - center).length() - radius,
             Shape::Rect { rect, margin } => rect.signed_distance(p) - margin,
+            Shape::Capsule { a, b, radius } => (p - closest_on_segment(p, a, b)).length() - radius,
             Shape::Outside { rect } => -rect.signed_distance(p),
         }
     }
@@ -70,6 +84,10 @@ impl Shape {
                 max: center + DVec2::splat(radius),
             }),
             Shape::Rect { rect, margin } => Some(rect.grown(margin)),
+            Shape::Capsule { a, b, radius } => Some(Rect {
+                min: a.min(b) - DVec2::splat(radius),
+                max: a.max(b) + DVec2::splat(radius),
+            }),
         }
     }
 
@@ -104,12 +122,33 @@ impl Shape {
                 }
                 best.1
             }
+            Shape::Capsule { a, b, radius } => {
+                let q = closest_on_segment(p, a, b);
+                let d = p - q;
+                // On the segment itself: leave sideways (perpendicular to it).
+                let side = (b - a).perp().try_normalize().unwrap_or(DVec2::X);
+                let dir = d.try_normalize().unwrap_or(side);
+                q + dir * (radius + clearance)
+            }
             Shape::Outside { rect } => {
                 let c = clearance.clamp(0.0, 0.5 * rect.size().min_element().max(0.0));
                 rect.grown(-c).clamp(p)
             }
         }
     }
+}
+
+/// The point of the segment from `a` to `b` closest to `p` (m).
+#[inline]
+pub fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
+    let d = b - a;
+    let dd = d.length_squared();
+    let u = if dd > 0.0 {
+        ((p - a).dot(d) / dd).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    a + d * u
 }
 
 #[cfg(test)]
@@ -137,15 +176,22 @@ mod tests {
             prop_assert_eq!(o.contains(p), !inside);
             let c = Shape::Circle { center: DVec2::new(0.5, 0.2), radius: m };
             prop_assert_eq!(c.contains(p), (p - DVec2::new(0.5, 0.2)).length() < m);
+            // Capsule: independent distance by dense sampling of its segment.
+            let (ca, cb) = (DVec2::new(-0.5, 0.3), DVec2::new(1.2, -0.4));
+            let k = Shape::Capsule { a: ca, b: cb, radius: m };
+            let sampled = (0..=2000)
+                .map(|i| (p - ca.lerp(cb, i as f64 / 2000.0)).length())
+                .fold(f64::INFINITY, f64::min);
+            prop_assert!((k.signed_distance(p) + m - sampled).abs() < 1e-3);
             // The signed distance is negative exactly where it collides (off the border).
-            for shape in [s, o, c] {
+            for shape in [s, o, c, k] {
                 let sd = shape.signed_distance(p);
                 if sd.abs() > 1e-9 {
                     prop_assert_eq!(shape.contains(p), sd < 0.0);
                 }
             }
             // Projecting out leaves a non-colliding point.
-            for shape in [s, c] {
+            for shape in [s, c, k] {
                 prop_assert!(!shape.contains(shape.project_out(p, 1e-6)));
             }
         }

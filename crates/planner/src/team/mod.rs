@@ -33,17 +33,19 @@
 mod model;
 mod obstacles;
 mod request;
+mod rules;
 mod slow_down;
 mod validate;
 
 pub use model::{OpponentModel, TeamModel};
-pub use obstacles::{build_obstacles, PlannedRobot};
-pub use request::{MoveRequest, RobotPlan, TeamPlanError};
+pub use obstacles::{build_obstacles, build_obstacles_with_roles, PlannedRobot};
+pub use request::{MoveRequest, RobotPlan, Role, TeamPlanError};
+pub use rules::{halts, legal_destination, rule_zones, speed_limit, Roles, MAX_RULE_ZONES};
 pub use slow_down::{first_contact_at_rest, slow_down_is_safe};
 use validate::validate_snapshot;
 pub use validate::{MAX_SNAPSHOT_POSITION, MAX_SNAPSHOT_SPEED};
 
-use crate::obstacle::ObstacleSet;
+use crate::obstacle::{ObstacleSet, RuleZoneObstacle};
 use crate::{default_priority, PlanRequest, Planner};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -94,6 +96,10 @@ pub struct TeamPlanner {
     planned: Vec<PlannedRobot>,
     results: Vec<RobotPlan>,
     parallel: bool,
+    /// The roles of the current call's requests.
+    roles: Roles,
+    /// The game state's zones of the current call.
+    zones: [Option<RuleZoneObstacle>; MAX_RULE_ZONES],
 }
 
 impl Clone for TeamPlanner {
@@ -108,6 +114,8 @@ impl Clone for TeamPlanner {
             planned: self.planned.clone(),
             results: self.results.clone(),
             parallel: self.parallel,
+            roles: self.roles,
+            zones: self.zones,
         }
     }
 }
@@ -124,6 +132,8 @@ impl TeamPlanner {
             planned: Vec::with_capacity(16),
             results: Vec::with_capacity(16),
             parallel: true,
+            roles: Roles::default(),
+            zones: [None; MAX_RULE_ZONES],
         })
     }
 
@@ -193,9 +203,11 @@ impl TeamPlanner {
     /// Plans every request against `snapshot`: one [`RobotPlan`] per request, in request
     /// order. Our robots that were planned before and are requested again are obstacles
     /// along the trajectory they drive; the others as the snapshot shows them.
-    /// HALT stops every robot ([`TeamPlanError::Halted`], and the previous plans are
-    /// forgotten); STOP limits the speed, keeps destinations off the ball and makes the
-    /// ball a restricted circle.
+    /// HALT (and a break, [`halts`]) stops every robot ([`TeamPlanError::Halted`], and the
+    /// previous plans are forgotten); STOP limits the speed, keeps destinations off the ball
+    /// and makes the ball a restricted circle; the other states add their zones
+    /// ([`rule_zones`]) and limits ([`speed_limit`]) and move destinations out of the zones
+    /// ([`legal_destination`]; the moved destination is the plan's `dest`).
     pub fn plan(&mut self, snapshot: &WorldSnapshot, requests: &[MoveRequest]) -> &[RobotPlan] {
         self.results.clear();
         if let Err(e) = validate_snapshot(snapshot) {
@@ -206,7 +218,7 @@ impl TeamPlanner {
             );
             return &self.results;
         }
-        if snapshot.game == GameState::Halt {
+        if halts(&self.model, snapshot.game) {
             self.reset();
             let halted = requests
                 .iter()
@@ -214,13 +226,16 @@ impl TeamPlanner {
             self.results.extend(halted);
             return &self.results;
         }
+        self.roles = roles_of(requests, snapshot.goalkeeper(self.team));
+        self.zones = rule_zones(&self.model, self.team, snapshot, &self.roles);
         self.assign_jobs(snapshot, requests);
         self.collect_planned(snapshot);
-        build_obstacles(
+        build_obstacles_with_roles(
             &self.model,
             self.team,
             snapshot,
             &self.planned,
+            &self.roles,
             &mut self.obstacles,
         );
         self.run_jobs();
@@ -243,10 +258,15 @@ impl TeamPlanner {
             }
             let mut limits = r.limits.unwrap_or(self.model.limits);
             let mut dest = r.dest;
-            if snapshot.game == GameState::Stop {
-                limits.vmax = limits.vmax.min(self.model.stop_speed);
+            let game = snapshot.game;
+            if let Some(v) = speed_limit(&self.model, self.team, game, &self.roles, r.id) {
+                limits.vmax = limits.vmax.min(v);
+            }
+            if game == GameState::Stop {
                 dest = self.keep_off_ball(dest, seen.pos, snapshot);
             }
+            let (model, zones) = (&self.model, &self.zones);
+            dest = legal_destination(model, self.team, snapshot, &self.roles, zones, r.id, dest);
             let priority = r.priority.unwrap_or_else(|| default_priority(r.id));
             let req = PlanRequest::new(r.id, seen.pos, seen.vel, dest, limits)
                 .at_time(snapshot.time)
@@ -341,6 +361,17 @@ impl TeamPlanner {
             };
             self.results.push(out);
         }
+    }
+}
+
+/// The roles the requests name (the first of each counts); the goalkeeper falls back to
+/// `keeper`, the snapshot's.
+fn roles_of(requests: &[MoveRequest], keeper: Option<RobotId>) -> Roles {
+    let named = |role: Role| requests.iter().find(|r| r.role == Some(role)).map(|r| r.id);
+    Roles {
+        placer: named(Role::Placer),
+        kicker: named(Role::Kicker),
+        keeper: named(Role::Goalkeeper).or(keeper),
     }
 }
 

@@ -103,10 +103,19 @@ pub struct TeamModel {
     /// [`BallRestrictionObstacle::STOP_RADIUS`]: the rules' 0.5 m plus the robot radius.
     pub stop_ball_radius: f64,
     /// During STOP, a destination closer than `stop_ball_radius` plus this (m) to the ball
-    /// moves out, away from the ball. Default 0.05.
+    /// moves out, away from the ball; a destination in a game state's zone moves this far
+    /// beyond the zone's border. Default 0.05.
     pub stop_destination_clearance: f64,
-    /// Speed limit during STOP (m/s). Default 1.4: the rules' 1.5 with a margin.
+    /// Speed limit during STOP and, for every robot but our placer, ball placement (m/s).
+    /// Default 1.4: the rules' 1.5 with a margin.
     pub stop_speed: f64,
+    /// Margin added to every distance of a game state's zones ([`crate::team::rule_zones`]:
+    /// ball placement, kick-off, free kick, penalty kick), beyond the rules' distance to the
+    /// robot's edge (m). Default 0.05.
+    pub rule_margin: f64,
+    /// Whether robots may move freely during a break ([`sslplan_world::GameState::Stopped`]:
+    /// timeout, half time, the game's end); otherwise they stop as in HALT. Default false.
+    pub stopped_free_movement: bool,
     /// Priority map (section 2.6): planners neglect our planner-controlled robots of lower
     /// priority. Default off (`rows` seeds 0-9 with it: 18 bot crashes, without: 0; a
     /// neglected robot does not get out of the way in time).
@@ -140,6 +149,8 @@ impl Default for TeamModel {
             stop_ball_radius: BallRestrictionObstacle::STOP_RADIUS,
             stop_destination_clearance: 0.05,
             stop_speed: sslplan_world::rules::STOP_SPEED - 0.1,
+            rule_margin: 0.05,
+            stopped_free_movement: false,
             priority_map: false,
             check_slow_down: true,
             limits: Limits {
@@ -162,7 +173,7 @@ impl TeamModel {
     /// Checks every number is finite and in range; the message names the first bad one.
     pub fn validate(&self) -> Result<(), PlanError> {
         let o = &self.opponent;
-        let checks: [(&'static str, f64, f64, f64); 14] = [
+        let checks: [(&'static str, f64, f64, f64); 15] = [
             (
                 "border_margin",
                 self.border_margin,
@@ -202,6 +213,7 @@ impl TeamModel {
             ("ball_radius", self.ball_radius, 0.0, MAX_DISTANCE),
             ("stop_ball_radius", self.stop_ball_radius, 0.0, MAX_DISTANCE),
             ("stop_speed", self.stop_speed, 1e-3, 100.0),
+            ("rule_margin", self.rule_margin, 0.0, MAX_DISTANCE),
         ];
         for (name, value, lo, hi) in checks {
             if !(value.is_finite() && (lo..=hi).contains(&value)) {

@@ -3,6 +3,7 @@
 //! (section 2.5).
 
 use super::model::TeamModel;
+use super::rules::{rule_zones, Roles};
 use crate::obstacle::{
     BallObstacle, BallRestrictionObstacle, DefenseAreaObstacle, FieldBorderObstacle, ObstacleSet,
     OwnRobotObstacle,
@@ -24,17 +25,36 @@ pub struct PlannedRobot {
 }
 
 /// Fills `set` (cleared first, capacity kept) with the obstacles `team` plans against in
-/// `snapshot`, in this order: the field border, the defense areas, every robot in snapshot
-/// order, the ball. Our robots in `planned` are obstacles along their trajectories (with
-/// their priority when the model's priority map is on); our other robots stand when at
-/// rest and follow the opponents' motion model when they move; opponents follow it always.
-/// During STOP the ball is a restricted circle of `stop_ball_radius`, otherwise it moves on
-/// the ball model. Each robot's planner skips its own obstacle by id.
+/// `snapshot` without named roles (the snapshot's goalkeeper is ours):
+/// [`build_obstacles_with_roles`].
 pub fn build_obstacles(
     model: &TeamModel,
     team: Team,
     snapshot: &WorldSnapshot,
     planned: &[PlannedRobot],
+    set: &mut ObstacleSet,
+) {
+    let roles = Roles {
+        keeper: snapshot.goalkeeper(team),
+        ..Roles::default()
+    };
+    build_obstacles_with_roles(model, team, snapshot, planned, &roles, set);
+}
+
+/// Fills `set` (cleared first, capacity kept) with the obstacles `team` plans against in
+/// `snapshot`, in this order: the field border, the defense areas (ours allowed to our
+/// goalkeeper), the game state's zones ([`rule_zones`], exempting the robots `roles` names
+/// where the state allows them), every robot in snapshot order, the ball. Our robots in `planned` are obstacles along their trajectories (with
+/// their priority when the model's priority map is on); our other robots stand when at
+/// rest and follow the opponents' motion model when they move; opponents follow it always.
+/// During STOP the ball is a restricted circle of `stop_ball_radius`, otherwise it moves on
+/// the ball model. Each robot's planner skips its own obstacle by id.
+pub fn build_obstacles_with_roles(
+    model: &TeamModel,
+    team: Team,
+    snapshot: &WorldSnapshot,
+    planned: &[PlannedRobot],
+    roles: &Roles,
     set: &mut ObstacleSet,
 ) {
     set.clear();
@@ -44,12 +64,23 @@ pub fn build_obstacles(
         model.border_margin,
     ));
     if model.defense_areas {
-        for area in [field.own_defense_area(), field.opponent_defense_area()] {
-            set.push(DefenseAreaObstacle::with_margin(
-                area,
-                model.defense_area_margin,
-            ));
+        let ours = snapshot.own_goal_sign(team);
+        for (area, sign) in [
+            (field.own_defense_area(), -1.0),
+            (field.opponent_defense_area(), 1.0),
+        ] {
+            let keeper = roles.keeper.filter(|_| sign == ours);
+            set.push(
+                DefenseAreaObstacle::with_margin(area, model.defense_area_margin)
+                    .with_keeper(keeper),
+            );
         }
+    }
+    for zone in rule_zones(model, team, snapshot, roles)
+        .into_iter()
+        .flatten()
+    {
+        set.push(zone);
     }
     for r in &snapshot.robots {
         if r.team != team {

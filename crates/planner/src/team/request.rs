@@ -5,6 +5,21 @@ use glam::DVec2;
 use sslplan_trajectory::{Limits, TrajOrientation};
 use sslplan_world::RobotId;
 
+/// A job the caller gives one of its robots for the current game state: the motion layer
+/// frees its way through the zones the job needs (see [`crate::team::rule_zones`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Role {
+    /// Places the ball in our ball placement: exempt from the placement zone and its speed
+    /// limit.
+    Placer,
+    /// Takes our kick-off or penalty kick: exempt from that state's zones.
+    Kicker,
+    /// Our goalkeeper (else the snapshot's goalkeeper id counts): allowed in our defense
+    /// area, and on the goal line at the opponent's penalty kick.
+    Goalkeeper,
+}
+
 /// Where one robot should go (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -21,6 +36,8 @@ pub struct MoveRequest {
     pub priority: Option<u32>,
     /// Fill the planner's debug record of every candidate ([`Planner::debug_candidates`]).
     pub debug: bool,
+    /// The robot's job for the game state, if any.
+    pub role: Option<Role>,
 }
 
 impl MoveRequest {
@@ -34,6 +51,7 @@ impl MoveRequest {
             limits: None,
             priority: None,
             debug: false,
+            role: None,
         }
     }
 
@@ -52,6 +70,12 @@ impl MoveRequest {
     /// With a priority (higher is more important).
     pub fn with_priority(mut self, priority: u32) -> Self {
         self.priority = Some(priority);
+        self
+    }
+
+    /// With a job for the game state.
+    pub fn with_role(mut self, role: Role) -> Self {
+        self.role = Some(role);
         self
     }
 
