@@ -3,7 +3,7 @@
 //! (with the time bound of [`crate::bound`]), and the penalty a continuation of the previous
 //! plan is compared by (hysteresis grace, ours).
 
-use crate::{CollisionInfo, Penalty, PlannerParams};
+use crate::{CollisionInfo, ObstacleKind, Penalty, PlannerParams};
 use glam::DVec2;
 
 /// The penalty of eq. (1) to (6) from a candidate's collision stepping: `total_time` (s),
@@ -38,6 +38,11 @@ pub(crate) fn penalty_of(
     if !info.always_colliding {
         // eq. (5)
         pen.front_collision = p.front_collision_factor * info.front_collision_duration;
+    } else if info.first_collision_kind == Some(ObstacleKind::RuleZone) {
+        // Ours: inside a game state's zone for the whole lookahead is a front collision of
+        // at least the lookahead; without this a detour that stays in a deep zone beats
+        // the way out (eq. (5) charges only candidates that get out).
+        pen.front_collision = p.front_collision_factor * t_cl;
     }
     // eq. (6)
     pen.total = pen.total_time

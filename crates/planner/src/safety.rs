@@ -16,7 +16,8 @@ use sslplan_trajectory::{Composed2d, Limits};
 ///   obstacle the start lies in than the start itself (against that obstacle at that step),
 ///   the robot must not drive on at speed: the emergency brake above
 ///   `emergency_brake_speed`, else a velocity limit of at most `emergency_brake_speed`.
-///   A trajectory that leads out is judged by its intermediate collision as below.
+///   A trajectory that leads out is judged by its intermediate collision as below. Inside
+///   a game state's zone ([`ObstacleKind::RuleZone`], no body) only driving deeper counts.
 /// * An intermediate collision within `emergency_brake_time` at a speed above
 ///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
 ///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
@@ -32,7 +33,10 @@ pub(crate) fn safety_verdict(
     let c = &chosen.collision;
     if c.always_colliding || c.front_collision_duration > 0.0 {
         let deeper = deeper_into_start_obstacle(p, sampled, trajectory);
-        let stuck_kind = if c.always_colliding {
+        // A game state's zone is no body to run into: a robot inside it leaves at full
+        // speed as long as it does not drive deeper in.
+        let zone = c.first_collision_kind == Some(ObstacleKind::RuleZone);
+        let stuck_kind = if c.always_colliding && !zone {
             deeper.or(c.first_collision_kind)
         } else {
             deeper

@@ -103,8 +103,7 @@ pub struct TeamModel {
     /// [`BallRestrictionObstacle::STOP_RADIUS`]: the rules' 0.5 m plus the robot radius.
     pub stop_ball_radius: f64,
     /// During STOP, a destination closer than `stop_ball_radius` plus this (m) to the ball
-    /// moves out, away from the ball; a destination in a game state's zone moves this far
-    /// beyond the zone's border. Default 0.05.
+    /// moves out, away from the ball. Default 0.05.
     pub stop_destination_clearance: f64,
     /// Speed limit during STOP and, for every robot but our placer, ball placement (m/s).
     /// Default 1.4: the rules' 1.5 with a margin.
@@ -113,6 +112,13 @@ pub struct TeamModel {
     /// ball placement, kick-off, free kick, penalty kick), beyond the rules' distance to the
     /// robot's edge (m). Default 0.05.
     pub rule_margin: f64,
+    /// A destination inside a game state's zone moves this far beyond the zone's border
+    /// (m). Default 0.1: more than a robot braking at 3 m/s^2 covers in its last two
+    /// collision steps (0.5 * 3 * 0.2^2 = 0.06 m per axis), so that a trajectory leaving
+    /// the zone ends with a free step; closer, the planner rates a way out that stays
+    /// inside the zone to its end as "always colliding" and takes a detour (measured: a
+    /// robot 0.3 m inside the kick-off half dithered for 2 s with 0.05).
+    pub rule_destination_clearance: f64,
     /// Whether robots may move freely during a break ([`sslplan_world::GameState::Stopped`]:
     /// timeout, half time, the game's end); otherwise they stop as in HALT. Default false.
     pub stopped_free_movement: bool,
@@ -150,6 +156,7 @@ impl Default for TeamModel {
             stop_destination_clearance: 0.05,
             stop_speed: sslplan_world::rules::STOP_SPEED - 0.1,
             rule_margin: 0.05,
+            rule_destination_clearance: 0.1,
             stopped_free_movement: false,
             priority_map: false,
             check_slow_down: true,
@@ -173,7 +180,7 @@ impl TeamModel {
     /// Checks every number is finite and in range; the message names the first bad one.
     pub fn validate(&self) -> Result<(), PlanError> {
         let o = &self.opponent;
-        let checks: [(&'static str, f64, f64, f64); 15] = [
+        let checks: [(&'static str, f64, f64, f64); 16] = [
             (
                 "border_margin",
                 self.border_margin,
@@ -214,6 +221,12 @@ impl TeamModel {
             ("stop_ball_radius", self.stop_ball_radius, 0.0, MAX_DISTANCE),
             ("stop_speed", self.stop_speed, 1e-3, 100.0),
             ("rule_margin", self.rule_margin, 0.0, MAX_DISTANCE),
+            (
+                "rule_destination_clearance",
+                self.rule_destination_clearance,
+                0.0,
+                MAX_DISTANCE,
+            ),
         ];
         for (name, value, lo, hi) in checks {
             if !(value.is_finite() && (lo..=hi).contains(&value)) {

@@ -127,7 +127,7 @@ pub fn rule_zones(
 
 /// Where robot `id` at `robot` (m) of `team` may go instead of `dest` (m) in `snapshot`:
 /// out of every zone that applies to it, to the nearest allowed point
-/// (`stop_destination_clearance` beyond the zone's border; a few rounds, as zones can
+/// (`rule_destination_clearance` beyond the zone's border; a few rounds, as zones can
 /// touch), and for the defending goalkeeper of a penalty onto its goal line (as far out as
 /// the field border margin lets it: with the default margin its edge touches the line)
 /// within the goal's width.
@@ -159,7 +159,7 @@ pub fn legal_destination(
         let Some(z) = applying().find(|z| z.shape.contains(d)) else {
             break;
         };
-        d = z.shape.project_out(d, model.stop_destination_clearance);
+        d = z.shape.project_out(d, model.rule_destination_clearance);
     }
     if d.is_finite() {
         d
