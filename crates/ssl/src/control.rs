@@ -1,12 +1,15 @@
 //! One control cycle of a team (design paper, sections 2.2 and 2.6): obstacles from the
 //! filtered world, a MoveTo skill per robot on the path planner (all robots in parallel),
 //! each robot's velocity command from its trajectory as the robot's own trajectory follower
-//! would produce it, the planner's safety verdict applied, and the referee's HALT and STOP.
+//! would produce it, the planner's safety verdict applied, and the referee's game state
+//! ([`game::RefereeContext`]: HALT, STOP, ball placement, kick-off, free kick, penalty kick,
+//! breaks) as the team planner's constraints.
 //!
 //! Pure logic: no sockets, no clocks. [`crate::runner`] feeds it from the network.
 
 use crate::filter::WorldState;
-use crate::wire::{Motion, RefCommand, RobotCmd};
+use crate::wire::{Motion, RefCommand, RefereeState, RobotCmd};
+pub use game::RefereeContext;
 use glam::DVec2;
 use sslplan_planner::team::{MoveRequest, RobotPlan, TeamModel, TeamPlanner};
 use sslplan_planner::Safety;
@@ -168,6 +171,7 @@ pub struct Controller {
     snapshot: WorldSnapshot,
     requests: Vec<MoveRequest>,
     stats: ControlStats,
+    referee: RefereeContext,
 }
 
 impl Controller {
@@ -192,7 +196,20 @@ impl Controller {
             snapshot: WorldSnapshot::new(0.0, field),
             requests: Vec::with_capacity(16),
             stats: ControlStats::default(),
+            referee: RefereeContext::default(),
         }
+    }
+
+    /// Takes in a decoded referee message: its stage, designated position, side and
+    /// goalkeeper ids shape the game state of the following cycles (the command itself is
+    /// the cycle's `referee` argument). Without any, only HALT and STOP constrain.
+    pub fn set_referee(&mut self, state: &RefereeState) {
+        self.referee.update(state);
+    }
+
+    /// The game state of the last cycle.
+    pub fn game_state(&self) -> GameState {
+        self.snapshot.game
     }
 
     /// Counters.
@@ -253,11 +270,10 @@ impl Controller {
             pos: b.pos,
             vel: b.vel,
         });
-        s.game = match referee {
-            RefCommand::Halt => GameState::Halt,
-            RefCommand::Stop => GameState::Stop,
-            _ => GameState::Play,
-        };
+        s.game = self.referee.game_state(referee, s.ball.map(|b| b.pos));
+        s.blue_on_positive_half = self.referee.blue_on_positive_half();
+        s.blue_goalkeeper = self.referee.goalkeeper(Team::Blue);
+        s.yellow_goalkeeper = self.referee.goalkeeper(Team::Yellow);
     }
 
     /// Runs one cycle at time `now` (s, the vision clock) on `world` and writes one command
@@ -362,5 +378,6 @@ fn follow(
     (cmd, verdict)
 }
 
+mod game;
 #[cfg(test)]
 mod tests;

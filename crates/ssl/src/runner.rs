@@ -510,7 +510,10 @@ pub fn run(
             while let Ok(n) = r.recv(&mut buf) {
                 received += 1;
                 match decode_referee(&buf[..n]) {
-                    Ok(s) => ref_cmd = s.command,
+                    Ok(s) => {
+                        ref_cmd = s.command;
+                        controller.set_referee(&s);
+                    }
                     Err(_) => rejected += 1,
                 }
             }
