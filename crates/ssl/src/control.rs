@@ -380,4 +380,6 @@ fn follow(
 
 mod game;
 #[cfg(test)]
+mod rules_tests;
+#[cfg(test)]
 mod tests;

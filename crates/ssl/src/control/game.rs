@@ -101,7 +101,8 @@ impl RefereeContext {
             }
             self.restart_ball = Some(ball);
         }
-        let Some((stage, designated)) = self.last.as_ref().map(|s| (s.stage, s.designated_position))
+        let Some((stage, designated)) =
+            self.last.as_ref().map(|s| (s.stage, s.designated_position))
         else {
             return match command {
                 RefCommand::Halt => GameState::Halt,
