@@ -2,7 +2,7 @@
 //! counting allocator: the obstacle set, the jobs and the results reuse their buffers.
 
 use sslplan_planner::team::{MoveRequest, TeamModel, TeamPlanner};
-use sslplan_world::{DVec2, Field, RobotSnapshot, Team, WorldSnapshot};
+use sslplan_world::{BallSnapshot, DVec2, Field, GameState, RobotSnapshot, Team, WorldSnapshot};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -40,9 +40,17 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 /// Two teams of eight crossing each other, every robot of blue planned and moved along its
-/// plan each frame; returns the allocations counted over `frames` frames after warm-up.
-fn crossing(parallel: bool, warmup: usize, frames: usize) -> usize {
+/// plan each frame, in `game` (with a ball at (0, 0.5) unless in play); returns the
+/// allocations counted over `frames` frames after warm-up.
+fn crossing(parallel: bool, warmup: usize, frames: usize, game: GameState) -> usize {
     let mut w = WorldSnapshot::new(0.0, Field::DIVISION_A);
+    w.game = game;
+    if game != GameState::Play {
+        w.ball = Some(BallSnapshot {
+            pos: DVec2::new(0.0, 0.5),
+            vel: DVec2::ZERO,
+        });
+    }
     for id in 0..8u32 {
         let y = -3.0 + id as f64 * 0.8;
         w.robots
@@ -69,6 +77,7 @@ fn crossing(parallel: bool, warmup: usize, frames: usize) -> usize {
         let mut next = [(DVec2::ZERO, DVec2::ZERO); 8];
         for p in plans {
             let s = p.result.as_ref().expect("plan").trajectory.state(0.01);
+            assert!(s.pos.is_finite());
             next[p.id as usize] = (s.pos, s.vel);
         }
         for r in w.robots.iter_mut() {
@@ -87,13 +96,30 @@ fn crossing(parallel: bool, warmup: usize, frames: usize) -> usize {
 #[test]
 fn team_planning_allocates_nothing_in_steady_state() {
     // Sequential: nothing at all.
-    assert_eq!(crossing(false, 20, 100), 0);
+    assert_eq!(crossing(false, 20, 100, GameState::Play), 0);
     // In parallel on rayon's pool: the planning allocates nothing either; rayon's job
     // queue allocates a block now and then (crossbeam's injector grows in blocks of 63
     // jobs), far less than one allocation per call.
-    let parallel = crossing(true, 20, 400);
+    let parallel = crossing(true, 20, 400, GameState::Play);
     assert!(
         parallel < 400 / 10,
         "{parallel} allocations in 400 parallel calls"
     );
+}
+
+#[test]
+fn game_states_allocate_nothing_either() {
+    let target = DVec2::new(-1.0, -1.0);
+    for game in [
+        GameState::Stop,
+        GameState::BallPlacement {
+            by: Team::Yellow,
+            target,
+        },
+        GameState::Kickoff { by: Team::Yellow },
+        GameState::FreeKick { by: Team::Yellow },
+        GameState::Penalty { by: Team::Blue },
+    ] {
+        assert_eq!(crossing(false, 20, 60, game), 0, "{game:?}");
+    }
 }
