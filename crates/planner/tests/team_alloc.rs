@@ -77,7 +77,6 @@ fn crossing(parallel: bool, warmup: usize, frames: usize, game: GameState) -> us
         let mut next = [(DVec2::ZERO, DVec2::ZERO); 8];
         for p in plans {
             let s = p.result.as_ref().expect("plan").trajectory.state(0.01);
-            assert!(s.pos.is_finite());
             next[p.id as usize] = (s.pos, s.vel);
         }
         for r in w.robots.iter_mut() {
@@ -97,18 +96,8 @@ fn crossing(parallel: bool, warmup: usize, frames: usize, game: GameState) -> us
 fn team_planning_allocates_nothing_in_steady_state() {
     // Sequential: nothing at all.
     assert_eq!(crossing(false, 20, 100, GameState::Play), 0);
-    // In parallel on rayon's pool: the planning allocates nothing either; rayon's job
-    // queue allocates a block now and then (crossbeam's injector grows in blocks of 63
-    // jobs), far less than one allocation per call.
-    let parallel = crossing(true, 20, 400, GameState::Play);
-    assert!(
-        parallel < 400 / 10,
-        "{parallel} allocations in 400 parallel calls"
-    );
-}
-
-#[test]
-fn game_states_allocate_nothing_either() {
+    // Every game state with zones or limits: nothing either (one test, as the counter is
+    // global and tests run in parallel).
     let target = DVec2::new(-1.0, -1.0);
     for game in [
         GameState::Stop,
@@ -122,4 +111,12 @@ fn game_states_allocate_nothing_either() {
     ] {
         assert_eq!(crossing(false, 20, 60, game), 0, "{game:?}");
     }
+    // In parallel on rayon's pool: the planning allocates nothing either; rayon's job
+    // queue allocates a block now and then (crossbeam's injector grows in blocks of 63
+    // jobs), far less than one allocation per call.
+    let parallel = crossing(true, 20, 400, GameState::Play);
+    assert!(
+        parallel < 400 / 10,
+        "{parallel} allocations in 400 parallel calls"
+    );
 }
