@@ -2,7 +2,7 @@
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-use sslplan_trajectory::Limits;
+use sslplan_trajectory::{Compact, Limits};
 use sslplan_world::constellation::{self, Constellation};
 use sslplan_world::{Field, ROBOT_RADIUS};
 
@@ -112,7 +112,7 @@ pub struct ScenarioError {
 }
 
 impl ScenarioError {
-    fn new(place: impl Into<String>, message: impl Into<String>) -> Self {
+    pub(crate) fn new(place: impl Into<String>, message: impl Into<String>) -> Self {
         ScenarioError {
             place: place.into(),
             message: message.into(),
@@ -138,16 +138,17 @@ impl Scenario {
         self.field
             .validate()
             .map_err(|m| ScenarioError::new("field", m))?;
+        crate::bounds::check(self)?;
         if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
             return Err(ScenarioError::new(
                 "time_limit_s",
-                format!("must be finite and > 0, got {}", self.time_limit_s),
+                format!("must be finite and > 0, got {}", Compact(self.time_limit_s)),
             ));
         }
         if self.time_limit_s > 3600.0 {
             return Err(ScenarioError::new(
                 "time_limit_s",
-                format!("at most 3600 s, got {}", self.time_limit_s),
+                format!("at most 3600 s, got {}", Compact(self.time_limit_s)),
             ));
         }
         if self.robots.iter().filter(|r| r.is_planned()).count() == 0 {
@@ -169,7 +170,7 @@ impl Scenario {
                 } else {
                     Err(ScenarioError::new(
                         format!("{place}.{name}"),
-                        format!("must be finite, got [{}, {}]", v.x, v.y),
+                        format!("must be finite, got [{}, {}]", Compact(v.x), Compact(v.y)),
                     ))
                 }
             };
@@ -181,7 +182,8 @@ impl Scenario {
                     format!(
                         "[{}, {}] is outside the field (the robot must fit inside the \
                          boundary walls)",
-                        r.start.x, r.start.y
+                        Compact(r.start.x),
+                        Compact(r.start.y)
                     ),
                 ));
             }
@@ -190,7 +192,11 @@ impl Scenario {
                 if !inside.contains(dest) {
                     return Err(ScenarioError::new(
                         format!("{place}.dest"),
-                        format!("[{}, {}] is outside the field", dest.x, dest.y),
+                        format!(
+                            "[{}, {}] is outside the field",
+                            Compact(dest.x),
+                            Compact(dest.y)
+                        ),
                     ));
                 }
                 limits
@@ -212,7 +218,8 @@ impl Scenario {
                                 format!("{place}.start"),
                                 format!(
                                     "[{}, {}] is inside a defense area, which is an obstacle",
-                                    r.start.x, r.start.y
+                                    Compact(r.start.x),
+                                    Compact(r.start.y)
                                 ),
                             ));
                         }
@@ -252,7 +259,11 @@ impl Scenario {
             if !self.field.boundary().contains(b.pos) {
                 return Err(ScenarioError::new(
                     "ball.pos",
-                    format!("[{}, {}] is outside the field", b.pos.x, b.pos.y),
+                    format!(
+                        "[{}, {}] is outside the field",
+                        Compact(b.pos.x),
+                        Compact(b.pos.y)
+                    ),
                 ));
             }
         }
