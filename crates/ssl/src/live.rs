@@ -222,7 +222,11 @@ impl Live {
     /// Takes one referee datagram that arrived at `now` (s).
     pub fn on_referee(&mut self, bytes: &[u8], now: f64) {
         self.counters.referee_packets += 1;
-        let _ = self.referee.on_packet(bytes, now);
+        if self.referee.on_packet(bytes, now).is_ok() {
+            if let Some(state) = self.referee.last_state() {
+                self.controller.set_referee(state);
+            }
+        }
     }
 
     /// Takes one answer of the simulator to our commands.

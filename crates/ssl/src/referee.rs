@@ -15,7 +15,7 @@
 //! assert_eq!(r.mode(0.0), (RefCommand::Halt, Reason::WaitingForReferee));
 //! ```
 
-use crate::wire::{decode_referee, stage_name, RefCommand, WireError};
+use crate::wire::{decode_referee, stage_name, RefCommand, RefereeState, WireError};
 use std::collections::{BTreeMap, VecDeque};
 
 /// Settings of the referee watch.
@@ -117,6 +117,8 @@ pub struct RefereeWatch {
     free: bool,
     followed: Option<String>,
     last: Option<(RefCommand, i32, f64)>,
+    /// The last packet of the followed source.
+    last_state: Option<RefereeState>,
     by_source: BTreeMap<String, u64>,
     by_command: BTreeMap<&'static str, u64>,
     ignored: u64,
@@ -135,6 +137,7 @@ impl RefereeWatch {
             cfg,
             free: false,
             last: None,
+            last_state: None,
             by_source: BTreeMap::new(),
             by_command: BTreeMap::new(),
             ignored: 0,
@@ -157,7 +160,7 @@ impl RefereeWatch {
     /// Takes one referee datagram that arrived at `now` (s).
     pub fn on_packet(&mut self, bytes: &[u8], now: f64) -> Result<(), WireError> {
         let s = decode_referee(bytes).inspect_err(|_| self.rejected += 1)?;
-        let source = s.source.unwrap_or_default();
+        let source = s.source.clone().unwrap_or_default();
         let known = self.by_source.contains_key(&source) || self.by_source.len() < MAX_SOURCES;
         let key = if known {
             source.clone()
@@ -172,8 +175,15 @@ impl RefereeWatch {
         }
         *self.by_command.entry(s.command.name()).or_insert(0) += 1;
         self.last = Some((s.command, s.stage, now));
+        self.last_state = Some(s);
         self.mode(now);
         Ok(())
+    }
+
+    /// The last packet of the followed source (its designated position, side and
+    /// goalkeepers shape the game state), if any.
+    pub fn last_state(&self) -> Option<&RefereeState> {
+        self.last_state.as_ref()
     }
 
     /// The command in force at `now` (s) and why; records changes in the timeline.
