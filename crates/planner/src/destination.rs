@@ -80,14 +80,6 @@ pub(crate) fn project_destination(
     }
 }
 
-/// Whether an entry limits where a robot may go at all (field border, defense areas).
-fn is_limit(e: &ObstacleEntry) -> bool {
-    matches!(
-        e,
-        ObstacleEntry::DefenseArea(_) | ObstacleEntry::FieldBorder(_)
-    )
-}
-
 /// Whether an entry is something that may stand on a destination: a robot or the ball
 /// (its zone during STOP). Other shapes (static circles, rectangles, custom obstacles)
 /// keep the destination: a destination in them stays a back collision.
@@ -158,7 +150,12 @@ fn project_out_of_blockers(
 /// into the allowed area of every field border, then out of every defense area through the
 /// nearest side whose point is allowed by all of them (the nearest side when none is).
 /// Areas that exempt robot `id` (its own defense area for the goalkeeper) are skipped.
-fn project_out_of_limits(dest: DVec2, id: RobotId, obstacles: &ObstacleSet, clearance: f64) -> DVec2 {
+fn project_out_of_limits(
+    dest: DVec2,
+    id: RobotId,
+    obstacles: &ObstacleSet,
+    clearance: f64,
+) -> DVec2 {
     let is_limit = |e: &ObstacleEntry| {
         matches!(
             e,
