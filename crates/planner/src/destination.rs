@@ -80,15 +80,16 @@ pub(crate) fn project_destination(
     }
 }
 
-/// Whether an entry is something that may stand on a destination: a robot or the ball
-/// (its zone during STOP). Other shapes (static circles, rectangles, custom obstacles)
-/// keep the destination: a destination in them stays a back collision.
+/// Whether an entry is something that may stand on a destination: a robot, or the ball's
+/// restricted circle during STOP. The ball itself is not: skills drive to the ball on
+/// purpose (a kicker or placer asks for a point at the ball), so a destination in the ball
+/// zone stays a back collision and is reached. Other shapes (static circles, rectangles,
+/// custom obstacles) keep the destination too.
 fn is_blocker(e: &ObstacleEntry) -> bool {
     matches!(
         e,
         ObstacleEntry::OwnRobot(_)
             | ObstacleEntry::Opponent(_)
-            | ObstacleEntry::Ball(_)
             | ObstacleEntry::BallRestriction(_)
     )
 }
