@@ -7,3 +7,4 @@ cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked --no-fail-fast
 # The trajectory crate must build without std for the robot's microcontroller.
 cargo build -p sslplan-trajectory --no-default-features --locked
+./scripts/test-c.sh

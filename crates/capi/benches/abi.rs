@@ -1,2 +1,113 @@
-//! Placeholder replaced below.
-fn main() {}
+//! Cost of the C ABI over the Rust call, in the same run: each pair of benches does the
+//! same work once through the Rust API and once through the exported `extern "C"`
+//! functions (as a C caller links them: outputs through pointers, status checks, the
+//! panic guard). The difference of the pair's medians per call is the ABI's overhead.
+//!
+//! Batches of 1024 random requests (positions uniform in the 12 x 9 m field, start speed
+//! up to 3 m/s, vmax 3 m/s, amax 3 m/s^2, fixed seed); throughput in calls.
+//! Short run: `cargo bench -p sslplan-capi --bench abi -- --warm-up-time 1 --measurement-time 3`.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use sslplan::*;
+use sslplan_trajectory::{DVec2, Limits, Traj2d};
+use std::hint::black_box;
+use std::mem::MaybeUninit;
+
+const BATCH: usize = 1024;
+
+struct Request {
+    s0: DVec2,
+    v0: DVec2,
+    s1: DVec2,
+    frac: f64,
+}
+
+fn requests() -> Vec<Request> {
+    let mut rng = ChaCha8Rng::seed_from_u64(2019);
+    let field =
+        |rng: &mut ChaCha8Rng| DVec2::new(rng.random_range(-6.0..6.0), rng.random_range(-4.5..4.5));
+    (0..BATCH)
+        .map(|_| {
+            let s0 = field(&mut rng);
+            let s1 = field(&mut rng);
+            let v0 = DVec2::from_angle(rng.random_range(0.0..std::f64::consts::TAU))
+                * rng.random_range(0.0..3.0);
+            Request {
+                s0,
+                v0,
+                s1,
+                frac: rng.random_range(0.0..1.0),
+            }
+        })
+        .collect()
+}
+
+fn trajectories(c: &mut Criterion) {
+    let l = Limits::new(3.0, 3.0).unwrap();
+    let cl: sslplan_limits = l.into();
+    let reqs = requests();
+    let rust: Vec<Traj2d> = reqs
+        .iter()
+        .map(|r| Traj2d::new(r.s0, r.v0, r.s1, l).unwrap())
+        .collect();
+    let mut abi: Vec<MaybeUninit<sslplan_traj2d>> =
+        (0..BATCH).map(|_| MaybeUninit::uninit()).collect();
+    for (out, r) in abi.iter_mut().zip(&reqs) {
+        let st = unsafe {
+            sslplan_traj2d_new(r.s0.into(), r.v0.into(), r.s1.into(), cl, out.as_mut_ptr())
+        };
+        assert_eq!(st, SSLPLAN_OK);
+    }
+
+    let mut g = c.benchmark_group("abi");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g.bench_function("traj2d_new_rust", |b| {
+        let mut out: Vec<Option<Traj2d>> = vec![None; BATCH];
+        b.iter(|| {
+            for (o, r) in out.iter_mut().zip(&reqs) {
+                *o = Traj2d::new(black_box(r.s0), r.v0, r.s1, l).ok();
+            }
+            black_box(&out);
+        })
+    });
+    g.bench_function("traj2d_new_abi", |b| {
+        b.iter(|| {
+            for (o, r) in abi.iter_mut().zip(&reqs) {
+                let st = unsafe {
+                    sslplan_traj2d_new(
+                        black_box(r.s0).into(),
+                        r.v0.into(),
+                        r.s1.into(),
+                        cl,
+                        o.as_mut_ptr(),
+                    )
+                };
+                black_box(st);
+            }
+            black_box(&abi);
+        })
+    });
+    g.bench_function("traj2d_sample_rust", |b| {
+        b.iter(|| {
+            for (t, r) in rust.iter().zip(&reqs) {
+                black_box(t.state(black_box(r.frac * 2.0)));
+            }
+        })
+    });
+    g.bench_function("traj2d_sample_abi", |b| {
+        b.iter(|| {
+            for (t, r) in abi.iter().zip(&reqs) {
+                let mut s = sslplan_state2d::default();
+                let st =
+                    unsafe { sslplan_traj2d_sample(t.as_ptr(), black_box(r.frac * 2.0), &mut s) };
+                black_box((st, s));
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(abi, trajectories);
+criterion_main!(abi);

@@ -97,7 +97,13 @@ fn traj1d(out: &mut String, rng: &mut ChaCha8Rng) -> Result<(), Box<dyn std::err
             limits(rng)?,
         );
         let t = Traj1d::new(s0, v0, s1, l)?;
-        writeln!(out, "{s0:?} {v0:?} {s1:?} {:?} {:?} {:?}", l.vmax, l.amax, t.total_time())?;
+        writeln!(
+            out,
+            "{s0:?} {v0:?} {s1:?} {:?} {:?} {:?}",
+            l.vmax,
+            l.amax,
+            t.total_time()
+        )?;
         for time in times(t.total_time()) {
             let s = t.state(time);
             writeln!(out, "{time:?} {:?} {:?} {:?}", s.pos, s.vel, s.acc)?;
@@ -117,7 +123,13 @@ fn orientation(out: &mut String, rng: &mut ChaCha8Rng) -> Result<(), Box<dyn std
         );
         let l = Limits::new(rng.random_range(5.0..15.0), rng.random_range(10.0..40.0))?;
         let t = TrajOrientation::new(s0, v0, s1, l)?;
-        writeln!(out, "{s0:?} {v0:?} {s1:?} {:?} {:?} {:?}", l.vmax, l.amax, t.total_time())?;
+        writeln!(
+            out,
+            "{s0:?} {v0:?} {s1:?} {:?} {:?} {:?}",
+            l.vmax,
+            l.amax,
+            t.total_time()
+        )?;
         for time in times(t.total_time()) {
             let s = t.state(time);
             writeln!(out, "{time:?} {:?} {:?} {:?}", s.pos, s.vel, s.acc)?;
@@ -137,7 +149,14 @@ fn composed(out: &mut String, rng: &mut ChaCha8Rng) -> Result<(), Box<dyn std::e
         write_vecs(out, &[s0, v0, s1])?;
         write!(out, "{:?} {:?} {t_switch:?} ", l.vmax, l.amax)?;
         write_vecs(out, &[dest])?;
-        writeln!(out, "{:?} {:?} {:?} {:?}", l2.vmax, l2.amax, c.total_time(), c.t_switch())?;
+        writeln!(
+            out,
+            "{:?} {:?} {:?} {:?}",
+            l2.vmax,
+            l2.amax,
+            c.total_time(),
+            c.t_switch()
+        )?;
         for time in times(c.total_time()) {
             let s = c.state(time);
             write!(out, "{time:?} ")?;

@@ -8,8 +8,8 @@ use sslplan_passing::{
 use sslplan_world::{Division, Field};
 
 use crate::geom::sslplan_vec2;
-use crate::status::{fail, guard, invalid, read, slice, sslplan_status, write, Failure, Out};
 use crate::status::SSLPLAN_ERROR_SIZE;
+use crate::status::{fail, guard, invalid, read, slice, sslplan_status, write, Failure, Out};
 
 /// Division A field (12 x 9 m).
 pub const SSLPLAN_DIVISION_A: u32 = 0;
@@ -294,7 +294,10 @@ pub unsafe extern "C" fn sslplan_rate_targets(
                 format_args!("out holds {out_len} ratings, {n} targets need {n}"),
             ));
         }
-        if let Some(i) = targets.iter().position(|t| !(t.x.is_finite() && t.y.is_finite())) {
+        if let Some(i) = targets
+            .iter()
+            .position(|t| !(t.x.is_finite() && t.y.is_finite()))
+        {
             return Err(invalid(format_args!("targets[{i}] is not finite")));
         }
         let (rater, _) = unsafe { rater(situation) }?;
@@ -333,7 +336,7 @@ pub unsafe extern "C" fn sslplan_pass_grid_new(
 /// Rates every cell center of the grid of `cell`-metre cells over the situation's field
 /// (see `sslplan_pass_grid_new`) and writes the score `score` (an `SSLPLAN_SCORE_*`
 /// code) of cell `iy * nx + ix` to `out[iy * nx + ix]`; `out_len` must be `nx * ny`.
-/// Runs on the calling thread (about 0.1 s for the 5 cm grid of Division A).
+/// Runs on the calling thread (a few ms for the 5 cm grid of Division A, release build).
 ///
 /// Errors: as `sslplan_rate_targets`, plus `SSLPLAN_ERROR_SIZE` when `out_len` is not
 /// `nx * ny` and `SSLPLAN_ERROR_INVALID_ARGUMENT` for a bad cell or score code.

@@ -156,7 +156,9 @@ pub unsafe extern "C" fn sslplan_last_error(buf: *mut c_char, len: usize) -> usi
                 for part in parts {
                     let take = part.len().min(len - 1 - at);
                     // SAFETY: `at + take <= len - 1` bytes of `buf` are writable.
-                    unsafe { core::ptr::copy_nonoverlapping(part.as_ptr(), buf.add(at).cast(), take) };
+                    unsafe {
+                        core::ptr::copy_nonoverlapping(part.as_ptr(), buf.add(at).cast(), take)
+                    };
                     at += take;
                 }
                 // SAFETY: `at <= len - 1`.
@@ -208,7 +210,10 @@ pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, name: &str) -> Result<&
         return Err(null(name));
     }
     if n > isize::MAX as usize / core::mem::size_of::<T>().max(1) {
-        return Err(fail(SSLPLAN_ERROR_SIZE, format_args!("{name}: {n} entries is absurd")));
+        return Err(fail(
+            SSLPLAN_ERROR_SIZE,
+            format_args!("{name}: {n} entries is absurd"),
+        ));
     }
     // SAFETY: non-null, valid for `n` reads by the caller's guarantee.
     Ok(unsafe { core::slice::from_raw_parts(p, n) })
@@ -278,7 +283,10 @@ mod tests {
     fn a_panic_becomes_an_internal_error_with_its_message() {
         let st = guard("sslplan_test", || panic!("boom {}", 7));
         assert_eq!(st, SSLPLAN_ERROR_INTERNAL);
-        assert_eq!(message(), "sslplan_test: internal error (a bug, please report): boom 7");
+        assert_eq!(
+            message(),
+            "sslplan_test: internal error (a bug, please report): boom 7"
+        );
         let st = guard("sslplan_test2", || panic!("static"));
         assert_eq!(st, SSLPLAN_ERROR_INTERNAL);
         assert!(message().ends_with(": static"));

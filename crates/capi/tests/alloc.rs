@@ -32,7 +32,10 @@ fn v(x: f64, y: f64) -> sslplan_vec2 {
 
 /// Every trajectory function once, successes and failures; returns a checksum.
 fn calls(k: f64) -> f64 {
-    let l = sslplan_limits { vmax: 3.0, amax: 2.5 };
+    let l = sslplan_limits {
+        vmax: 3.0,
+        amax: 2.5,
+    };
     let mut sum = 0.0;
     let mut t2 = MaybeUninit::<sslplan_traj2d>::uninit();
     let mut t1 = MaybeUninit::<sslplan_traj1d>::uninit();
@@ -41,27 +44,69 @@ fn calls(k: f64) -> f64 {
     let (mut s2, mut s1, mut total) = (sslplan_state2d::default(), sslplan_state1d::default(), 0.0);
     let mut msg = [0u8; 64];
     unsafe {
-        assert_eq!(sslplan_traj2d_new(v(k, 0.0), v(0.5, 0.0), v(-1.0, 2.0), l, t2.as_mut_ptr()), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_traj2d_new(v(k, 0.0), v(0.5, 0.0), v(-1.0, 2.0), l, t2.as_mut_ptr()),
+            SSLPLAN_OK
+        );
         assert_eq!(sslplan_traj2d_sample(t2.as_ptr(), 0.3, &mut s2), SSLPLAN_OK);
-        assert_eq!(sslplan_traj2d_total_time(t2.as_ptr(), &mut total), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_traj2d_total_time(t2.as_ptr(), &mut total),
+            SSLPLAN_OK
+        );
         sum += s2.pos.x + total;
-        assert_eq!(sslplan_composed2d_new(t2.as_ptr(), 0.4, v(2.0, 2.0), l, tc.as_mut_ptr()), SSLPLAN_OK);
-        assert_eq!(sslplan_composed2d_sample(tc.as_ptr(), 0.9, &mut s2), SSLPLAN_OK);
-        assert_eq!(sslplan_composed2d_total_time(tc.as_ptr(), &mut total), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_composed2d_new(t2.as_ptr(), 0.4, v(2.0, 2.0), l, tc.as_mut_ptr()),
+            SSLPLAN_OK
+        );
+        assert_eq!(
+            sslplan_composed2d_sample(tc.as_ptr(), 0.9, &mut s2),
+            SSLPLAN_OK
+        );
+        assert_eq!(
+            sslplan_composed2d_total_time(tc.as_ptr(), &mut total),
+            SSLPLAN_OK
+        );
         sum += s2.pos.y + total;
-        assert_eq!(sslplan_traj1d_new(k, 1.0, 2.0, l, t1.as_mut_ptr()), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_traj1d_new(k, 1.0, 2.0, l, t1.as_mut_ptr()),
+            SSLPLAN_OK
+        );
         assert_eq!(sslplan_traj1d_sample(t1.as_ptr(), 0.2, &mut s1), SSLPLAN_OK);
-        assert_eq!(sslplan_traj1d_total_time(t1.as_ptr(), &mut total), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_traj1d_total_time(t1.as_ptr(), &mut total),
+            SSLPLAN_OK
+        );
         sum += s1.pos + total;
-        assert_eq!(sslplan_traj_orientation_new(k, 0.0, -3.0, l, to.as_mut_ptr()), SSLPLAN_OK);
-        assert_eq!(sslplan_traj_orientation_sample(to.as_ptr(), 0.2, &mut s1), SSLPLAN_OK);
-        assert_eq!(sslplan_traj_orientation_total_time(to.as_ptr(), &mut total), SSLPLAN_OK);
+        assert_eq!(
+            sslplan_traj_orientation_new(k, 0.0, -3.0, l, to.as_mut_ptr()),
+            SSLPLAN_OK
+        );
+        assert_eq!(
+            sslplan_traj_orientation_sample(to.as_ptr(), 0.2, &mut s1),
+            SSLPLAN_OK
+        );
+        assert_eq!(
+            sslplan_traj_orientation_total_time(to.as_ptr(), &mut total),
+            SSLPLAN_OK
+        );
         sum += s1.pos + total;
         // Errors write their message into the thread-local buffer: no allocation either.
-        let bad = sslplan_limits { vmax: f64::NAN, amax: 1.0 };
-        assert_eq!(sslplan_traj2d_new(v(k, 0.0), v(0.0, 0.0), v(1.0, 0.0), bad, t2.as_mut_ptr()), SSLPLAN_ERROR_INVALID_ARGUMENT);
-        assert_eq!(sslplan_traj2d_sample(std::ptr::null(), 0.0, &mut s2), SSLPLAN_ERROR_NULL_POINTER);
-        assert_eq!(sslplan_traj1d_sample(t1.as_ptr(), f64::NAN, &mut s1), SSLPLAN_ERROR_INVALID_ARGUMENT);
+        let bad = sslplan_limits {
+            vmax: f64::NAN,
+            amax: 1.0,
+        };
+        assert_eq!(
+            sslplan_traj2d_new(v(k, 0.0), v(0.0, 0.0), v(1.0, 0.0), bad, t2.as_mut_ptr()),
+            SSLPLAN_ERROR_INVALID_ARGUMENT
+        );
+        assert_eq!(
+            sslplan_traj2d_sample(std::ptr::null(), 0.0, &mut s2),
+            SSLPLAN_ERROR_NULL_POINTER
+        );
+        assert_eq!(
+            sslplan_traj1d_sample(t1.as_ptr(), f64::NAN, &mut s1),
+            SSLPLAN_ERROR_INVALID_ARGUMENT
+        );
         sum += sslplan_last_error(msg.as_mut_ptr().cast(), msg.len()) as f64;
     }
     sum
@@ -77,5 +122,9 @@ fn trajectory_calls_allocate_nothing() {
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(sum.is_finite());
-    assert_eq!(after - before, 0, "allocations in 1000 rounds of trajectory calls");
+    assert_eq!(
+        after - before,
+        0,
+        "allocations in 1000 rounds of trajectory calls"
+    );
 }

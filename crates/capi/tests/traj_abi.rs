@@ -25,15 +25,17 @@ fn last_error() -> String {
 
 fn new2d(s0: DVec2, v0: DVec2, s1: DVec2, l: Limits) -> (sslplan_status, sslplan_traj2d) {
     let mut t = MaybeUninit::<sslplan_traj2d>::zeroed();
-    let st = unsafe {
-        sslplan_traj2d_new(s0.into(), v0.into(), s1.into(), l.into(), t.as_mut_ptr())
-    };
+    let st =
+        unsafe { sslplan_traj2d_new(s0.into(), v0.into(), s1.into(), l.into(), t.as_mut_ptr()) };
     (st, unsafe { t.assume_init() })
 }
 
 fn sample2d(t: &sslplan_traj2d, time: f64) -> sslplan_state2d {
     let mut s = sslplan_state2d::default();
-    assert_eq!(unsafe { sslplan_traj2d_sample(t, time, &mut s) }, SSLPLAN_OK);
+    assert_eq!(
+        unsafe { sslplan_traj2d_sample(t, time, &mut s) },
+        SSLPLAN_OK
+    );
     s
 }
 
@@ -150,16 +152,39 @@ fn bad_numbers_are_invalid_arguments_with_the_name_in_the_message() {
 fn null_pointers_and_unfilled_structs_are_errors() {
     let l = lim(3.0, 3.0);
     unsafe {
-        let st = sslplan_traj2d_new(v(0.0, 0.0), v(0.0, 0.0), v(1.0, 0.0), l, std::ptr::null_mut());
+        let st = sslplan_traj2d_new(
+            v(0.0, 0.0),
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            l,
+            std::ptr::null_mut(),
+        );
         assert_eq!(st, SSLPLAN_ERROR_NULL_POINTER);
         assert_eq!(last_error(), "sslplan_traj2d_new: out is a null pointer");
         let mut s = sslplan_state2d::default();
-        assert_eq!(sslplan_traj2d_sample(std::ptr::null(), 0.0, &mut s), SSLPLAN_ERROR_NULL_POINTER);
+        assert_eq!(
+            sslplan_traj2d_sample(std::ptr::null(), 0.0, &mut s),
+            SSLPLAN_ERROR_NULL_POINTER
+        );
         assert!(last_error().contains("traj is a null pointer"));
-        let (_, t) = new2d(DVec2::ZERO, DVec2::ZERO, DVec2::X, Limits::new(3.0, 3.0).unwrap());
-        assert_eq!(sslplan_traj2d_sample(&t, 0.0, std::ptr::null_mut()), SSLPLAN_ERROR_NULL_POINTER);
-        assert_eq!(sslplan_traj2d_total_time(&t, std::ptr::null_mut()), SSLPLAN_ERROR_NULL_POINTER);
-        assert_eq!(sslplan_traj2d_sample(&t, f64::NAN, &mut s), SSLPLAN_ERROR_INVALID_ARGUMENT);
+        let (_, t) = new2d(
+            DVec2::ZERO,
+            DVec2::ZERO,
+            DVec2::X,
+            Limits::new(3.0, 3.0).unwrap(),
+        );
+        assert_eq!(
+            sslplan_traj2d_sample(&t, 0.0, std::ptr::null_mut()),
+            SSLPLAN_ERROR_NULL_POINTER
+        );
+        assert_eq!(
+            sslplan_traj2d_total_time(&t, std::ptr::null_mut()),
+            SSLPLAN_ERROR_NULL_POINTER
+        );
+        assert_eq!(
+            sslplan_traj2d_sample(&t, f64::NAN, &mut s),
+            SSLPLAN_ERROR_INVALID_ARGUMENT
+        );
         assert!(last_error().contains("NaN"));
         // Infinite times are the ends.
         assert_eq!(sslplan_traj2d_sample(&t, f64::INFINITY, &mut s), SSLPLAN_OK);
@@ -183,7 +208,13 @@ fn null_pointers_and_unfilled_structs_are_errors() {
 #[test]
 fn last_error_cuts_to_the_buffer_and_reports_the_full_length() {
     let st = unsafe {
-        sslplan_traj2d_new(v(0.0, 0.0), v(0.0, 0.0), v(1.0, 0.0), lim(3.0, 3.0), std::ptr::null_mut())
+        sslplan_traj2d_new(
+            v(0.0, 0.0),
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            lim(3.0, 3.0),
+            std::ptr::null_mut(),
+        )
     };
     assert_eq!(st, SSLPLAN_ERROR_NULL_POINTER);
     let full = "sslplan_traj2d_new: out is a null pointer";
@@ -201,10 +232,17 @@ fn last_error_cuts_to_the_buffer_and_reports_the_full_length() {
 
 #[test]
 fn status_names_and_abi_version() {
-    let name = |s: i32| unsafe { std::ffi::CStr::from_ptr(sslplan_status_name(s)) }.to_str().unwrap();
+    let name = |s: i32| {
+        unsafe { std::ffi::CStr::from_ptr(sslplan_status_name(s)) }
+            .to_str()
+            .unwrap()
+    };
     assert_eq!(name(SSLPLAN_OK as i32), "SSLPLAN_OK");
     assert_eq!(name(SSLPLAN_ERROR_SIZE as i32), "SSLPLAN_ERROR_SIZE");
-    assert_eq!(name(SSLPLAN_ERROR_INTERNAL as i32), "SSLPLAN_ERROR_INTERNAL");
+    assert_eq!(
+        name(SSLPLAN_ERROR_INTERNAL as i32),
+        "SSLPLAN_ERROR_INTERNAL"
+    );
     assert_eq!(name(99), "unknown status");
     assert_eq!(sslplan_abi_version(), SSLPLAN_ABI_VERSION);
 }
