@@ -462,7 +462,7 @@ enum sslplan_status sslplan_pass_grid_new(uint32_t division,
  * Rates every cell center of the grid of `cell`-metre cells over the situation's field
  * (see `sslplan_pass_grid_new`) and writes the score `score` (an `SSLPLAN_SCORE_*`
  * code) of cell `iy * nx + ix` to `out[iy * nx + ix]`; `out_len` must be `nx * ny`.
- * Runs on the calling thread (about 0.1 s for the 5 cm grid of Division A).
+ * Runs on the calling thread (a few ms for the 5 cm grid of Division A, release build).
  *
  * Errors: as `sslplan_rate_targets`, plus `SSLPLAN_ERROR_SIZE` when `out_len` is not
  * `nx * ny` and `SSLPLAN_ERROR_INVALID_ARGUMENT` for a bad cell or score code.

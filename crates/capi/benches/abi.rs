@@ -3,6 +3,9 @@
 //! functions (as a C caller links them: outputs through pointers, status checks, the
 //! panic guard). The difference of the pair's medians per call is the ABI's overhead.
 //!
+//! Times are this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), which other processes on
+//! a shared machine inflate less than wall-clock time.
+//!
 //! Batches of 1024 random requests (positions uniform in the 12 x 9 m field, start speed
 //! up to 3 m/s, vmax 3 m/s, amax 3 m/s^2, fixed seed); throughput in calls.
 //! Short run: `cargo bench -p sslplan-capi --bench abi -- --warm-up-time 1 --measurement-time 3`.
@@ -14,6 +17,7 @@ use sslplan::*;
 use sslplan_trajectory::{DVec2, Limits, Traj2d};
 use std::hint::black_box;
 use std::mem::MaybeUninit;
+use std::time::Duration;
 
 const BATCH: usize = 1024;
 
@@ -44,6 +48,27 @@ fn requests() -> Vec<Request> {
         .collect()
 }
 
+/// CPU time consumed by the calling thread.
+fn thread_cpu() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid timespec to write; the clock exists on Linux.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Runs `f` `iters` times and returns the thread CPU time it took.
+fn cpu_time(iters: u64, mut f: impl FnMut()) -> Duration {
+    let start = thread_cpu();
+    for _ in 0..iters {
+        f();
+    }
+    thread_cpu().saturating_sub(start)
+}
+
 fn trajectories(c: &mut Criterion) {
     let l = Limits::new(3.0, 3.0).unwrap();
     let cl: sslplan_limits = l.into();
@@ -65,45 +90,54 @@ fn trajectories(c: &mut Criterion) {
     g.throughput(Throughput::Elements(BATCH as u64));
     g.bench_function("traj2d_new_rust", |b| {
         let mut out: Vec<Option<Traj2d>> = vec![None; BATCH];
-        b.iter(|| {
-            for (o, r) in out.iter_mut().zip(&reqs) {
-                *o = Traj2d::new(black_box(r.s0), r.v0, r.s1, l).ok();
-            }
-            black_box(&out);
+        b.iter_custom(|n| {
+            cpu_time(n, || {
+                for (o, r) in out.iter_mut().zip(&reqs) {
+                    *o = Traj2d::new(black_box(r.s0), r.v0, r.s1, l).ok();
+                }
+                black_box(&out);
+            })
         })
     });
     g.bench_function("traj2d_new_abi", |b| {
-        b.iter(|| {
-            for (o, r) in abi.iter_mut().zip(&reqs) {
-                let st = unsafe {
-                    sslplan_traj2d_new(
-                        black_box(r.s0).into(),
-                        r.v0.into(),
-                        r.s1.into(),
-                        cl,
-                        o.as_mut_ptr(),
-                    )
-                };
-                black_box(st);
-            }
-            black_box(&abi);
+        b.iter_custom(|n| {
+            cpu_time(n, || {
+                for (o, r) in abi.iter_mut().zip(&reqs) {
+                    let st = unsafe {
+                        sslplan_traj2d_new(
+                            black_box(r.s0).into(),
+                            r.v0.into(),
+                            r.s1.into(),
+                            cl,
+                            o.as_mut_ptr(),
+                        )
+                    };
+                    black_box(st);
+                }
+                black_box(&abi);
+            })
         })
     });
     g.bench_function("traj2d_sample_rust", |b| {
-        b.iter(|| {
-            for (t, r) in rust.iter().zip(&reqs) {
-                black_box(t.state(black_box(r.frac * 2.0)));
-            }
+        b.iter_custom(|n| {
+            cpu_time(n, || {
+                for (t, r) in rust.iter().zip(&reqs) {
+                    black_box(t.state(black_box(r.frac * 2.0)));
+                }
+            })
         })
     });
     g.bench_function("traj2d_sample_abi", |b| {
-        b.iter(|| {
-            for (t, r) in abi.iter().zip(&reqs) {
-                let mut s = sslplan_state2d::default();
-                let st =
-                    unsafe { sslplan_traj2d_sample(t.as_ptr(), black_box(r.frac * 2.0), &mut s) };
-                black_box((st, s));
-            }
+        b.iter_custom(|n| {
+            cpu_time(n, || {
+                for (t, r) in abi.iter().zip(&reqs) {
+                    let mut s = sslplan_state2d::default();
+                    let st = unsafe {
+                        sslplan_traj2d_sample(t.as_ptr(), black_box(r.frac * 2.0), &mut s)
+                    };
+                    black_box((st, s));
+                }
+            })
         })
     });
     g.finish();

@@ -77,14 +77,15 @@ pub(crate) trait Stored: Sized {
         }
     }
 
-    /// The trajectory in `*p`, checking the tag.
+    /// The trajectory in `*p` (borrowed, not copied), checking the tag.
     ///
     /// # Safety
-    /// `p` is NULL or valid for reads of `Self`.
+    /// `p` is NULL or valid for reads of `Self` during `'a`.
     #[inline]
-    unsafe fn get(p: *const Self, name: &str) -> Result<Self::Inner, Failure> {
+    unsafe fn get<'a>(p: *const Self, name: &str) -> Result<&'a Self::Inner, Failure> {
         let p: *const Self = unsafe { read(p, name) }?;
-        // SAFETY: `p` is valid; the tag word lies within `Self`, the value at its start.
+        // SAFETY: `p` is valid; the tag word lies within `Self`, the value at its start,
+        // written by `put` (a byte copy of a filled struct holds the same bytes).
         unsafe {
             if p.cast::<u64>().add(size_of::<Self>() / 8 - 1).read() != TAG {
                 return Err(invalid(format_args!(
@@ -92,7 +93,7 @@ pub(crate) trait Stored: Sized {
                     Self::NAME
                 )));
             }
-            Ok(p.cast::<Self::Inner>().read())
+            Ok(&*p.cast::<Self::Inner>())
         }
     }
 
@@ -400,7 +401,7 @@ pub unsafe extern "C" fn sslplan_composed2d_new(
 ) -> sslplan_status {
     guard("sslplan_composed2d_new", || {
         let first = unsafe { sslplan_traj2d::get(first, "first") }?;
-        let c = Composed2d::new(first, t_switch, dest.into(), limits.to_rust()?)?;
+        let c = Composed2d::new(*first, t_switch, dest.into(), limits.to_rust()?)?;
         unsafe { sslplan_composed2d::store(out, "out", c) }
     })
 }
