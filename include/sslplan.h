@@ -129,6 +129,11 @@ typedef enum sslplan_status {
    * the message.
    */
   SSLPLAN_ERROR_INTERNAL = 4,
+  /**
+   * In a plan only: the robot has no plan this frame (not seen, requested twice, the
+   * game is halted) and must stop.
+   */
+  SSLPLAN_ERROR_NO_PLAN = 5,
 } sslplan_status;
 
 /**

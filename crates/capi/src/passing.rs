@@ -211,7 +211,8 @@ pub struct sslplan_pass_grid {
     pub first_center: sslplan_vec2,
 }
 
-fn division(code: u32) -> Result<Division, Failure> {
+/// The division of a code.
+pub(crate) fn division(code: u32) -> Result<Division, Failure> {
     match code {
         SSLPLAN_DIVISION_A => Ok(Division::DivisionA),
         SSLPLAN_DIVISION_B => Ok(Division::DivisionB),

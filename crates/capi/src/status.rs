@@ -25,6 +25,9 @@ pub enum sslplan_status {
     /// A bug in sslplan (a Rust panic, caught at the boundary); please report it with
     /// the message.
     SSLPLAN_ERROR_INTERNAL = 4,
+    /// In a plan only: the robot has no plan this frame (not seen, requested twice, the
+    /// game is halted) and must stop.
+    SSLPLAN_ERROR_NO_PLAN = 5,
 }
 
 pub use sslplan_status::*;
@@ -182,6 +185,7 @@ pub extern "C" fn sslplan_status_name(status: i32) -> *const c_char {
         2 => b"SSLPLAN_ERROR_INVALID_ARGUMENT\0",
         3 => b"SSLPLAN_ERROR_SIZE\0",
         4 => b"SSLPLAN_ERROR_INTERNAL\0",
+        5 => b"SSLPLAN_ERROR_NO_PLAN\0",
         _ => b"unknown status\0",
     };
     name.as_ptr().cast()

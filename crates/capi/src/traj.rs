@@ -60,6 +60,8 @@ pub(crate) trait Stored: Sized {
     type Inner: Copy;
     /// What the C side calls it, for messages.
     const NAME: &'static str;
+    /// The functions that fill it, for messages.
+    const FILLED_BY: &'static str;
 
     /// Writes `value` and the tag into `*out`.
     ///
@@ -89,7 +91,8 @@ pub(crate) trait Stored: Sized {
         unsafe {
             if p.cast::<u64>().add(size_of::<Self>() / 8 - 1).read() != TAG {
                 return Err(invalid(format_args!(
-                    "{name} was not filled by {}_new (or by a plan)",
+                    "{name} was not filled by {} (a {} the library never wrote)",
+                    Self::FILLED_BY,
                     Self::NAME
                 )));
             }
@@ -115,18 +118,22 @@ pub(crate) trait Stored: Sized {
 impl Stored for sslplan_traj1d {
     type Inner = Traj1d;
     const NAME: &'static str = "sslplan_traj1d";
+    const FILLED_BY: &'static str = "sslplan_traj1d_new";
 }
 impl Stored for sslplan_traj2d {
     type Inner = Traj2d;
     const NAME: &'static str = "sslplan_traj2d";
+    const FILLED_BY: &'static str = "sslplan_traj2d_new";
 }
 impl Stored for sslplan_traj_orientation {
     type Inner = TrajOrientation;
     const NAME: &'static str = "sslplan_traj_orientation";
+    const FILLED_BY: &'static str = "sslplan_traj_orientation_new or a plan";
 }
 impl Stored for sslplan_composed2d {
     type Inner = Composed2d;
     const NAME: &'static str = "sslplan_composed2d";
+    const FILLED_BY: &'static str = "sslplan_composed2d_new or a plan";
 }
 
 /// Fills `*out` with the time-optimal 1D trajectory from position `s0` (m) and velocity
