@@ -1,0 +1,265 @@
+//! Collision stepping (section 2.3): whether a trajectory collides at one collision step,
+//! with the point check of the paper or the swept check (ours, default) that tests the
+//! motion since the previous step.
+
+use crate::obstacle::{ObstacleKind, Shape};
+use crate::obstacle_samples::{SampledObstacles, WINDOW};
+use crate::{PlanCounters, PlannerParams};
+use glam::DVec2;
+use sslplan_world::Rect;
+
+/// Marks a window whose culled circle list is not built yet.
+const NOT_BUILT: u32 = u32::MAX;
+
+/// Positions of one trajectory at the collision steps, with its culled circle lists.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StepTrack {
+    /// Positions at the steps; `positions[..filled]` are valid, `n` steps in all.
+    pub(crate) positions: Vec<DVec2>,
+    pub(crate) filled: usize,
+    pub(crate) n: usize,
+    /// Culled circle indices per window: `near[w * n_circles ..][.. near_len[w]]`.
+    near: Vec<u16>,
+    near_len: Vec<u32>,
+}
+
+impl StepTrack {
+    /// Sizes the buffers for a call (they only grow).
+    pub(crate) fn prepare(&mut self, n_windows: usize, n_circles: usize, n_steps: usize) {
+        self.positions.resize(n_steps, DVec2::ZERO);
+        self.positions.truncate(n_steps);
+        self.near.resize(n_windows * n_circles, 0);
+        self.near_len.resize(n_windows, NOT_BUILT);
+        self.near_len.truncate(n_windows);
+    }
+
+    /// Starts a new trajectory of `n` steps; positions are computed when first needed.
+    #[inline]
+    pub(crate) fn start(&mut self, n: usize) {
+        self.n = n.min(self.positions.len());
+        self.filled = 0;
+        for l in self.near_len.iter_mut() {
+            *l = NOT_BUILT;
+        }
+    }
+
+    /// Positions of the steps `0..upto` are known after this.
+    #[inline]
+    fn ensure(&mut self, upto: usize, dt: f64, position: &impl Fn(f64) -> DVec2) {
+        let upto = upto.min(self.n);
+        while self.filled < upto {
+            self.positions[self.filled] = position(self.filled as f64 * dt);
+            self.filled += 1;
+        }
+    }
+
+    /// The circles near the track in window `w` (built on first use).
+    #[inline]
+    fn circles_near(&mut self, s: &SampledObstacles, w: usize) -> &[u16] {
+        let nc = s.n_circles;
+        if self.near_len[w] == NOT_BUILT {
+            // The window's steps and the step before it (the swept check reaches back).
+            let k0 = (w * WINDOW).saturating_sub(1);
+            let k1 = ((w + 1) * WINDOW).min(self.filled);
+            let n = s.circles_near(
+                &self.positions[k0..k1.max(k0)],
+                w,
+                &mut self.near[w * nc..(w + 1) * nc],
+            );
+            self.near_len[w] = n as u32;
+        }
+        &self.near[w * nc..w * nc + self.near_len[w] as usize]
+    }
+}
+
+/// Whether the trajectory of `track` (positions from `position`) collides at step `k`, and
+/// the kind of the obstacle hit. With the swept check (default) step `k > 0` tests the
+/// motion since step `k - 1`: relative to each circle (exact for motion linear within a
+/// step), and for the other shapes the segment between the two positions against the shape
+/// at step `k` (exact for shapes at rest); without it only the point. The motion is
+/// taken as linear within a step: a trajectory with acceleration at most `amax` deviates
+/// from that chord by at most `amax dt^2 / 8` (3.75 mm at 3 m/s^2 and 0.1 s), which bounds
+/// what the swept check can miss or add.
+pub(crate) fn collision_at_step(
+    params: &PlannerParams,
+    s: &SampledObstacles,
+    track: &mut StepTrack,
+    position: &impl Fn(f64) -> DVec2,
+    counters: &mut PlanCounters,
+    k: usize,
+) -> Option<ObstacleKind> {
+    counters.steps += 1;
+    let w = k / WINDOW;
+    // The window's positions (for its box) and this step's.
+    track.ensure(
+        ((w + 1) * WINDOW).max(k + 1),
+        params.collision_step,
+        position,
+    );
+    let p = track.positions[k];
+    let swept = params.swept_collision_check && k > 0;
+    let prev = if swept { track.positions[k - 1] } else { p };
+    let no = s.n_others;
+    for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
+        if shape_hit(shape, prev, p, swept) {
+            counters.collision_checks += j as u32 + 1;
+            return Some(s.other_kind[j]);
+        }
+    }
+    counters.collision_checks += no as u32;
+    let nc = s.n_circles;
+    if nc == 0 {
+        return None;
+    }
+    let near = track.circles_near(s, w);
+    let row = &s.circles[k * nc..(k + 1) * nc];
+    if swept {
+        let row_prev = &s.circles[(k - 1) * nc..k * nc];
+        for (i, &j) in near.iter().enumerate() {
+            let c = row[j as usize];
+            // Relative motion from a to b against a circle at the origin.
+            let b = p - c.center;
+            let a = prev - row_prev[j as usize].center;
+            if segment_meets_circle(a, b - a, c.radius_sq) {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
+            }
+        }
+    } else {
+        for (i, &j) in near.iter().enumerate() {
+            let c = row[j as usize];
+            if (p - c.center).length_squared() < c.radius_sq {
+                counters.collision_checks += i as u32 + 1;
+                return Some(s.circle_kind[j as usize]);
+            }
+        }
+    }
+    counters.collision_checks += near.len() as u32;
+    None
+}
+
+/// Whether the segment from `a` along `d` comes strictly closer than `sqrt(radius_sq)` to
+/// the origin (closest point of the segment, clamped to its ends).
+#[inline(always)]
+fn segment_meets_circle(a: DVec2, d: DVec2, radius_sq: f64) -> bool {
+    let dd = d.length_squared();
+    // Cheap rejection: the segment lies within |d|/2 of its midpoint, and
+    // (r + h)^2 <= 2 (r^2 + h^2).
+    let mid = a + 0.5 * d;
+    if mid.length_squared() >= 2.0 * (radius_sq + 0.25 * dd) {
+        return false;
+    }
+    let u = if dd > 0.0 {
+        (-a.dot(d) / dd).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * u).length_squared() < radius_sq
+}
+
+/// Whether a non-circle shape (the shape at step `k`) is hit at a step: the point `p`, and
+/// with `swept` the whole segment from `prev` to `p`, exactly (the shape is taken as it is
+/// at step `k`, which is exact for the built-in ones: they do not move).
+#[inline(always)]
+fn shape_hit(shape: &Shape, prev: DVec2, p: DVec2, swept: bool) -> bool {
+    if shape.contains(p) {
+        return true;
+    }
+    if !swept {
+        return false;
+    }
+    match *shape {
+        Shape::Empty => false,
+        Shape::Circle { center, radius } => {
+            segment_meets_circle(prev - center, p - prev, radius * radius)
+        }
+        Shape::Rect { rect, margin } => segment_meets_rounded_rect(prev, p, rect, margin),
+        // The allowed area is convex: the segment leaves it exactly when an end does.
+        Shape::Outside { .. } => shape.contains(prev),
+    }
+}
+
+/// Whether the segment from `a` to `b` meets the rectangle grown by `margin` with rounded
+/// corners (the points closer than `margin` to `rect` or in it): it meets the rectangle
+/// grown in x only, the one grown in y only, or a disc of radius `margin` at a corner.
+#[inline]
+fn segment_meets_rounded_rect(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
+    let grow_x = DVec2::new(margin, 0.0);
+    let grow_y = DVec2::new(0.0, margin);
+    if segment_meets_box(a, b, rect.min - grow_x, rect.max + grow_x)
+        || segment_meets_box(a, b, rect.min - grow_y, rect.max + grow_y)
+    {
+        return true;
+    }
+    let r2 = margin * margin;
+    let d = b - a;
+    [
+        rect.min,
+        rect.max,
+        DVec2::new(rect.min.x, rect.max.y),
+        DVec2::new(rect.max.x, rect.min.y),
+    ]
+    .iter()
+    .any(|&corner| segment_meets_circle(a - corner, d, r2))
+}
+
+/// Whether the segment from `a` to `b` meets the closed box `[min, max]` (slab test: the
+/// parameter intervals inside each pair of sides overlap within `[0, 1]`).
+#[inline]
+fn segment_meets_box(a: DVec2, b: DVec2, min: DVec2, max: DVec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (a, d, lo, hi) in [(a.x, d.x, min.x, max.x), (a.y, d.y, min.y, max.y)] {
+        if d == 0.0 {
+            if a < lo || a > hi {
+                return false;
+            }
+        } else {
+            let (ta, tb) = ((lo - a) / d, (hi - a) / d);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the obstacle of `kind` that `p` hits at step `k` (the nearest one, as the swept
+/// check also counts near misses) has moved since step 0 by more than 1 cm.
+pub(crate) fn obstacle_moving(
+    s: &SampledObstacles,
+    p: DVec2,
+    k: usize,
+    kind: ObstacleKind,
+) -> bool {
+    const AT_REST: f64 = 0.01;
+    let mut best = f64::INFINITY;
+    let mut moving = false;
+    let no = s.n_others;
+    for j in 0..no {
+        if s.other_kind[j] != kind {
+            continue;
+        }
+        let shape = s.others[k * no + j];
+        let d = shape.signed_distance(p);
+        if d < best {
+            best = d;
+            moving = shape != s.others[j];
+        }
+    }
+    let nc = s.n_circles;
+    for j in 0..nc {
+        if s.circle_kind[j] != kind {
+            continue;
+        }
+        let c = s.circles[k * nc + j];
+        let d = (p - c.center).length() - c.radius_sq.sqrt();
+        if d < best {
+            best = d;
+            moving = (c.center - s.circles[j].center).length() > AT_REST;
+        }
+    }
+    moving
+}
