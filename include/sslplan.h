@@ -81,6 +81,51 @@
 #define SSLPLAN_SCORE_S_PASS 6
 
 /**
+ * Size of `sslplan_team_model` in 64-bit words.
+ */
+#define SSLPLAN_TEAM_MODEL_WORDS 128
+
+/**
+ * Most move requests per planning call.
+ */
+#define SSLPLAN_MAX_REQUESTS 32
+
+/**
+ * `sslplan_move_request.options`: `orientation` is set.
+ */
+#define SSLPLAN_MOVE_ORIENTATION 1
+
+/**
+ * `sslplan_move_request.options`: `limits` is set (else the model's).
+ */
+#define SSLPLAN_MOVE_LIMITS 2
+
+/**
+ * `sslplan_move_request.options`: `priority` is set (else the id).
+ */
+#define SSLPLAN_MOVE_PRIORITY 4
+
+/**
+ * Safety verdict: no collision soon, drive the trajectory.
+ */
+#define SSLPLAN_SAFETY_FREE 0
+
+/**
+ * Safety verdict: a collision is ahead, drive with `safety_vmax`.
+ */
+#define SSLPLAN_SAFETY_REDUCE_SPEED 1
+
+/**
+ * Safety verdict: too close and too fast, brake as hard as possible.
+ */
+#define SSLPLAN_SAFETY_EMERGENCY_BRAKE 2
+
+/**
+ * Length of `sslplan_plan.message` (bytes, with the terminating NUL).
+ */
+#define SSLPLAN_PLAN_MESSAGE_LEN 128
+
+/**
  * Size of `sslplan_traj1d` in 64-bit words.
  */
 #define SSLPLAN_TRAJ1D_WORDS 20
@@ -99,6 +144,36 @@
  * Size of `sslplan_composed2d` in 64-bit words.
  */
 #define SSLPLAN_COMPOSED2D_WORDS 80
+
+/**
+ * The blue team.
+ */
+#define SSLPLAN_TEAM_BLUE 0
+
+/**
+ * The yellow team.
+ */
+#define SSLPLAN_TEAM_YELLOW 1
+
+/**
+ * Game state HALT: every robot stops.
+ */
+#define SSLPLAN_GAME_HALT 0
+
+/**
+ * Game state STOP.
+ */
+#define SSLPLAN_GAME_STOP 1
+
+/**
+ * Normal play.
+ */
+#define SSLPLAN_GAME_PLAY 2
+
+/**
+ * Most robots (both teams) a world may hold.
+ */
+#define SSLPLAN_MAX_ROBOTS 64
 
 /**
  * What a call of the library did. Every function that can fail returns one; on anything
@@ -135,6 +210,12 @@ typedef enum sslplan_status {
    */
   SSLPLAN_ERROR_NO_PLAN = 5,
 } sslplan_status;
+
+/**
+ * A team planner: one per team (or per thread), used by one thread at a time. Opaque;
+ * created by `sslplan_team_planner_new`, freed by `sslplan_team_planner_free`.
+ */
+typedef struct sslplan_team_planner sslplan_team_planner;
 
 /**
  * The tunable parameters of the rating (SI units; degrees where the name says so). Fill
@@ -323,6 +404,55 @@ typedef struct sslplan_pass_grid {
 } sslplan_pass_grid;
 
 /**
+ * Field geometry (m). The playing area is [-length/2, length/2] x [-width/2, width/2];
+ * our goal is at negative x. Fill with `sslplan_field_default`, or from SSL-Vision's
+ * geometry packet (converted to metres).
+ */
+typedef struct sslplan_field {
+  /**
+   * Length of the playing area along x (m).
+   */
+  double length;
+  /**
+   * Width of the playing area along y (m).
+   */
+  double width;
+  /**
+   * Depth of a defense area along x (m).
+   */
+  double defense_area_depth;
+  /**
+   * Width of a defense area along y (m).
+   */
+  double defense_area_width;
+  /**
+   * Width of a goal between the inner sides of the posts (m).
+   */
+  double goal_width;
+  /**
+   * Depth of a goal (m).
+   */
+  double goal_depth;
+  /**
+   * Width of the run-off area between field lines and boundary walls (m).
+   */
+  double boundary_width;
+  /**
+   * Radius of the center circle (m).
+   */
+  double center_circle_radius;
+} sslplan_field;
+
+/**
+ * Every number that turns a world snapshot into obstacles and limits, and the planner's
+ * parameters: filled with the defaults by `sslplan_team_model_default`, changed with the
+ * `sslplan_team_model_set_*` functions. Opaque contents; copy freely, never free.
+ */
+typedef struct sslplan_team_model {
+  uint64_t _opaque[SSLPLAN_TEAM_MODEL_WORDS];
+} sslplan_team_model;
+
+/**
  * Speed and acceleration limits of a trajectory: `vmax` (m/s, rad/s for orientation) and
  * `amax` (m/s^2, rad/s^2), both finite and in [1e-15, 1e15].
  */
@@ -336,6 +466,207 @@ typedef struct sslplan_limits {
    */
   double amax;
 } sslplan_limits;
+
+/**
+ * One robot as seen: team, id, position (m), velocity (m/s), orientation (rad) and
+ * angular velocity (rad/s).
+ */
+typedef struct sslplan_robot {
+  /**
+   * `SSLPLAN_TEAM_BLUE` or `SSLPLAN_TEAM_YELLOW`.
+   */
+  uint32_t team;
+  /**
+   * Robot id as SSL-Vision reports it.
+   */
+  uint32_t id;
+  /**
+   * Position (m).
+   */
+  struct sslplan_vec2 pos;
+  /**
+   * Velocity (m/s).
+   */
+  struct sslplan_vec2 vel;
+  /**
+   * Orientation (rad).
+   */
+  double orientation;
+  /**
+   * Angular velocity (rad/s).
+   */
+  double angular_vel;
+} sslplan_robot;
+
+/**
+ * The ball: position (m) and velocity (m/s).
+ */
+typedef struct sslplan_ball {
+  /**
+   * Position (m).
+   */
+  struct sslplan_vec2 pos;
+  /**
+   * Velocity (m/s).
+   */
+  struct sslplan_vec2 vel;
+} sslplan_ball;
+
+/**
+ * One frame of the world. The robots array stays the caller's; it is read during the
+ * call only.
+ */
+typedef struct sslplan_world {
+  /**
+   * Time of the snapshot (s, any monotonic clock; successive frames of one planner
+   * must not go back).
+   */
+  double time;
+  /**
+   * The field geometry.
+   */
+  struct sslplan_field field;
+  /**
+   * `num_robots` robots of both teams (may be NULL when 0).
+   */
+  const struct sslplan_robot *robots;
+  /**
+   * Number of robots, at most `SSLPLAN_MAX_ROBOTS`.
+   */
+  size_t num_robots;
+  /**
+   * Non-zero when the ball is seen (then `ball` holds it).
+   */
+  uint32_t has_ball;
+  /**
+   * The ball, when `has_ball`.
+   */
+  struct sslplan_ball ball;
+  /**
+   * `SSLPLAN_GAME_HALT`, `SSLPLAN_GAME_STOP` or `SSLPLAN_GAME_PLAY`.
+   */
+  uint32_t game;
+} sslplan_world;
+
+/**
+ * Where one of our robots should go this frame.
+ */
+typedef struct sslplan_move_request {
+  /**
+   * The robot's id (of the planner's team).
+   */
+  uint32_t id;
+  /**
+   * Which optional fields are set: `SSLPLAN_MOVE_*` flags or-ed together.
+   */
+  uint32_t options;
+  /**
+   * Destination (m).
+   */
+  struct sslplan_vec2 dest;
+  /**
+   * Target orientation (rad), with `SSLPLAN_MOVE_ORIENTATION`.
+   */
+  double orientation;
+  /**
+   * Velocity and acceleration limits (m/s, m/s^2), with `SSLPLAN_MOVE_LIMITS`.
+   */
+  struct sslplan_limits limits;
+  /**
+   * Priority (higher ones neglect lower ones' planned paths), with
+   * `SSLPLAN_MOVE_PRIORITY`.
+   */
+  uint32_t priority;
+} sslplan_move_request;
+
+/**
+ * A planned 2D trajectory (m, m/s, m/s^2): a first trajectory until a switch time, then
+ * a second one to the destination (the direct plan has no second part). Filled by the
+ * team planner. Opaque contents; copy freely, never free.
+ */
+typedef struct sslplan_composed2d {
+  uint64_t _opaque[SSLPLAN_COMPOSED2D_WORDS];
+} sslplan_composed2d;
+
+/**
+ * An orientation trajectory (rad, rad/s, rad/s^2) turning the short way, filled by
+ * `sslplan_traj_orientation_new`. Opaque contents; copy freely, never free.
+ */
+typedef struct sslplan_traj_orientation {
+  uint64_t _opaque[SSLPLAN_TRAJ_ORIENTATION_WORDS];
+} sslplan_traj_orientation;
+
+/**
+ * The plan of one request. With `status` other than `SSLPLAN_OK` the robot must stop
+ * (`SSLPLAN_ERROR_NO_PLAN`: not seen, requested twice, halted;
+ * `SSLPLAN_ERROR_INVALID_ARGUMENT`: a bad number in the world or the request; `message`
+ * says which) and the other fields are zero.
+ */
+typedef struct sslplan_plan {
+  /**
+   * The robot's id.
+   */
+  uint32_t id;
+  /**
+   * `SSLPLAN_OK`, or why there is no plan.
+   */
+  enum sslplan_status status;
+  /**
+   * The chosen trajectory (m, m/s, m/s^2; time 0 is the snapshot's time).
+   */
+  struct sslplan_composed2d trajectory;
+  /**
+   * Its intermediate destination (m), when `has_intermediate_destination`.
+   */
+  struct sslplan_vec2 intermediate_destination;
+  /**
+   * Non-zero when the plan goes through an intermediate destination.
+   */
+  uint32_t has_intermediate_destination;
+  /**
+   * `SSLPLAN_SAFETY_FREE`, `SSLPLAN_SAFETY_REDUCE_SPEED` or `SSLPLAN_SAFETY_EMERGENCY_BRAKE`.
+   */
+  uint32_t safety;
+  /**
+   * With `SSLPLAN_SAFETY_REDUCE_SPEED`: the reduced velocity limit (m/s).
+   */
+  double safety_vmax;
+  /**
+   * Time to the collision the safety verdict is about (s); 0 when free.
+   */
+  double time_to_collision;
+  /**
+   * The destination used (m): the requested one, moved out of defense areas and into
+   * the field.
+   */
+  struct sslplan_vec2 dest;
+  /**
+   * The orientation trajectory (rad, rad/s; time 0 is the snapshot's time) from the seen
+   * orientation to the requested one, when `has_orientation`.
+   */
+  struct sslplan_traj_orientation orientation;
+  /**
+   * Non-zero when the request named an orientation and the robot has a plan.
+   */
+  uint32_t has_orientation;
+  /**
+   * Non-zero when the planner asked to slow down but the slowed plan was found less
+   * safe, so the verdict is free.
+   */
+  uint32_t slow_down_waived;
+  /**
+   * Wall-clock time of this robot's planning (ms).
+   */
+  double clock_ms;
+  /**
+   * CPU time of this robot's planning (ms).
+   */
+  double cpu_ms;
+  /**
+   * Why there is no plan (NUL-terminated; empty with `SSLPLAN_OK`).
+   */
+  char message[SSLPLAN_PLAN_MESSAGE_LEN];
+} sslplan_plan;
 
 /**
  * A 1D time-optimal trajectory to rest (m, m/s, m/s^2), filled by `sslplan_traj1d_new`.
@@ -389,23 +720,6 @@ typedef struct sslplan_state2d {
    */
   struct sslplan_vec2 acc;
 } sslplan_state2d;
-
-/**
- * An orientation trajectory (rad, rad/s, rad/s^2) turning the short way, filled by
- * `sslplan_traj_orientation_new`. Opaque contents; copy freely, never free.
- */
-typedef struct sslplan_traj_orientation {
-  uint64_t _opaque[SSLPLAN_TRAJ_ORIENTATION_WORDS];
-} sslplan_traj_orientation;
-
-/**
- * A planned 2D trajectory (m, m/s, m/s^2): a first trajectory until a switch time, then
- * a second one to the destination (the direct plan has no second part). Filled by the
- * team planner. Opaque contents; copy freely, never free.
- */
-typedef struct sslplan_composed2d {
-  uint64_t _opaque[SSLPLAN_COMPOSED2D_WORDS];
-} sslplan_composed2d;
 
 #ifdef __cplusplus
 extern "C" {
@@ -503,6 +817,101 @@ size_t sslplan_last_error(char *buf, size_t len);
  * Thread safety: any thread.
  */
 const char *sslplan_status_name(int32_t status);
+
+/**
+ * Fills `*out` with the field geometry of a division (`SSLPLAN_DIVISION_A` or `_B`).
+ *
+ * Errors: `out` NULL, an unknown division. Thread safety: any thread.
+ *
+ * # Safety
+ * `out` is NULL or valid for writes.
+ */
+enum sslplan_status sslplan_field_default(uint32_t division, struct sslplan_field *out);
+
+/**
+ * Fills `*out` with the default team model (the one the simulator, the benchmarks and
+ * `sslplan run` use).
+ *
+ * Errors: `out` NULL. No allocation. Thread safety: any thread.
+ *
+ * # Safety
+ * `out` is NULL or valid for writes.
+ */
+enum sslplan_status sslplan_team_model_default(struct sslplan_team_model *out);
+
+/**
+ * Sets the limits of a request that names none: translational `limits` (m/s, m/s^2)
+ * and rotational `rot_limits` for the orientation (rad/s, rad/s^2).
+ *
+ * Errors: `model` NULL or not filled by `sslplan_team_model_default`; a limit not in
+ * [1e-15, 1e15]. Thread safety: any thread; `*model` must not be read meanwhile.
+ *
+ * # Safety
+ * `model` is NULL or valid for reads and writes.
+ */
+enum sslplan_status sslplan_team_model_set_limits(struct sslplan_team_model *model,
+                                                  struct sslplan_limits limits,
+                                                  struct sslplan_limits rot_limits);
+
+/**
+ * Creates a team planner for `team` (`SSLPLAN_TEAM_BLUE` or `_YELLOW`) with `*model`
+ * and writes its handle to `*out`. Free it with `sslplan_team_planner_free`.
+ *
+ * Errors: a NULL pointer, an unknown team, a model the planner rejects (the message says
+ * which number). Allocates the planner. Thread safety: any thread.
+ *
+ * # Safety
+ * `model` is NULL or valid for reads, `out` NULL or valid for writes.
+ */
+enum sslplan_status sslplan_team_planner_new(uint32_t team,
+                                             const struct sslplan_team_model *model,
+                                             struct sslplan_team_planner **out);
+
+/**
+ * Frees a team planner (NULL is ignored). The handle must not be used afterwards.
+ *
+ * Thread safety: not while another thread uses the same planner.
+ *
+ * # Safety
+ * `planner` is NULL or a handle from `sslplan_team_planner_new` not yet freed.
+ */
+void sslplan_team_planner_free(struct sslplan_team_planner *planner);
+
+/**
+ * Plans the robots of a call in parallel on a thread pool (`parallel` non-zero, the
+ * default) or one after the other on the calling thread (`parallel` zero).
+ *
+ * Errors: `planner` NULL. Thread safety: not while another thread uses the planner.
+ *
+ * # Safety
+ * `planner` is NULL or a live handle.
+ */
+enum sslplan_status sslplan_team_planner_set_parallel(struct sslplan_team_planner *planner,
+                                                      uint32_t parallel);
+
+/**
+ * Plans every request `requests[0..n]` in the world `*world` and writes plan `i` of
+ * request `i` to `out[i]` (`out` holds `n` plans). A robot whose plan has a status
+ * other than `SSLPLAN_OK` must stop. The call's own status is `SSLPLAN_OK` when the plans
+ * were written, whatever their statuses.
+ *
+ * Errors: a NULL pointer; `SSLPLAN_ERROR_SIZE` for more than `SSLPLAN_MAX_REQUESTS`
+ * requests or `SSLPLAN_MAX_ROBOTS` robots; `SSLPLAN_ERROR_INVALID_ARGUMENT` for an
+ * unknown code or a non-finite value in a request (then nothing is planned and `out` is
+ * unchanged), or for a non-finite or absurd number in the world (then every plan in
+ * `out` has that error: every robot stops). No allocation in steady state (the planner keeps its buffers).
+ * Thread safety: one thread at a time per planner; different planners may plan
+ * concurrently.
+ *
+ * # Safety
+ * `planner` is NULL or a live handle; `world` NULL or valid (its robots as it says);
+ * `requests` and `out` NULL or valid for `n` elements.
+ */
+enum sslplan_status sslplan_team_planner_plan(struct sslplan_team_planner *planner,
+                                              const struct sslplan_world *world,
+                                              const struct sslplan_move_request *requests,
+                                              size_t n,
+                                              struct sslplan_plan *out);
 
 /**
  * Fills `*out` with the time-optimal 1D trajectory from position `s0` (m) and velocity

@@ -46,6 +46,23 @@ inline std::ostream &operator<<(std::ostream &os, const sslplan_rating &r) {
               << r.p_goal << ", s_rgoal " << r.s_rgoal << ", s_pass " << r.s_pass << "}";
 }
 
+inline std::ostream &operator<<(std::ostream &os, const sslplan_plan &p) {
+    os << "{id " << p.id << ", ";
+    if (p.status != SSLPLAN_OK) {
+        return os << sslplan_status_name(p.status) << ": " << p.message << "}";
+    }
+    double total = 0.0, t_switch = 0.0;
+    sslplan_state2d end{};
+    sslplan_composed2d_total_time(&p.trajectory, &total);
+    sslplan_composed2d_switch_time(&p.trajectory, &t_switch);
+    sslplan_composed2d_sample(&p.trajectory, total, &end);
+    os << "total_time " << total << " s, switch " << t_switch << " s, end " << end.pos;
+    if (p.safety != SSLPLAN_SAFETY_FREE) {
+        os << ", safety " << (p.safety == SSLPLAN_SAFETY_REDUCE_SPEED ? "reduce speed" : "brake");
+    }
+    return os << "}";
+}
+
 namespace sslplan {
 
 using Vec2 = sslplan_vec2;
@@ -56,6 +73,12 @@ using Opponent = sslplan_opponent;
 using RatingParams = sslplan_rating_params;
 using Rating = sslplan_rating;
 using PassGrid = sslplan_pass_grid;
+using Field = sslplan_field;
+using Robot = sslplan_robot;
+using Ball = sslplan_ball;
+using MoveRequest = sslplan_move_request;
+using Plan = sslplan_plan;
+using TeamModel = sslplan_team_model;
 
 /// A failed library call: its status and message.
 class Error : public std::runtime_error {
@@ -253,6 +276,105 @@ inline std::vector<double> rate_grid(const PassSituation &situation, double cell
     detail::check(sslplan_rate_grid(&s, cell, score, out.data(), out.size()));
     return out;
 }
+
+/// The field geometry of a division (SSLPLAN_DIVISION_A or _B).
+inline Field default_field(std::uint32_t division) {
+    Field f{};
+    detail::check(sslplan_field_default(division, &f));
+    return f;
+}
+
+/// The default team model.
+inline TeamModel default_team_model() {
+    TeamModel m;
+    detail::check(sslplan_team_model_default(&m));
+    return m;
+}
+
+/// A request to move robot `id` to `dest` (m) with the model's limits; set `options`
+/// (SSLPLAN_MOVE_*) and the matching fields for more.
+inline MoveRequest move_to(std::uint32_t id, Vec2 dest) {
+    MoveRequest r{};
+    r.id = id;
+    r.dest = dest;
+    return r;
+}
+
+/// One frame of the world (both teams' robots, the ball, the game state).
+struct World {
+    /// Time of the snapshot (s, monotonic).
+    double time = 0.0;
+    /// Field geometry (m).
+    Field field = default_field(SSLPLAN_DIVISION_A);
+    /// Robots of both teams.
+    std::vector<Robot> robots;
+    /// Whether the ball is seen.
+    bool has_ball = false;
+    /// The ball, when seen (m, m/s).
+    Ball ball{};
+    /// SSLPLAN_GAME_HALT, SSLPLAN_GAME_STOP or SSLPLAN_GAME_PLAY.
+    std::uint32_t game = SSLPLAN_GAME_PLAY;
+
+    /// The C view of this world (valid while `*this` is unchanged).
+    sslplan_world c_view() const noexcept {
+        sslplan_world w{};
+        w.time = time;
+        w.field = field;
+        w.robots = robots.data();
+        w.num_robots = robots.size();
+        w.has_ball = has_ball ? 1u : 0u;
+        w.ball = ball;
+        w.game = game;
+        return w;
+    }
+};
+
+/// One team's planner (RAII; move-only). Use it from one thread at a time.
+class TeamPlanner {
+public:
+    /// The planner of `team` (SSLPLAN_TEAM_BLUE or _YELLOW).
+    explicit TeamPlanner(std::uint32_t team, const TeamModel &model = default_team_model()) {
+        detail::check(sslplan_team_planner_new(team, &model, &handle_));
+    }
+    ~TeamPlanner() { sslplan_team_planner_free(handle_); }
+    TeamPlanner(const TeamPlanner &) = delete;
+    TeamPlanner &operator=(const TeamPlanner &) = delete;
+    TeamPlanner(TeamPlanner &&other) noexcept
+        : handle_(std::exchange(other.handle_, nullptr)), plans_(std::move(other.plans_)) {}
+    TeamPlanner &operator=(TeamPlanner &&other) noexcept {
+        if (this != &other) {
+            sslplan_team_planner_free(handle_);
+            handle_ = std::exchange(other.handle_, nullptr);
+            plans_ = std::move(other.plans_);
+        }
+        return *this;
+    }
+
+    /// Plan robots in parallel on a thread pool (the default) or on the calling thread.
+    void set_parallel(bool parallel) {
+        detail::check(sslplan_team_planner_set_parallel(handle_, parallel ? 1u : 0u));
+    }
+
+    /// One plan per request, in request order; a plan whose status is not SSLPLAN_OK
+    /// means "stop this robot". The vector is reused by the next call (no allocation once
+    /// it has grown).
+    const std::vector<Plan> &plan(const World &world, const std::vector<MoveRequest> &requests) {
+        plans_.resize(requests.size());
+        const sslplan_world w = world.c_view();
+        detail::check(sslplan_team_planner_plan(handle_, &w, requests.data(), requests.size(),
+                                                plans_.data()));
+        return plans_;
+    }
+
+    sslplan_team_planner *raw() const noexcept { return handle_; }
+
+private:
+    sslplan_team_planner *handle_ = nullptr;
+    std::vector<Plan> plans_;
+};
+
+/// The planned trajectory of a plan with status SSLPLAN_OK.
+inline Composed2d trajectory(const Plan &plan) { return Composed2d(plan.trajectory); }
 
 inline std::ostream &operator<<(std::ostream &os, const Traj1d &t) {
     return os << "Traj1d{total_time " << t.total_time() << " s, end " << t.state(t.total_time())

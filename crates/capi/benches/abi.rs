@@ -10,10 +10,12 @@
 //! up to 3 m/s, vmax 3 m/s, amax 3 m/s^2, fixed seed); throughput in calls.
 //! Short run: `cargo bench -p sslplan-capi --bench abi -- --warm-up-time 1 --measurement-time 3`.
 
+use ::sslplan_world::{Field, GameState, RobotSnapshot, Team, WorldSnapshot};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sslplan::*;
+use sslplan_planner::{MoveRequest, TeamModel, TeamPlanner};
 use sslplan_trajectory::{DVec2, Limits, Traj2d};
 use std::hint::black_box;
 use std::mem::MaybeUninit;
@@ -143,5 +145,124 @@ fn trajectories(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(abi, trajectories);
+/// Eleven blue and eleven yellow robots at seeded places in Division A, all blue robots
+/// requested to seeded destinations; the C world and requests of the same.
+struct Team11 {
+    snapshot: WorldSnapshot,
+    requests: Vec<MoveRequest>,
+    robots: Vec<sslplan_robot>,
+    c_requests: Vec<sslplan_move_request>,
+}
+
+fn team11() -> Team11 {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut field_point = || DVec2::new(rng.random_range(-5.5..5.5), rng.random_range(-4.0..4.0));
+    let mut snapshot = WorldSnapshot::new(0.0, Field::DIVISION_A);
+    let mut requests = Vec::new();
+    for id in 0..11 {
+        snapshot
+            .robots
+            .push(RobotSnapshot::at_rest(Team::Blue, id, field_point()));
+        snapshot
+            .robots
+            .push(RobotSnapshot::at_rest(Team::Yellow, id, field_point()));
+        requests.push(MoveRequest::new(id, field_point()));
+    }
+    let robots = snapshot
+        .robots
+        .iter()
+        .map(|r| sslplan_robot {
+            team: (r.team == Team::Yellow).into(),
+            id: r.id,
+            pos: r.pos.into(),
+            vel: r.vel.into(),
+            orientation: r.orientation,
+            angular_vel: r.angular_vel,
+        })
+        .collect();
+    let c_requests = requests
+        .iter()
+        .map(|q| sslplan_move_request {
+            id: q.id,
+            dest: q.dest.into(),
+            ..Default::default()
+        })
+        .collect();
+    Team11 {
+        snapshot,
+        requests,
+        robots,
+        c_requests,
+    }
+}
+
+/// Plans team 11 once per iteration through the Rust API and through the C ABI (both on
+/// one thread), in play (the whole planning) and halted (the planner's work is nil, so
+/// the pair's difference is the ABI's conversion of the world, requests and plans).
+fn team(c: &mut Criterion) {
+    let t = team11();
+    let mut g = c.benchmark_group("abi_team11");
+    for (name, game, state) in [
+        ("play", SSLPLAN_GAME_PLAY, GameState::Play),
+        ("halt", SSLPLAN_GAME_HALT, GameState::Halt),
+    ] {
+        let mut snapshot = t.snapshot.clone();
+        snapshot.game = state;
+        let mut rust = TeamPlanner::new(Team::Blue, TeamModel::default()).unwrap();
+        rust.set_parallel(false);
+        g.bench_function(format!("{name}_rust"), |b| {
+            b.iter_custom(|n| {
+                cpu_time(n, || {
+                    black_box(rust.plan(black_box(&snapshot), &t.requests));
+                })
+            })
+        });
+        let mut field = sslplan_field::default();
+        let mut model = MaybeUninit::<sslplan_team_model>::uninit();
+        let mut planner = std::ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                sslplan_field_default(SSLPLAN_DIVISION_A, &mut field),
+                SSLPLAN_OK
+            );
+            assert_eq!(sslplan_team_model_default(model.as_mut_ptr()), SSLPLAN_OK);
+            assert_eq!(
+                sslplan_team_planner_new(SSLPLAN_TEAM_BLUE, model.as_ptr(), &mut planner),
+                SSLPLAN_OK
+            );
+            assert_eq!(sslplan_team_planner_set_parallel(planner, 0), SSLPLAN_OK);
+        }
+        let world = sslplan_world {
+            time: 0.0,
+            field,
+            robots: t.robots.as_ptr(),
+            num_robots: t.robots.len(),
+            has_ball: 0,
+            ball: sslplan_ball::default(),
+            game,
+        };
+        let mut plans: Vec<MaybeUninit<sslplan_plan>> =
+            (0..11).map(|_| MaybeUninit::uninit()).collect();
+        g.bench_function(format!("{name}_abi"), |b| {
+            b.iter_custom(|n| {
+                cpu_time(n, || {
+                    let st = unsafe {
+                        sslplan_team_planner_plan(
+                            planner,
+                            black_box(&world),
+                            t.c_requests.as_ptr(),
+                            11,
+                            plans.as_mut_ptr().cast(),
+                        )
+                    };
+                    black_box((st, &plans));
+                })
+            })
+        });
+        unsafe { sslplan_team_planner_free(planner) };
+    }
+    g.finish();
+}
+
+criterion_group!(abi, trajectories, team);
 criterion_main!(abi);

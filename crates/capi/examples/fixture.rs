@@ -13,8 +13,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sslplan_passing::grid::Grid;
 use sslplan_passing::{Opponent, Rater, Rating, RatingParams, Score, Situation};
+use sslplan_planner::{MoveRequest, TeamModel, TeamPlanner};
 use sslplan_trajectory::{Composed2d, DVec2, Limits, Traj1d, Traj2d, TrajOrientation};
-use sslplan_world::{Division, Field};
+use sslplan_world::{BallSnapshot, Division, Field, RobotSnapshot, Team, WorldSnapshot};
 use std::fmt::Write as _;
 
 /// Trajectories per kind.
@@ -35,6 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     orientation(&mut out, &mut rng)?;
     composed(&mut out, &mut rng)?;
     rating(&mut out, &mut rng)?;
+    team(&mut out, &mut rng)?;
     if let Some(dir) = std::path::Path::new(&path).parent() {
         std::fs::create_dir_all(dir)?;
     }
@@ -221,6 +223,96 @@ fn rating_values(r: &Rating) -> String {
 fn write_vecs(out: &mut String, vs: &[DVec2]) -> std::fmt::Result {
     for v in vs {
         write!(out, "{:?} {:?} ", v.x, v.y)?;
+    }
+    Ok(())
+}
+
+/// Frames of the team planner section.
+const FRAMES: usize = 3;
+
+/// Blue plans four robots (one with an orientation and its own limits, one with a
+/// priority) and one it does not see, among four yellow robots and the ball, for three
+/// frames 0.05 s apart (the planner keeps its state between them). Sequential planning,
+/// like the C and C++ tests.
+fn team(out: &mut String, rng: &mut ChaCha8Rng) -> Result<(), Box<dyn std::error::Error>> {
+    let mut world = WorldSnapshot::new(0.0, Field::of(Division::DivisionA));
+    for id in 0..4 {
+        world
+            .robots
+            .push(RobotSnapshot::at_rest(Team::Blue, id, point(rng)).with_vel(velocity(rng) / 3.0));
+        world.robots.push(
+            RobotSnapshot::at_rest(Team::Yellow, id, point(rng)).with_vel(velocity(rng) / 3.0),
+        );
+    }
+    world.ball = Some(BallSnapshot {
+        pos: point(rng),
+        vel: velocity(rng),
+    });
+    let mut requests: Vec<MoveRequest> =
+        (0..4).map(|id| MoveRequest::new(id, point(rng))).collect();
+    requests[1] = requests[1]
+        .with_orientation(2.5)
+        .with_limits(Limits::new(2.0, 2.5)?);
+    requests[2] = requests[2].with_priority(7);
+    requests.push(MoveRequest::new(9, point(rng)));
+    let mut planner = TeamPlanner::new(Team::Blue, TeamModel::default())?;
+    planner.set_parallel(false);
+    writeln!(out, "team {FRAMES} {} {SAMPLES}", requests.len())?;
+    for frame in 0..FRAMES {
+        world.time = frame as f64 * 0.05;
+        let ball = world.ball.ok_or("ball")?;
+        writeln!(out, "frame {:?} {}", world.time, world.robots.len())?;
+        write_vecs(out, &[ball.pos, ball.vel])?;
+        writeln!(out)?;
+        for r in &world.robots {
+            write!(out, "{} {} ", (r.team == Team::Yellow) as u32, r.id)?;
+            write_vecs(out, &[r.pos, r.vel])?;
+            writeln!(out, "{:?} {:?}", r.orientation, r.angular_vel)?;
+        }
+        for q in &requests {
+            // id, dest, orientation (or "-"), limits (or "-"), priority (or "-")
+            write!(out, "{} ", q.id)?;
+            write_vecs(out, &[q.dest])?;
+            match q.orientation {
+                Some(o) => write!(out, "{o:?} ")?,
+                None => write!(out, "- ")?,
+            }
+            match q.limits {
+                Some(l) => write!(out, "{:?} {:?} ", l.vmax, l.amax)?,
+                None => write!(out, "- - ")?,
+            }
+            match q.priority {
+                Some(p) => writeln!(out, "{p}")?,
+                None => writeln!(out, "-")?,
+            }
+        }
+        for p in planner.plan(&world, &requests) {
+            let Ok(r) = &p.result else {
+                writeln!(out, "{} err", p.id)?;
+                continue;
+            };
+            let c = &r.trajectory;
+            writeln!(out, "{} ok {:?} {:?}", p.id, c.total_time(), c.t_switch())?;
+            for time in times(c.total_time()) {
+                let s = c.state(time);
+                write!(out, "{time:?} ")?;
+                write_vecs(out, &[s.pos, s.vel, s.acc])?;
+                writeln!(out)?;
+            }
+            match p.orientation {
+                Some(o) => {
+                    let s = o.state(0.5 * o.total_time());
+                    writeln!(
+                        out,
+                        "orientation {:?} {:?} {:?}",
+                        o.total_time(),
+                        s.pos,
+                        s.vel
+                    )?
+                }
+                None => writeln!(out, "orientation -")?,
+            }
+        }
     }
     Ok(())
 }

@@ -21,13 +21,17 @@
 pub mod geom;
 pub mod passing;
 pub mod status;
+pub mod team;
 pub mod traj;
+pub mod world;
 
 pub use geom::*;
 pub use passing::*;
 pub use status::sslplan_status::*;
 pub use status::{sslplan_last_error, sslplan_status, sslplan_status_name};
+pub use team::*;
 pub use traj::*;
+pub use world::*;
 
 /// Version of the binary interface: changes whenever a struct layout or a signature
 /// changes. Compare with `sslplan_abi_version()` to detect a header that does not match

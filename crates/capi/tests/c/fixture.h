@@ -62,4 +62,29 @@ static inline size_t fixture_count(fixture *fx) {
     return (size_t)n;
 }
 
+/* Reads the next token into `buf` (at most 63 characters). */
+static inline int fixture_word(fixture *fx, char buf[64]) {
+    buf[0] = '\0';
+    if (fx->broken || fscanf(fx->file, "%63s", buf) != 1) {
+        fx->broken = 1;
+        return 0;
+    }
+    return 1;
+}
+
+/* Reads an optional number: "-" (absent, returns 0) or a number (into *x, returns 1). */
+static inline int fixture_optional(fixture *fx, double *x) {
+    char buf[64];
+    char *end = NULL;
+    if (!fixture_word(fx, buf) || strcmp(buf, "-") == 0) {
+        return 0;
+    }
+    *x = strtod(buf, &end);
+    if (end == buf || *end != '\0') {
+        fx->broken = 1;
+        return 0;
+    }
+    return 1;
+}
+
 #endif

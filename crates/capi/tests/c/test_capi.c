@@ -294,6 +294,186 @@ static void test_errors(void) {
     CHECK(sslplan_rate_targets(NULL, &one, 1, &rating, 1) == SSLPLAN_ERROR_NULL_POINTER);
 }
 
+enum { MAX_ROBOTS = 16, MAX_REQUESTS = 8 };
+
+/* Reads one frame's world and requests; returns the number of requests. */
+static size_t read_frame(fixture *fx, size_t n_req, sslplan_world *world,
+                         sslplan_robot robots[MAX_ROBOTS],
+                         sslplan_move_request requests[MAX_REQUESTS]) {
+    size_t i, n_robots;
+    fixture_section(fx, "frame");
+    world->time = fixture_number(fx);
+    n_robots = fixture_count(fx);
+    if (n_robots > MAX_ROBOTS || n_req > MAX_REQUESTS) {
+        fx->broken = 1;
+        return 0;
+    }
+    CHECK(sslplan_field_default(SSLPLAN_DIVISION_A, &world->field) == SSLPLAN_OK);
+    world->has_ball = 1;
+    world->ball.pos = read_vec(fx);
+    world->ball.vel = read_vec(fx);
+    world->game = SSLPLAN_GAME_PLAY;
+    for (i = 0; i < n_robots; i++) {
+        robots[i].team = (uint32_t)fixture_count(fx) ? SSLPLAN_TEAM_YELLOW : SSLPLAN_TEAM_BLUE;
+        robots[i].id = (uint32_t)fixture_count(fx);
+        robots[i].pos = read_vec(fx);
+        robots[i].vel = read_vec(fx);
+        robots[i].orientation = fixture_number(fx);
+        robots[i].angular_vel = fixture_number(fx);
+    }
+    world->robots = robots;
+    world->num_robots = n_robots;
+    for (i = 0; i < n_req; i++) {
+        sslplan_move_request *q = &requests[i];
+        double priority = 0.0;
+        memset(q, 0, sizeof *q);
+        q->id = (uint32_t)fixture_count(fx);
+        q->dest = read_vec(fx);
+        if (fixture_optional(fx, &q->orientation)) {
+            q->options |= SSLPLAN_MOVE_ORIENTATION;
+        }
+        if (fixture_optional(fx, &q->limits.vmax)) {
+            q->options |= SSLPLAN_MOVE_LIMITS;
+        }
+        fixture_optional(fx, &q->limits.amax);
+        if (fixture_optional(fx, &priority)) {
+            q->options |= SSLPLAN_MOVE_PRIORITY;
+            q->priority = (uint32_t)priority;
+        }
+    }
+    return n_req;
+}
+
+static void check_plan(fixture *fx, const sslplan_plan *plan, size_t k) {
+    char word[64];
+    size_t j;
+    CHECK(plan->id == (uint32_t)fixture_count(fx));
+    fixture_word(fx, word);
+    if (strcmp(word, "ok") != 0) {
+        CHECK(plan->status != SSLPLAN_OK);
+        CHECK(plan->message[0] != '\0');
+        /* Robot 9 is not on the field: no plan, stop it. */
+        CHECK(plan->id != 9 || plan->status == SSLPLAN_ERROR_NO_PLAN);
+        return;
+    }
+    CHECK(plan->status == SSLPLAN_OK);
+    {
+        double total = -1.0, sw = -1.0, want_total = fixture_number(fx);
+        CHECK(sslplan_composed2d_total_time(&plan->trajectory, &total) == SSLPLAN_OK);
+        CHECK(sslplan_composed2d_switch_time(&plan->trajectory, &sw) == SSLPLAN_OK);
+        CHECK_EQ(total, want_total);
+        CHECK_EQ(sw, fixture_number(fx));
+    }
+    for (j = 0; j < k; j++) {
+        sslplan_state2d s;
+        memset(&s, 0, sizeof s);
+        CHECK(sslplan_composed2d_sample(&plan->trajectory, fixture_number(fx), &s) == SSLPLAN_OK);
+        check_state2d(fx, s);
+    }
+    fixture_section(fx, "orientation");
+    {
+        double total = 0.0;
+        if (fixture_optional(fx, &total)) {
+            double t = -1.0;
+            sslplan_state1d s;
+            CHECK(plan->has_orientation);
+            CHECK(sslplan_traj_orientation_total_time(&plan->orientation, &t) == SSLPLAN_OK);
+            CHECK_EQ(t, total);
+            CHECK(sslplan_traj_orientation_sample(&plan->orientation, 0.5 * t, &s) == SSLPLAN_OK);
+            CHECK_EQ(s.pos, fixture_number(fx));
+            CHECK_EQ(s.vel, fixture_number(fx));
+        } else {
+            CHECK(!plan->has_orientation);
+        }
+    }
+}
+
+/* Bad input to the planner: error statuses, never a crash. */
+static void test_team_errors(sslplan_team_planner *planner, sslplan_world world,
+                             sslplan_robot *robots, const sslplan_move_request *requests,
+                             size_t n) {
+    sslplan_plan plans[MAX_REQUESTS];
+    sslplan_move_request bad[MAX_REQUESTS];
+    sslplan_team_model model;
+    sslplan_team_planner *other = NULL;
+    double saved = robots[0].pos.x;
+
+    CHECK(sslplan_team_planner_plan(NULL, &world, requests, n, plans) == SSLPLAN_ERROR_NULL_POINTER);
+    CHECK(sslplan_team_planner_plan(planner, NULL, requests, n, plans) == SSLPLAN_ERROR_NULL_POINTER);
+    CHECK(sslplan_team_planner_plan(planner, &world, NULL, n, plans) == SSLPLAN_ERROR_NULL_POINTER);
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, n, NULL) == SSLPLAN_ERROR_NULL_POINTER);
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, SSLPLAN_MAX_REQUESTS + 1, plans) ==
+          SSLPLAN_ERROR_SIZE);
+    world.num_robots = SSLPLAN_MAX_ROBOTS + 1;
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, n, plans) == SSLPLAN_ERROR_SIZE);
+    world.num_robots = 2;
+    world.game = 9;
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, n, plans) ==
+          SSLPLAN_ERROR_INVALID_ARGUMENT);
+    CHECK(last_error_starts_with("sslplan_team_planner_plan: world->game 9 is unknown"));
+    world.game = SSLPLAN_GAME_PLAY;
+    robots[0].pos.x = nan("");
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, n, plans) ==
+          SSLPLAN_ERROR_INVALID_ARGUMENT);
+    CHECK(last_error_starts_with("sslplan_team_planner_plan: invalid world snapshot"));
+    CHECK(plans[0].status == SSLPLAN_ERROR_INVALID_ARGUMENT);
+    robots[0].pos.x = saved;
+    memcpy(bad, requests, n * sizeof *requests);
+    bad[0].options = 0x80;
+    CHECK(sslplan_team_planner_plan(planner, &world, bad, n, plans) == SSLPLAN_ERROR_INVALID_ARGUMENT);
+    bad[0].options = SSLPLAN_MOVE_LIMITS;
+    bad[0].limits.vmax = -1.0;
+    CHECK(sslplan_team_planner_plan(planner, &world, bad, n, plans) == SSLPLAN_ERROR_INVALID_ARGUMENT);
+    CHECK(last_error_starts_with("sslplan_team_planner_plan: requests[0].limits: vmax"));
+    world.game = SSLPLAN_GAME_HALT;
+    CHECK(sslplan_team_planner_plan(planner, &world, requests, n, plans) == SSLPLAN_OK);
+    CHECK(plans[0].status == SSLPLAN_ERROR_NO_PLAN);
+
+    CHECK(sslplan_team_model_default(&model) == SSLPLAN_OK);
+    CHECK(sslplan_team_planner_new(3, &model, &other) == SSLPLAN_ERROR_INVALID_ARGUMENT);
+    CHECK(other == NULL);
+    CHECK(sslplan_team_planner_new(SSLPLAN_TEAM_BLUE, &model, NULL) == SSLPLAN_ERROR_NULL_POINTER);
+    {
+        sslplan_limits bad_limits = {0.0, 1.0}, ok = {3.0, 3.0};
+        CHECK(sslplan_team_model_set_limits(&model, bad_limits, ok) ==
+              SSLPLAN_ERROR_INVALID_ARGUMENT);
+    }
+    memset(&model, 0, sizeof model);
+    CHECK(sslplan_team_planner_new(SSLPLAN_TEAM_BLUE, &model, &other) ==
+          SSLPLAN_ERROR_INVALID_ARGUMENT);
+    sslplan_team_planner_free(NULL);
+}
+
+static void test_team(fixture *fx) {
+    sslplan_team_model model;
+    sslplan_team_planner *planner = NULL;
+    sslplan_world world;
+    sslplan_robot robots[MAX_ROBOTS];
+    sslplan_move_request requests[MAX_REQUESTS];
+    sslplan_plan plans[MAX_REQUESTS];
+    size_t frames, n_req, k, f, i;
+    memset(&world, 0, sizeof world);
+    fixture_section(fx, "team");
+    frames = fixture_count(fx);
+    n_req = fixture_count(fx);
+    k = fixture_count(fx);
+    CHECK(sslplan_team_model_default(&model) == SSLPLAN_OK);
+    CHECK(sslplan_team_planner_new(SSLPLAN_TEAM_BLUE, &model, &planner) == SSLPLAN_OK);
+    if (planner == NULL) {
+        return;
+    }
+    CHECK(sslplan_team_planner_set_parallel(planner, 0) == SSLPLAN_OK);
+    for (f = 0; f < frames && !fx->broken; f++) {
+        size_t n = read_frame(fx, n_req, &world, robots, requests);
+        CHECK(sslplan_team_planner_plan(planner, &world, requests, n, plans) == SSLPLAN_OK);
+        for (i = 0; i < n && !fx->broken; i++) {
+            check_plan(fx, &plans[i], k);
+        }
+    }
+    test_team_errors(planner, world, robots, requests, n_req);
+    sslplan_team_planner_free(planner);
+}
+
 int main(int argc, char **argv) {
     fixture fx;
     if (argc != 2 || !fixture_open(&fx, argv[1])) {
@@ -305,6 +485,7 @@ int main(int argc, char **argv) {
     test_one_axis(&fx, 1);
     test_composed(&fx);
     test_rating(&fx);
+    test_team(&fx);
     test_errors();
     CHECK(!fx.broken);
     fixture_close(&fx);

@@ -172,6 +172,98 @@ void test_rating(fixture &fx) {
     }
 }
 
+// The team section: three frames planned through sslplan::TeamPlanner.
+void test_team(fixture &fx) {
+    fixture_section(&fx, "team");
+    const std::size_t frames = fixture_count(&fx), n_req = fixture_count(&fx);
+    const std::size_t k = fixture_count(&fx);
+    sslplan::TeamPlanner planner(SSLPLAN_TEAM_BLUE);
+    planner.set_parallel(false);
+    sslplan::World world;
+    world.has_ball = true;
+    for (std::size_t f = 0; f < frames && !fx.broken; ++f) {
+        fixture_section(&fx, "frame");
+        world.time = fixture_number(&fx);
+        const std::size_t n_robots = fixture_count(&fx);
+        world.ball.pos = read_vec(fx);
+        world.ball.vel = read_vec(fx);
+        world.robots.clear();
+        for (std::size_t i = 0; i < n_robots && !fx.broken; ++i) {
+            sslplan::Robot r{};
+            r.team = fixture_count(&fx) ? SSLPLAN_TEAM_YELLOW : SSLPLAN_TEAM_BLUE;
+            r.id = static_cast<std::uint32_t>(fixture_count(&fx));
+            r.pos = read_vec(fx);
+            r.vel = read_vec(fx);
+            r.orientation = fixture_number(&fx);
+            r.angular_vel = fixture_number(&fx);
+            world.robots.push_back(r);
+        }
+        std::vector<sslplan::MoveRequest> requests;
+        for (std::size_t i = 0; i < n_req && !fx.broken; ++i) {
+            const auto id = static_cast<std::uint32_t>(fixture_count(&fx));
+            sslplan::MoveRequest q = sslplan::move_to(id, read_vec(fx));
+            double priority = 0.0;
+            if (fixture_optional(&fx, &q.orientation)) {
+                q.options |= SSLPLAN_MOVE_ORIENTATION;
+            }
+            if (fixture_optional(&fx, &q.limits.vmax)) {
+                q.options |= SSLPLAN_MOVE_LIMITS;
+            }
+            fixture_optional(&fx, &q.limits.amax);
+            if (fixture_optional(&fx, &priority)) {
+                q.options |= SSLPLAN_MOVE_PRIORITY;
+                q.priority = static_cast<std::uint32_t>(priority);
+            }
+            requests.push_back(q);
+        }
+        const std::vector<sslplan::Plan> &plans = planner.plan(world, requests);
+        CHECK(plans.size() == requests.size());
+        for (const sslplan::Plan &p : plans) {
+            if (fx.broken) {
+                break;
+            }
+            char word[64];
+            CHECK(p.id == static_cast<std::uint32_t>(fixture_count(&fx)));
+            fixture_word(&fx, word);
+            if (std::strcmp(word, "ok") != 0) {
+                CHECK(p.status != SSLPLAN_OK);
+                std::ostringstream os;
+                os << p;
+                CHECK(os.str().find("SSLPLAN_ERROR") != std::string::npos);
+                continue;
+            }
+            CHECK(p.status == SSLPLAN_OK);
+            const sslplan::Composed2d traj = sslplan::trajectory(p);
+            CHECK_EQ(traj.total_time(), fixture_number(&fx));
+            CHECK_EQ(traj.switch_time(), fixture_number(&fx));
+            check_samples(fx, traj, k);
+            fixture_section(&fx, "orientation");
+            double total = 0.0;
+            if (fixture_optional(&fx, &total)) {
+                CHECK(p.has_orientation != 0);
+                double t = 0.0;
+                CHECK(sslplan_traj_orientation_total_time(&p.orientation, &t) == SSLPLAN_OK);
+                CHECK_EQ(t, total);
+                sslplan::State1d s{};
+                CHECK(sslplan_traj_orientation_sample(&p.orientation, 0.5 * t, &s) == SSLPLAN_OK);
+                CHECK_EQ(s.pos, fixture_number(&fx));
+                CHECK_EQ(s.vel, fixture_number(&fx));
+            } else {
+                CHECK(p.has_orientation == 0);
+            }
+        }
+    }
+    // Errors: an unknown team, a NaN in the world (every robot stops), moving the handle.
+    CHECK_THROWS(sslplan::TeamPlanner(7), SSLPLAN_ERROR_INVALID_ARGUMENT, "team 7 is unknown");
+    world.robots.at(0).vel.y = std::numeric_limits<double>::quiet_NaN();
+    std::vector<sslplan::MoveRequest> one = {sslplan::move_to(0, {0.0, 0.0})};
+    CHECK_THROWS(planner.plan(world, one), SSLPLAN_ERROR_INVALID_ARGUMENT,
+                 "invalid world snapshot");
+    world.robots.at(0).vel.y = 0.0;
+    sslplan::TeamPlanner moved = std::move(planner);
+    CHECK(moved.plan(world, one).at(0).status == SSLPLAN_OK);
+}
+
 void test_errors() {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const sslplan::Limits ok{3.0, 3.0};
@@ -233,6 +325,7 @@ int main(int argc, char **argv) {
     try {
         test_trajectories(fx);
         test_rating(fx);
+        test_team(fx);
         test_errors();
         test_printing();
     } catch (const sslplan::Error &e) {
