@@ -9,3 +9,4 @@ cargo test --workspace --locked --no-fail-fast
 cargo build -p sslplan-trajectory --no-default-features --locked
 ./scripts/test-python.sh
 ./scripts/test-browser.sh
+./scripts/test-c.sh

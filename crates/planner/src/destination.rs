@@ -88,9 +88,7 @@ pub(crate) fn project_destination(
 fn is_blocker(e: &ObstacleEntry) -> bool {
     matches!(
         e,
-        ObstacleEntry::OwnRobot(_)
-            | ObstacleEntry::Opponent(_)
-            | ObstacleEntry::BallRestriction(_)
+        ObstacleEntry::OwnRobot(_) | ObstacleEntry::Opponent(_) | ObstacleEntry::BallRestriction(_)
     )
 }
 
