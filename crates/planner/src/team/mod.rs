@@ -16,7 +16,7 @@
 //! let requests = [
 //!     MoveRequest::new(0, DVec2::new(2.0, 0.0)),
 //!     MoveRequest::new(1, DVec2::new(-1.0, 2.0)).with_orientation(1.5),
-//!     MoveRequest::new(7, DVec2::new(0.0, -2.0)), // not on the field
+//!     MoveRequest::new(7, DVec2::new(0.0, -2.0)), // not in the snapshot
 //! ];
 //! let plans = blue.plan(&world, &requests);
 //! assert_eq!(plans.len(), 3);
