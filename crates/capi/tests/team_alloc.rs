@@ -3,41 +3,10 @@
 //! the plans go to the caller's array.
 
 use sslplan::*;
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::mem::MaybeUninit;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-static COUNTING: AtomicBool = AtomicBool::new(false);
-
-fn note() {
-    if COUNTING.load(Ordering::Relaxed) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-// SAFETY: forwards every call unchanged to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: sslplan_alloc_count::Counting = sslplan_alloc_count::Counting;
 
 fn v(x: f64, y: f64) -> sslplan_vec2 {
     sslplan_vec2 { x, y }
@@ -90,8 +59,7 @@ fn crossing(parallel: bool, warmup: usize, frames: usize) -> usize {
     let mut time = 0.0;
     for frame in 0..warmup + frames {
         if frame == warmup {
-            ALLOCATIONS.store(0, Ordering::Relaxed);
-            COUNTING.store(true, Ordering::Relaxed);
+            sslplan_alloc_count::start_all_threads();
         }
         let world = sslplan_world {
             time,
@@ -126,9 +94,9 @@ fn crossing(parallel: bool, warmup: usize, frames: usize) -> usize {
         }
         time += 0.01;
     }
-    COUNTING.store(false, Ordering::Relaxed);
+    let counted = sslplan_alloc_count::stop();
     unsafe { sslplan_team_planner_free(planner) };
-    ALLOCATIONS.load(Ordering::Relaxed)
+    counted
 }
 
 #[test]

@@ -6,45 +6,9 @@ use sslplan_planner::{ObstacleSet, PlanRequest, Planner};
 use sslplan_trajectory::Limits;
 use sslplan_world::constellation::{random, wall};
 use sslplan_world::DVec2;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note() {
-    if COUNTING.with(|c| c.get()) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-// SAFETY: forwards every call unchanged to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: sslplan_alloc_count::Counting = sslplan_alloc_count::Counting;
 
 /// Drives robot 0 through `frames` frames of `c`, rebuilding the obstacle set every frame
 /// as a caller would; returns the allocations counted while `count` is set.
@@ -57,9 +21,10 @@ fn drive(
     count: bool,
 ) -> usize {
     let limits = Limits::new(3.0, 3.0).unwrap();
-    ALLOCATIONS.store(0, Ordering::Relaxed);
     let (model, world) = (TeamModel::default(), c.snapshot());
-    COUNTING.with(|f| f.set(count));
+    if count {
+        sslplan_alloc_count::start_this_thread();
+    }
     for _ in 0..frames {
         build_obstacles(&model, sslplan_world::Team::Blue, &world, &[], set);
         let (pos, vel, t) = *state;
@@ -68,8 +33,12 @@ fn drive(
         let s = r.trajectory.state(0.01);
         *state = (s.pos, s.vel, t + 0.01);
     }
-    COUNTING.with(|f| f.set(false));
-    ALLOCATIONS.load(Ordering::Relaxed)
+    let counted = sslplan_alloc_count::stop();
+    if count {
+        counted
+    } else {
+        0
+    }
 }
 
 #[test]
@@ -85,10 +54,8 @@ fn planning_allocates_nothing_in_steady_state() {
         assert_eq!(n, 0, "allocations in 300 frames of a constellation");
     }
     // The counter works: a Vec allocates.
-    COUNTING.with(|f| f.set(true));
-    ALLOCATIONS.store(0, Ordering::Relaxed);
+    sslplan_alloc_count::start_this_thread();
     let v: Vec<u64> = Vec::with_capacity(8);
-    COUNTING.with(|f| f.set(false));
-    assert!(ALLOCATIONS.load(Ordering::Relaxed) >= 1);
+    assert!(sslplan_alloc_count::stop() >= 1);
     drop(v);
 }

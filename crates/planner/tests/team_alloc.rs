@@ -3,41 +3,9 @@
 
 use sslplan_planner::team::{MoveRequest, TeamModel, TeamPlanner};
 use sslplan_world::{BallSnapshot, DVec2, Field, GameState, RobotSnapshot, Team, WorldSnapshot};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-static COUNTING: AtomicBool = AtomicBool::new(false);
-
-fn note() {
-    if COUNTING.load(Ordering::Relaxed) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-// SAFETY: forwards every call unchanged to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: sslplan_alloc_count::Counting = sslplan_alloc_count::Counting;
 
 /// Two teams of eight crossing each other, every robot of blue planned and moved along its
 /// plan each frame, in `game` (with a ball at (0, 0.5) unless in play); returns the
@@ -70,8 +38,7 @@ fn crossing(parallel: bool, warmup: usize, frames: usize, game: GameState) -> us
     let mut counted = 0;
     for frame in 0..warmup + frames {
         if frame == warmup {
-            ALLOCATIONS.store(0, Ordering::Relaxed);
-            COUNTING.store(true, Ordering::Relaxed);
+            sslplan_alloc_count::start_all_threads();
         }
         let plans = team.plan(&w, &requests);
         let mut next = [(DVec2::ZERO, DVec2::ZERO); 8];
@@ -87,8 +54,7 @@ fn crossing(parallel: bool, warmup: usize, frames: usize, game: GameState) -> us
         }
         w.time += 0.01;
     }
-    COUNTING.store(false, Ordering::Relaxed);
-    counted += ALLOCATIONS.load(Ordering::Relaxed);
+    counted += sslplan_alloc_count::stop();
     counted
 }
 
