@@ -1,19 +1,23 @@
-"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N]``.
+"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N] [--reps K]``.
 
 Prints medians (wall clock and this thread's CPU time, which leaves out the time other
 processes took the core on a busy machine) of: ``Trajectory2d`` construction, ``sample_many``
-on 1,000,000 times, ``rate`` on the full 240 x 180 grid, and ``evaluate("random")``; with
-``--cli`` also the CLI's figures for the last two, run as processes."""
+on 1,000,000 times, ``TeamPlanner.plan`` for 11 robots, ``rate`` on the full 240 x 180 grid,
+and ``evaluate("random", runs=N)``; with ``--cli`` also the CLI's figures for the last two,
+run as processes. ``evaluate`` and the CLI's ``evaluate`` run back to back, ``K`` times each,
+in alternating order (so that a change of the machine's load hits both alike); their CPU
+time is that of every thread of the process (the worker threads do the work)."""
 
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from typing import Callable, List, Tuple
+from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 
@@ -60,6 +64,51 @@ def process(args: List[str], reps: int) -> float:
     return statistics.median(walls)
 
 
+def child_cpu() -> float:
+    """CPU time (user + system, s) of the ended child processes so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def evaluate_vs_cli(cli: Optional[str], runs: int, threads: Optional[int], reps: int) -> dict:
+    """``evaluate("random", runs)`` from Python and, with ``cli``, ``sslplan evaluate`` of the
+    same runs, ``reps`` times each back to back in alternating order: medians of wall clock
+    and process CPU time (s), and Python's excess over the CLI (%)."""
+    ev = None
+    if cli:
+        ev = [cli, "evaluate", "--scenario", "random", "--runs", str(runs), "--quiet"]
+        if threads:
+            ev += ["--threads", str(threads)]
+    py_wall: List[float] = []
+    py_cpu: List[float] = []
+    cli_wall: List[float] = []
+    cli_cpu: List[float] = []
+
+    def python() -> None:
+        w, c = time.perf_counter(), time.process_time()
+        sslplan.evaluate("random", runs=runs, threads=threads)
+        py_cpu.append(time.process_time() - c)
+        py_wall.append(time.perf_counter() - w)
+
+    def process() -> None:
+        w, c = time.perf_counter(), child_cpu()
+        subprocess.run(ev, check=True, capture_output=True)
+        cli_cpu.append(child_cpu() - c)
+        cli_wall.append(time.perf_counter() - w)
+
+    for rep in range(reps):
+        order = [python, process] if ev is not None else [python]
+        for f in order if rep % 2 == 0 else order[::-1]:
+            f()
+    out = {"runs": runs, "reps": reps, "wall": statistics.median(py_wall), "cpu": statistics.median(py_cpu)}
+    if ev is not None:
+        out["cli_wall"] = statistics.median(cli_wall)
+        out["cli_cpu"] = statistics.median(cli_cpu)
+        out["wall_excess_pct"] = (out["wall"] / out["cli_wall"] - 1) * 100
+        out["cpu_excess_pct"] = (out["cpu"] / out["cli_cpu"] - 1) * 100
+    return out
+
+
 def team_overhead() -> dict:
     """TeamPlanner.plan for 11 robots on the rows world (the first 11 of our 16 robots,
     each sent to its mirror image): Python call, Rust call, and the difference (us)."""
@@ -86,9 +135,24 @@ def main(argv: List[str]) -> int:
     p.add_argument("--cli", help="path of the sslplan CLI to compare rate and evaluate with")
     p.add_argument("--runs", type=int, default=1000, help="runs of evaluate random (default 1000)")
     p.add_argument("--threads", type=int, default=None, help="threads of evaluate (default all)")
+    p.add_argument("--reps", type=int, default=3, help="repetitions of evaluate and the CLI's (default 3)")
+    p.add_argument("--evaluate-only", action="store_true", help="only evaluate and the CLI's")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     a = p.parse_args(argv)
     out = {}
+    if not a.evaluate_only:
+        small_figures(out, a.cli)
+    out["evaluate_random_s"] = evaluate_vs_cli(a.cli, a.runs, a.threads, a.reps)
+    if a.json:
+        print(json.dumps(out))
+    else:
+        for name, figures in out.items():
+            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
+    return 0
+
+
+def small_figures(out: dict, cli: Optional[str]) -> None:
+    """Every figure but evaluate's, into ``out``."""
 
     def ctor() -> object:
         return sslplan.Trajectory2d((0.5, -1.0), (1.0, 0.5), (3.0, 2.0), 3.0, 3.0)
@@ -102,24 +166,12 @@ def main(argv: List[str]) -> int:
     out["team_plan_11_robots_us"] = team_overhead()
     w, _ = timed(lambda: sslplan.rate(SITUATION), 9)
     out["rate_grid_240x180_ms"] = {"wall": w * 1e3}
-    w, _ = timed(lambda: sslplan.evaluate("random", runs=a.runs, threads=a.threads), 1)
-    out["evaluate_random_s"] = {"wall": w, "runs": a.runs}
-    if a.cli:
+    if cli:
         with tempfile.TemporaryDirectory() as d:
             sit = os.path.join(d, "situation.json")
             with open(sit, "w") as f:
                 json.dump(SITUATION, f)
-            out["rate_grid_240x180_ms"]["cli_process"] = process([a.cli, "rate", "--situation", sit], 9) * 1e3
-        ev = [a.cli, "evaluate", "--scenario", "random", "--runs", str(a.runs), "--quiet"]
-        if a.threads:
-            ev += ["--threads", str(a.threads)]
-        out["evaluate_random_s"]["cli_process"] = process(ev, 1)
-    if a.json:
-        print(json.dumps(out))
-    else:
-        for name, figures in out.items():
-            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
-    return 0
+            out["rate_grid_240x180_ms"]["cli_process"] = process([cli, "rate", "--situation", sit], 9) * 1e3
 
 
 if __name__ == "__main__":
