@@ -240,4 +240,11 @@ fn invalid_models_are_rejected_by_name() {
     m.opponent.radius = f64::NAN;
     let e = TeamPlanner::new(Team::Yellow, m).unwrap_err();
     assert!(e.to_string().contains("opponent.radius"), "{e}");
+    let mut m = TeamModel::default();
+    m.ball.acc_roll = 0.0;
+    let e = TeamPlanner::new(Team::Yellow, m).unwrap_err();
+    assert!(e.to_string().contains("ball.acc_roll"), "{e}");
+    let mut m = TeamModel::default();
+    m.ball.k_switch = 1.5;
+    assert!(m.validate().unwrap_err().to_string().contains("ball.k_switch"));
 }

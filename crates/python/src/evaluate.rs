@@ -113,6 +113,8 @@ fn evaluate<'py>(
     own_margin: Option<f64>,
     border_margin: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    // Settings added to `EvalOptions` later keep the CLI's defaults until bound here.
+    #[allow(clippy::needless_update)]
     let options = EvalOptions {
         runs: runs.map(|c| c.get("--runs")).transpose()?,
         seed: seed.get("--seed")?,
@@ -130,6 +132,7 @@ fn evaluate<'py>(
         opponent_speed_margin,
         own_margin,
         border_margin,
+        ..EvalOptions::default()
     };
     let prepared = options.prepare(scenario.source(py)?).map_err(value_error)?;
     let total = prepared.runs;

@@ -9,10 +9,12 @@ use pyo3::prelude::*;
 
 mod convert;
 mod evaluate;
+mod model;
 mod rate;
 mod sim;
 mod team;
 mod traj;
+mod world;
 
 /// The extension module.
 #[pymodule]
@@ -22,6 +24,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rate::register(m)?;
     evaluate::register(m)?;
     sim::register(m)?;
+    world::register(m)?;
+    model::register(m)?;
     team::register(m)?;
     m.add_function(wrap_pyfunction!(convert::json_default, m)?)?;
     Ok(())

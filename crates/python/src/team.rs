@@ -1,164 +1,17 @@
-//! `World`, `TeamModel`, `TeamPlanner`, `Plan`: the planner crate's team planner (one world
-//! snapshot in, every requested robot's plan out), bound as it is.
+//! `TeamPlanner`, `Plan`: the planner crate's team planner (one world snapshot in, every
+//! requested robot's plan out), bound as it is.
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sslplan_planner::team::{MoveRequest, TeamModel, TeamPlanner};
+use sslplan_planner::team::{MoveRequest, TeamPlanner};
 use sslplan_planner::Safety;
-use sslplan_world::{
-    BallSnapshot, Division, Field, GameState, Limits, RobotSnapshot, Team, WorldSnapshot,
-};
+use sslplan_world::{Limits, Team};
 
-use crate::convert::{to_json, value_error};
+use crate::convert::value_error;
+use crate::model::PyTeamModel;
 use crate::traj::PlannedTrajectory;
-
-fn from_json<T: serde::de::DeserializeOwned>(
-    py: Python<'_>,
-    what: &str,
-    obj: &Bound<'_, PyAny>,
-) -> PyResult<T> {
-    serde_json::from_str(&to_json(py, obj)?)
-        .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
-}
-
-/// The world snapshot the team planner plans in (m, m/s, rad, s).
-#[pyclass(frozen, module = "sslplan", name = "World")]
-pub struct PyWorld {
-    inner: WorldSnapshot,
-}
-
-#[pymethods]
-impl PyWorld {
-    #[new]
-    #[pyo3(signature = (field="division_a".into(), robots=None, ball=None, time=0.0, game="play".into()))]
-    fn new(
-        py: Python<'_>,
-        field: FieldArg,
-        robots: Option<Bound<'_, PyAny>>,
-        ball: Option<Bound<'_, PyAny>>,
-        time: f64,
-        game: String,
-    ) -> PyResult<Self> {
-        let field = match field {
-            FieldArg::Name(n) => Field::of(
-                serde_json::from_value::<Division>(serde_json::Value::String(n))
-                    .map_err(|e| PyValueError::new_err(format!("field: {e}")))?,
-            ),
-            FieldArg::Dims(d) => from_json(py, "field", d.bind(py))?,
-        };
-        if !time.is_finite() {
-            return Err(PyValueError::new_err(format!(
-                "time must be a finite number, got {time}"
-            )));
-        }
-        let mut w = WorldSnapshot::new(time, field);
-        if let Some(r) = robots {
-            w.robots = from_json::<Vec<RobotSnapshot>>(py, "robots", &r)?;
-        }
-        if let Some(b) = ball {
-            w.ball = Some(from_json::<BallSnapshot>(py, "ball", &b)?);
-        }
-        w.game = serde_json::from_value::<GameState>(serde_json::Value::String(game))
-            .map_err(|e| PyValueError::new_err(format!("game: {e}")))?;
-        Ok(PyWorld { inner: w })
-    }
-
-    /// The snapshot as plain data: `{"time", "field", "robots", "ball", "game"}`.
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = serde_json::to_string(&self.inner).map_err(value_error)?;
-        crate::convert::from_json(py, &text)
-    }
-
-    /// Snapshot time (s).
-    #[getter]
-    fn time(&self) -> f64 {
-        self.inner.time
-    }
-}
-
-/// `field=` : a division name or a dict of dimensions (m).
-#[derive(FromPyObject)]
-pub(crate) enum FieldArg {
-    Name(String),
-    Dims(Py<PyAny>),
-}
-
-impl From<&str> for FieldArg {
-    fn from(s: &str) -> Self {
-        FieldArg::Name(s.to_string())
-    }
-}
-
-/// Every number that turns a snapshot into obstacles and limits; keyword arguments override
-/// the Rust defaults and are validated by Rust.
-#[pyclass(frozen, module = "sslplan", name = "TeamModel")]
-#[derive(Clone)]
-pub struct PyTeamModel {
-    inner: TeamModel,
-}
-
-#[pymethods]
-impl PyTeamModel {
-    #[new]
-    #[pyo3(signature = (**kw))]
-    fn new(kw: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut m = TeamModel::default();
-        if let Some(kw) = kw {
-            for (k, v) in kw.iter() {
-                let key: String = k.extract()?;
-                match key.as_str() {
-                    "border_margin" => m.border_margin = v.extract()?,
-                    "defense_areas" => m.defense_areas = v.extract()?,
-                    "defense_area_margin" => m.defense_area_margin = v.extract()?,
-                    "own_planned_margin" => m.own_planned_margin = v.extract()?,
-                    "own_standing_margin" => m.own_standing_margin = v.extract()?,
-                    "own_margin_per_speed" => m.own_margin_per_speed = v.extract()?,
-                    "priority_map" => m.priority_map = v.extract()?,
-                    "check_slow_down" => m.check_slow_down = v.extract()?,
-                    "vmax" => m.limits.vmax = v.extract()?,
-                    "amax" => m.limits.amax = v.extract()?,
-                    "opponent_acc" => m.opponent.acc = v.extract()?,
-                    "opponent_horizon" => m.opponent.horizon = v.extract()?,
-                    "opponent_moving_horizon" => m.opponent.moving_horizon = v.extract()?,
-                    "opponent_speed_margin" => m.opponent.speed_margin = v.extract()?,
-                    other => {
-                        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-                            "TeamModel() got an unexpected keyword argument '{other}'"
-                        )))
-                    }
-                }
-            }
-        }
-        m.validate()
-            .map_err(|e| PyValueError::new_err(format!("invalid team model: {e}")))?;
-        Ok(PyTeamModel { inner: m })
-    }
-
-    /// Default speed limit (m/s).
-    #[getter]
-    fn vmax(&self) -> f64 {
-        self.inner.limits.vmax
-    }
-
-    /// Default acceleration limit (m/s^2).
-    #[getter]
-    fn amax(&self) -> f64 {
-        self.inner.limits.amax
-    }
-
-    /// How far inside the field lines robot centres stay (m).
-    #[getter]
-    fn border_margin(&self) -> f64 {
-        self.inner.border_margin
-    }
-
-    /// Margin around our planned robots (m).
-    #[getter]
-    fn own_planned_margin(&self) -> f64 {
-        self.inner.own_planned_margin
-    }
-}
+use crate::world::PyWorld;
 
 /// One robot's plan; `ok` False means: stop this robot (`error` says why).
 #[pyclass(frozen, module = "sslplan", name = "Plan")]
@@ -332,8 +185,6 @@ fn plan(py: Python<'_>, p: &sslplan_planner::team::RobotPlan) -> PyResult<PyPlan
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyWorld>()?;
-    m.add_class::<PyTeamModel>()?;
     m.add_class::<PyTeamPlanner>()?;
     m.add_class::<PyPlan>()
 }

@@ -1,8 +1,9 @@
 //! `Trajectory2d`, `Trajectory1d`, `TrajectoryOrientation`: the trajectory crate's
 //! time-optimal bang-bang trajectories, sampled one time at a time or on numpy arrays.
 
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods};
+use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
+use pyo3::IntoPyObjectExt;
 use sslplan_trajectory::{
     Composed2d, DVec2, Limits, State1d, State2d, Traj1d, Traj2d, TrajError, TrajOrientation,
 };
@@ -21,83 +22,105 @@ fn check_time(t: f64) -> PyResult<f64> {
     }
 }
 
-/// `(pos, vel, acc)` of a 1D state.
-type Tuple1 = (f64, f64, f64);
-/// `(pos, vel, acc)` of a 2D state, each `(x, y)`.
-type Tuple2 = ((f64, f64), (f64, f64), (f64, f64));
-
-fn tuple2(s: State2d) -> Tuple2 {
-    ((s.pos.x, s.pos.y), (s.vel.x, s.vel.y), (s.acc.x, s.acc.y))
+/// A sampled state as Python gets it: a tuple for `sample`, rows of arrays for
+/// `sample_many`.
+pub(crate) trait Sample: Copy {
+    /// `(pos, vel, acc)`: floats in 1D, `(x, y)` tuples in 2D.
+    type Tuple: for<'py> IntoPyObject<'py>;
+    /// Numbers per position (1 or 2): the arrays have shape `(N,)` or `(N, DIM)`.
+    const DIM: usize;
+    fn tuple(self) -> Self::Tuple;
+    /// Writes position, velocity and acceleration into rows of `DIM` numbers.
+    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]);
 }
 
-/// Arrays of shape `(N,)`: position, velocity, acceleration at every time of `ts`.
-type Arrays1<'py> = (
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-);
-/// Arrays of shape `(N, 2)`.
-type Arrays2<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
+impl Sample for State1d {
+    type Tuple = (f64, f64, f64);
+    const DIM: usize = 1;
+    fn tuple(self) -> Self::Tuple {
+        (self.pos, self.vel, self.acc)
+    }
+    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        (pos[0], vel[0], acc[0]) = (self.pos, self.vel, self.acc);
+    }
+}
+
+impl Sample for State2d {
+    type Tuple = ((f64, f64), (f64, f64), (f64, f64));
+    const DIM: usize = 2;
+    fn tuple(self) -> Self::Tuple {
+        let xy = |v: DVec2| (v.x, v.y);
+        (xy(self.pos), xy(self.vel), xy(self.acc))
+    }
+    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        pos.copy_from_slice(&[self.pos.x, self.pos.y]);
+        vel.copy_from_slice(&[self.vel.x, self.vel.y]);
+        acc.copy_from_slice(&[self.acc.x, self.acc.y]);
+    }
+}
+
+/// Position, velocity and acceleration arrays: shape `(N,)` in 1D, `(N, 2)` in 2D.
+type Arrays<'py> = (
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
 );
 
-/// The times of `ts` (s), all checked finite first (one pass, then no check per sample).
-fn checked_times<'a, 'py>(
-    ts: &'a PyArrayLike1<'py, f64, AllowTypeChange>,
-) -> PyResult<numpy::ndarray::ArrayView1<'a, f64>> {
+/// The state at every time of `ts` (s), all times checked finite first (one pass, then no
+/// check per sample).
+pub(crate) fn sample_many<'py, S: Sample>(
+    py: Python<'py>,
+    ts: &PyArrayLike1<'py, f64, AllowTypeChange>,
+    state: impl Fn(f64) -> S,
+) -> PyResult<Arrays<'py>> {
     let ts = ts.as_array();
-    match ts.iter().find(|t| !t.is_finite()) {
-        Some(&t) => Err(value_error(TrajError::NonFinite {
-            name: "t",
-            value: t,
-        })),
-        None => Ok(ts),
+    if let Some(&t) = ts.iter().find(|t| !t.is_finite()) {
+        check_time(t)?;
     }
-}
-
-/// Samples a 1D state at every time of `ts` into three `(N,)` arrays.
-fn sample_many_1d<'py>(
-    py: Python<'py>,
-    ts: &PyArrayLike1<'py, f64, AllowTypeChange>,
-    state: impl Fn(f64) -> State1d,
-) -> PyResult<Arrays1<'py>> {
-    let ts = checked_times(ts)?;
-    let n = ts.len();
-    let (mut p, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for (((&t, p), v), a) in ts.iter().zip(&mut p).zip(&mut v).zip(&mut a) {
-        let s = state(t);
-        (*p, *v, *a) = (s.pos, s.vel, s.acc);
-    }
-    Ok((
-        PyArray1::from_vec(py, p),
-        PyArray1::from_vec(py, v),
-        PyArray1::from_vec(py, a),
-    ))
-}
-
-/// Samples a 2D state at every time of `ts` into three `(N, 2)` arrays.
-pub(crate) fn sample_many_2d<'py>(
-    py: Python<'py>,
-    ts: &PyArrayLike1<'py, f64, AllowTypeChange>,
-    state: impl Fn(f64) -> State2d,
-) -> PyResult<Arrays2<'py>> {
-    let ts = checked_times(ts)?;
-    let n = ts.len();
-    let (mut p, mut v, mut a) = (vec![0.0; 2 * n], vec![0.0; 2 * n], vec![0.0; 2 * n]);
+    let (n, d) = (ts.len(), S::DIM);
+    let (mut p, mut v, mut a) = (vec![0.0; d * n], vec![0.0; d * n], vec![0.0; d * n]);
     let rows = p
-        .chunks_exact_mut(2)
-        .zip(v.chunks_exact_mut(2))
-        .zip(a.chunks_exact_mut(2));
+        .chunks_exact_mut(d)
+        .zip(v.chunks_exact_mut(d))
+        .zip(a.chunks_exact_mut(d));
     for (&t, ((p, v), a)) in ts.iter().zip(rows) {
-        let s = state(t);
-        p.copy_from_slice(&[s.pos.x, s.pos.y]);
-        v.copy_from_slice(&[s.vel.x, s.vel.y]);
-        a.copy_from_slice(&[s.acc.x, s.acc.y]);
+        state(t).write(p, v, a);
     }
-    let shaped = |data: Vec<f64>| PyArray1::from_vec(py, data).reshape([n, 2]);
+    let shape: &[usize] = if d == 1 { &[n] } else { &[n, d] };
+    let shaped = |data: Vec<f64>| PyArray1::from_vec(py, data).reshape(shape);
     Ok((shaped(p)?, shaped(v)?, shaped(a)?))
+}
+
+/// The methods every trajectory class has: `total_time`, `sample` and `sample_many` on the
+/// `inner` trajectory (whose `state(t)` gives a [`Sample`]), with the class's docs and its
+/// own methods (`extra`) in one `#[pymethods]` block.
+macro_rules! trajectory_methods {
+    ($class:ident, sample: $sample_doc:literal, many: $many_doc:literal, { $($extra:tt)* }) => {
+        #[pymethods]
+        impl $class {
+            /// Duration until rest at the target (s).
+            #[getter]
+            fn total_time(&self) -> f64 {
+                self.inner.total_time()
+            }
+
+            #[doc = $sample_doc]
+            fn sample<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyAny>> {
+                self.inner.state(check_time(t)?).tuple().into_bound_py_any(py)
+            }
+
+            #[doc = $many_doc]
+            fn sample_many<'py>(
+                &self,
+                py: Python<'py>,
+                ts: PyArrayLike1<'py, f64, AllowTypeChange>,
+            ) -> PyResult<Arrays<'py>> {
+                sample_many(py, &ts, |t| self.inner.state(t))
+            }
+
+            $($extra)*
+        }
+    };
 }
 
 fn limits(vmax: f64, amax: f64) -> PyResult<Limits> {
@@ -112,20 +135,17 @@ pub struct Trajectory2d {
     pub(crate) inner: Traj2d,
 }
 
-#[pymethods]
-impl Trajectory2d {
+trajectory_methods!(
+    Trajectory2d,
+    sample: "`(pos, vel, acc)` at time `t` (s): each an `(x, y)` tuple (m, m/s, m/s^2).",
+    many: "`(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N, 2)`.",
+    {
     #[new]
     #[pyo3(signature = (s0, v0, s1, vmax, amax))]
     fn new(s0: [f64; 2], v0: [f64; 2], s1: [f64; 2], vmax: f64, amax: f64) -> PyResult<Self> {
         let v = |a: [f64; 2]| DVec2::new(a[0], a[1]);
         let inner = Traj2d::new(v(s0), v(v0), v(s1), limits(vmax, amax)?).map_err(value_error)?;
         Ok(Trajectory2d { inner })
-    }
-
-    /// Duration until rest at the target (s).
-    #[getter]
-    fn total_time(&self) -> f64 {
-        self.inner.total_time()
     }
 
     /// The angle splitting the limits between the axes (rad, in [0, pi/2]): the x axis gets
@@ -142,20 +162,6 @@ impl Trajectory2d {
         (t.x, t.y)
     }
 
-    /// `(pos, vel, acc)` at time `t` (s): each an `(x, y)` tuple (m, m/s, m/s^2).
-    fn sample(&self, t: f64) -> PyResult<Tuple2> {
-        Ok(tuple2(self.inner.state(check_time(t)?)))
-    }
-
-    /// `(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N, 2)`.
-    fn sample_many<'py>(
-        &self,
-        py: Python<'py>,
-        ts: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Arrays2<'py>> {
-        sample_many_2d(py, &ts, |t| self.inner.state(t))
-    }
-
     fn __repr__(&self) -> String {
         format!(
             "Trajectory2d(total_time={}, alpha={}, target={:?})",
@@ -164,7 +170,8 @@ impl Trajectory2d {
             self.target()
         )
     }
-}
+    }
+);
 
 /// A time-optimal 1D trajectory from `s0` (m) with velocity `v0` (m/s) to rest at `s1` (m).
 #[pyclass(frozen, module = "sslplan", name = "Trajectory1d")]
@@ -172,40 +179,23 @@ pub struct Trajectory1d {
     inner: Traj1d,
 }
 
-#[pymethods]
-impl Trajectory1d {
-    #[new]
-    #[pyo3(signature = (s0, v0, s1, vmax, amax))]
-    fn new(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> PyResult<Self> {
-        let inner = Traj1d::new(s0, v0, s1, limits(vmax, amax)?).map_err(value_error)?;
-        Ok(Trajectory1d { inner })
-    }
+trajectory_methods!(
+    Trajectory1d,
+    sample: "`(pos, vel, acc)` at time `t` (s) (m, m/s, m/s^2).",
+    many: "`(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N,)`.",
+    {
+        #[new]
+        #[pyo3(signature = (s0, v0, s1, vmax, amax))]
+        fn new(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> PyResult<Self> {
+            let inner = Traj1d::new(s0, v0, s1, limits(vmax, amax)?).map_err(value_error)?;
+            Ok(Trajectory1d { inner })
+        }
 
-    /// Duration until rest at the target (s).
-    #[getter]
-    fn total_time(&self) -> f64 {
-        self.inner.total_time()
+        fn __repr__(&self) -> String {
+            format!("Trajectory1d(total_time={})", self.inner.total_time())
+        }
     }
-
-    /// `(pos, vel, acc)` at time `t` (s) (m, m/s, m/s^2).
-    fn sample(&self, t: f64) -> PyResult<Tuple1> {
-        let s = self.inner.state(check_time(t)?);
-        Ok((s.pos, s.vel, s.acc))
-    }
-
-    /// `(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N,)`.
-    fn sample_many<'py>(
-        &self,
-        py: Python<'py>,
-        ts: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Arrays1<'py>> {
-        sample_many_1d(py, &ts, |t| self.inner.state(t))
-    }
-
-    fn __repr__(&self) -> String {
-        format!("Trajectory1d(total_time={})", self.inner.total_time())
-    }
-}
+);
 
 /// A time-optimal trajectory of the orientation from `s0` (rad) with angular velocity `v0`
 /// (rad/s) to rest at `s1` (rad), turning the short way round; angles are reported wrapped
@@ -215,44 +205,28 @@ pub struct TrajectoryOrientation {
     inner: TrajOrientation,
 }
 
-#[pymethods]
-impl TrajectoryOrientation {
-    #[new]
-    #[pyo3(signature = (s0, v0, s1, vmax, amax))]
-    fn new(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> PyResult<Self> {
-        let inner = TrajOrientation::new(s0, v0, s1, limits(vmax, amax)?).map_err(value_error)?;
-        Ok(TrajectoryOrientation { inner })
-    }
+trajectory_methods!(
+    TrajectoryOrientation,
+    sample: "`(angle, angular velocity, angular acceleration)` at time `t` (s) (rad, rad/s, \
+             rad/s^2).",
+    many: "The same at every time of a 1-D array `ts` (s): arrays of shape `(N,)`.",
+    {
+        #[new]
+        #[pyo3(signature = (s0, v0, s1, vmax, amax))]
+        fn new(s0: f64, v0: f64, s1: f64, vmax: f64, amax: f64) -> PyResult<Self> {
+            let inner =
+                TrajOrientation::new(s0, v0, s1, limits(vmax, amax)?).map_err(value_error)?;
+            Ok(TrajectoryOrientation { inner })
+        }
 
-    /// Duration until rest at the target (s).
-    #[getter]
-    fn total_time(&self) -> f64 {
-        self.inner.total_time()
+        fn __repr__(&self) -> String {
+            format!(
+                "TrajectoryOrientation(total_time={})",
+                self.inner.total_time()
+            )
+        }
     }
-
-    /// `(angle, angular velocity, angular acceleration)` at time `t` (s) (rad, rad/s,
-    /// rad/s^2).
-    fn sample(&self, t: f64) -> PyResult<Tuple1> {
-        let s = self.inner.state(check_time(t)?);
-        Ok((s.pos, s.vel, s.acc))
-    }
-
-    /// The same at every time of a 1-D array `ts` (s): arrays of shape `(N,)`.
-    fn sample_many<'py>(
-        &self,
-        py: Python<'py>,
-        ts: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Arrays1<'py>> {
-        sample_many_1d(py, &ts, |t| self.inner.state(t))
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "TrajectoryOrientation(total_time={})",
-            self.inner.total_time()
-        )
-    }
-}
+);
 
 /// A planned trajectory: a first trajectory (to an intermediate destination) followed from
 /// `t_switch` on by a second one to the destination, or a single trajectory.
@@ -261,14 +235,11 @@ pub struct PlannedTrajectory {
     pub(crate) inner: Composed2d,
 }
 
-#[pymethods]
-impl PlannedTrajectory {
-    /// Duration until rest at the destination (s).
-    #[getter]
-    fn total_time(&self) -> f64 {
-        self.inner.total_time()
-    }
-
+trajectory_methods!(
+    PlannedTrajectory,
+    sample: "`(pos, vel, acc)` at time `t` (s): each an `(x, y)` tuple (m, m/s, m/s^2).",
+    many: "`(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N, 2)`.",
+    {
     /// When the second trajectory takes over (s; the total time for a single one).
     #[getter]
     fn t_switch(&self) -> f64 {
@@ -282,20 +253,6 @@ impl PlannedTrajectory {
         (t.x, t.y)
     }
 
-    /// `(pos, vel, acc)` at time `t` (s): each an `(x, y)` tuple (m, m/s, m/s^2).
-    fn sample(&self, t: f64) -> PyResult<Tuple2> {
-        Ok(tuple2(self.inner.state(check_time(t)?)))
-    }
-
-    /// `(pos, vel, acc)` at every time of a 1-D array `ts` (s): arrays of shape `(N, 2)`.
-    fn sample_many<'py>(
-        &self,
-        py: Python<'py>,
-        ts: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Arrays2<'py>> {
-        sample_many_2d(py, &ts, |t| self.inner.state(t))
-    }
-
     fn __repr__(&self) -> String {
         format!(
             "PlannedTrajectory(total_time={}, t_switch={})",
@@ -303,7 +260,8 @@ impl PlannedTrajectory {
             self.inner.t_switch()
         )
     }
-}
+    }
+);
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory2d>()?;

@@ -13,6 +13,9 @@ SIT = {"field": "division_a", "origin": [0, 0], "ours": [{"id": 1, "pos": [3, 1]
        "opponents": [{"pos": [1, 0.5]}]}
 
 
+BLUE = np.array([[0, 1.0, 2.0, 0.5, 0.0, 0.1], [4, -1.0, 0.0, 0.0, 0.0, 0.0]])
+
+
 def rss_bytes():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * 4096
@@ -25,8 +28,12 @@ def calls():
     t.sample(0.3)
     sslplan.Trajectory1d(0, 0, 1, 1, 1).sample_many(ts)
     sslplan.rate(SIT, targets=[[2.0, 1.0], [3.0, -1.0]])
+    sslplan.World(blue=BLUE).blue
+    sslplan.TeamModel(limits={"vmax": 2.0}, planner={"num_angles": 9}).to_dict()
     for bad in (lambda: sslplan.Trajectory2d((0, float("nan")), (0, 0), (1, 1), 1, 1),
-                lambda: sslplan.rate({"oops": 1})):
+                lambda: sslplan.rate({"oops": 1}),
+                lambda: sslplan.World(blue=np.zeros((2, 9))),
+                lambda: sslplan.TeamModel(planner={"nope": 1})):
         try:
             bad()
         except ValueError:

@@ -15,7 +15,9 @@ def stub_names():
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
             top.add(node.name)
-            members[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+            members[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)} | {
+                n.target.id for n in node.body if isinstance(n, ast.AnnAssign)
+            }
         elif isinstance(node, ast.FunctionDef):
             top.add(node.name)
         elif isinstance(node, ast.AnnAssign):
@@ -39,3 +41,13 @@ def test_every_public_name_has_a_stub():
 def test_the_stubs_are_shipped():
     assert STUBS.exists()
     assert STUBS.with_name("py.typed").exists()
+
+
+def test_every_team_model_field_has_a_stub():
+    _, members = stub_names()
+    fields = set(sslplan.TeamModel().to_dict())
+    assert fields <= members["TeamModel"], fields - members["TeamModel"]
+    text = STUBS.read_text()
+    for group in ("opponent", "ball", "planner"):
+        for key in getattr(sslplan.TeamModel(), group):
+            assert f"``{key}``" in text, f"{group}.{key} is not documented"

@@ -12,7 +12,8 @@ def test_a_free_robot_gets_the_direct_trajectory():
     plans = sslplan.TeamPlanner("blue", model).plan(world, {3: (2.0, -1.0)})
     plan = plans[3]
     assert plan.ok and plan.error is None and plan.safety == "free"
-    direct = sslplan.Trajectory2d((-1.0, 0.5), (0.5, 0.0), (2.0, -1.0), model.vmax, model.amax)
+    limits = model.limits
+    direct = sslplan.Trajectory2d((-1.0, 0.5), (0.5, 0.0), (2.0, -1.0), limits["vmax"], limits["amax"])
     assert plan.intermediate_destination is None
     assert plan.trajectory.total_time == pytest.approx(direct.total_time, abs=1e-9)
     for k in range(11):
@@ -39,8 +40,8 @@ def test_bad_team_input():
     with pytest.raises(ValueError, match="unknown variant `green`"):
         sslplan.TeamPlanner("green")
     with pytest.raises(ValueError, match="invalid team model"):
-        sslplan.TeamModel(vmax=-1.0)
-    with pytest.raises(TypeError, match="unexpected keyword argument 'speed'"):
+        sslplan.TeamModel(limits={"vmax": -1.0})
+    with pytest.raises(ValueError, match="unknown key \"speed\""):
         sslplan.TeamModel(speed=1.0)
     with pytest.raises(ValueError, match="robots"):
         sslplan.World(robots=[{"team": "blue", "pos": (0, 0)}])

@@ -175,12 +175,18 @@ impl Default for TeamModel {
 
 /// Largest distance or margin the model accepts (m): far beyond any field.
 const MAX_DISTANCE: f64 = 100.0;
+/// Range of the ball model's decelerations (m/s^2): a ball on carpet slows down by a few
+/// tenths to a few m/s^2.
+const MIN_BALL_ACC: f64 = 1e-3;
+/// See [`MIN_BALL_ACC`].
+const MAX_BALL_ACC: f64 = 1e3;
 
 impl TeamModel {
     /// Checks every number is finite and in range; the message names the first bad one.
     pub fn validate(&self) -> Result<(), PlanError> {
         let o = &self.opponent;
-        let checks: [(&'static str, f64, f64, f64); 16] = [
+        let b = &self.ball;
+        let checks: [(&'static str, f64, f64, f64); 19] = [
             (
                 "border_margin",
                 self.border_margin,
@@ -217,6 +223,9 @@ impl TeamModel {
                 MAX_DISTANCE,
             ),
             ("own_margin_per_speed", self.own_margin_per_speed, 0.0, 10.0),
+            ("ball.acc_slide", b.acc_slide, MIN_BALL_ACC, MAX_BALL_ACC),
+            ("ball.acc_roll", b.acc_roll, MIN_BALL_ACC, MAX_BALL_ACC),
+            ("ball.k_switch", b.k_switch, 0.0, 1.0),
             ("ball_radius", self.ball_radius, 0.0, MAX_DISTANCE),
             ("stop_ball_radius", self.stop_ball_radius, 0.0, MAX_DISTANCE),
             ("stop_speed", self.stop_speed, 1e-3, 100.0),

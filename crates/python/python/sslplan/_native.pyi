@@ -238,40 +238,112 @@ class Sim:
 
 class World:
     """A world snapshot for the team planner (m, m/s, rad, s): ``field`` a division name
-    (``"division_a"``, ``"division_b"``) or a dict of its dimensions (m), ``robots`` a list of
-    ``{"team": "blue" | "yellow", "id": int, "pos": (x, y), "vel": (vx, vy), "orientation":
-    rad, "angular_vel": rad/s}`` (velocities and angles optional, numpy arrays allowed),
-    ``ball`` ``{"pos", "vel"}`` or ``None``, ``time`` (s), ``game`` ``"halt"``, ``"stop"`` or
-    ``"play"``."""
+    (``"division_a"``, ``"division_b"``) or a dict of its dimensions (m), ``ball`` ``{"pos",
+    "vel"}`` or ``None``, ``time`` (s), ``game`` ``"halt"``, ``"stop"`` or ``"play"``.
 
-    def __init__(self, field: Union[str, Dict[str, float]] = "division_a", robots: Optional[Sequence[Dict[str, Any]]] = None, ball: Optional[Dict[str, Any]] = None, time: float = 0.0, game: str = "play") -> None: ...
+    Robots come in either or both of two forms (the list first, then blue, then yellow):
+
+    - ``robots``: a list of ``{"team": "blue" | "yellow", "id": int, "pos": (x, y), "vel":
+      (vx, vy), "orientation": rad, "angular_vel": rad/s}`` (velocities and angles optional,
+      numpy arrays allowed);
+    - ``blue``, ``yellow``: one array per team, one row per robot with the columns
+      ``World.COLUMNS`` = ``id, x, y, vx, vy, orientation, angular_vel``, shape ``(N, 3)``
+      to ``(N, 7)`` (the columns after ``y`` that are left out are 0), e.g.
+      ``blue=np.array([[3, -1.0, 0.5, 0.5, 0.0, 0.3]])``.
+
+    A wrong shape, a value that is not finite or an id that is not a whole number in
+    ``[0, 2**32)`` raises ``ValueError`` naming the array, row and column."""
+
+    COLUMNS: Tuple[str, str, str, str, str, str, str]
+    """The columns of the robot arrays: ``("id", "x", "y", "vx", "vy", "orientation", "angular_vel")``."""
+
+    def __init__(
+        self,
+        field: Union[str, Dict[str, float]] = "division_a",
+        robots: Optional[Sequence[Dict[str, Any]]] = None,
+        ball: Optional[Dict[str, Any]] = None,
+        time: float = 0.0,
+        game: str = "play",
+        *,
+        blue: Optional[npt.ArrayLike] = None,
+        yellow: Optional[npt.ArrayLike] = None,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, Any]:
         """The snapshot as plain data: ``time``, ``field`` (dimensions, m), ``robots``, ``ball``, ``game``."""
     @property
     def time(self) -> float:
         """Snapshot time (s)."""
+    @property
+    def blue(self) -> Array:
+        """The blue robots in snapshot order: float64 array of shape ``(N, 7)``, columns ``COLUMNS``."""
+    @property
+    def yellow(self) -> Array:
+        """The yellow robots in snapshot order: float64 array of shape ``(N, 7)``, columns ``COLUMNS``."""
 
 class TeamModel:
-    """Every number that turns a snapshot into obstacles and limits, the Rust defaults unless
-    given: ``border_margin``, ``defense_area_margin``, ``own_planned_margin``,
-    ``own_standing_margin`` (m), ``own_margin_per_speed`` (m per m/s), ``defense_areas``,
-    ``priority_map``, ``check_slow_down`` (bool), ``vmax`` (m/s), ``amax`` (m/s^2),
-    ``opponent_acc`` (m/s^2), ``opponent_horizon``, ``opponent_moving_horizon`` (s),
-    ``opponent_speed_margin`` (m per m/s). Validated by Rust (``ValueError``)."""
+    """Every number that turns a snapshot into obstacles and limits: the Rust
+    ``sslplan_planner::team::TeamModel``, field by field under the Rust names, the Rust
+    default for every field not given. Nested structs are dicts, of which only the keys given
+    change::
 
-    def __init__(self, **kw: Any) -> None: ...
-    @property
-    def vmax(self) -> float:
-        """Default speed limit (m/s)."""
-    @property
-    def amax(self) -> float:
-        """Default acceleration limit (m/s^2)."""
-    @property
-    def border_margin(self) -> float:
-        """How far inside the field lines robot centres stay (m)."""
-    @property
-    def own_planned_margin(self) -> float:
-        """Margin around our planned robots (m)."""
+        TeamModel(border_margin=-0.1, limits={"vmax": 2.0}, planner={"collision_lookahead": 2.0})
+
+    Top level: ``border_margin``, ``defense_area_margin``, ``own_planned_margin``,
+    ``own_standing_margin``, ``ball_radius``, ``stop_ball_radius``,
+    ``stop_destination_clearance``, ``rule_margin``, ``rule_destination_clearance`` (m),
+    ``own_margin_per_speed`` (m per m/s), ``stop_speed`` (m/s), ``defense_areas``,
+    ``stopped_free_movement``, ``priority_map``, ``check_slow_down`` (bool).
+
+    ``opponent`` (the motion model of robots we do not plan for): ``radius`` (m), ``acc``
+    (m/s^2), ``horizon``, ``moving_horizon`` (s), ``full_horizon_speed`` (m/s),
+    ``speed_margin`` (m per m/s). ``ball``: ``acc_slide``, ``acc_roll`` (m/s^2), ``k_switch``.
+    ``limits``: ``vmax`` (m/s), ``amax`` (m/s^2) of a request without its own;
+    ``rot_limits``: ``vmax`` (rad/s), ``amax`` (rad/s^2).
+
+    ``planner`` (every robot's planner, ``sslplan_planner::PlannerParams``):
+    ``collision_lookahead``, ``collision_step``, ``switch_step``, ``hysteresis_step``,
+    ``hysteresis_bonus``, ``previous_collision_grace``, ``committed_collision_time``,
+    ``collision_penalty``, ``border_penalty``, ``slow_down_time``, ``slow_down_time_static``,
+    ``emergency_brake_time`` (s), ``front_collision_factor``, ``slow_down_factor``,
+    ``angle_step`` (rad), ``distance_offset``, ``distance_step``,
+    ``reset_position_threshold``, ``destination_clearance`` (m),
+    ``reset_velocity_threshold``, ``emergency_brake_speed`` (m/s), ``num_angles``,
+    ``num_distances``, ``max_trajectories_per_call``, ``random_seed`` (int), ``sampling``
+    (``"systematic"`` or ``"random"``), ``swept_collision_check``,
+    ``direct_continuation_grace``, ``committed_moving_obstacles`` (bool).
+
+    Each field reads back as an attribute (``m.border_margin``; a nested struct as a fresh
+    dict, ``m.planner["collision_lookahead"]``); ``repr`` is the Rust value. The model is
+    checked by the Rust validation, with the CLI's messages: a value out of range raises
+    ``ValueError("invalid team model: planner parameter NAME is out of range: VALUE")``, an
+    unknown key ``ValueError`` naming it and the keys there are, a wrong type ``TypeError``."""
+
+    def __init__(self, **fields: Any) -> None: ...
+    def replace(self, **fields: Any) -> "TeamModel":
+        """A copy with the fields given changed (nested dicts change only their keys), validated."""
+    def to_dict(self) -> Dict[str, Any]:
+        """Every field as plain data (nested structs as dicts): ``TeamModel(**m.to_dict()) == m``."""
+    def __eq__(self, other: object) -> bool: ...
+    border_margin: float
+    defense_areas: bool
+    defense_area_margin: float
+    opponent: Dict[str, float]
+    own_planned_margin: float
+    own_standing_margin: float
+    own_margin_per_speed: float
+    ball: Dict[str, float]
+    ball_radius: float
+    stop_ball_radius: float
+    stop_destination_clearance: float
+    stop_speed: float
+    rule_margin: float
+    rule_destination_clearance: float
+    stopped_free_movement: bool
+    priority_map: bool
+    check_slow_down: bool
+    limits: Dict[str, float]
+    rot_limits: Dict[str, float]
+    planner: Dict[str, Union[float, int, bool, str]]
 
 class Plan:
     """One robot's plan. ``ok`` False means: stop this robot (``error`` says why: not seen,

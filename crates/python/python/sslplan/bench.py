@@ -130,27 +130,6 @@ def team_overhead() -> dict:
     return {"python": statistics.median(total), "rust": statistics.median(inner), "overhead": statistics.median(over)}
 
 
-def main(argv: List[str]) -> int:
-    p = argparse.ArgumentParser(prog="python -m sslplan.bench", description=__doc__.splitlines()[0])
-    p.add_argument("--cli", help="path of the sslplan CLI to compare rate and evaluate with")
-    p.add_argument("--runs", type=int, default=1000, help="runs of evaluate random (default 1000)")
-    p.add_argument("--threads", type=int, default=None, help="threads of evaluate (default all)")
-    p.add_argument("--reps", type=int, default=3, help="repetitions of evaluate and the CLI's (default 3)")
-    p.add_argument("--evaluate-only", action="store_true", help="only evaluate and the CLI's")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    a = p.parse_args(argv)
-    out = {}
-    if not a.evaluate_only:
-        small_figures(out, a.cli)
-    out["evaluate_random_s"] = evaluate_vs_cli(a.cli, a.runs, a.threads, a.reps)
-    if a.json:
-        print(json.dumps(out))
-    else:
-        for name, figures in out.items():
-            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
-    return 0
-
-
 def small_figures(out: dict, cli: Optional[str]) -> None:
     """Every figure but evaluate's, into ``out``."""
 
@@ -172,6 +151,27 @@ def small_figures(out: dict, cli: Optional[str]) -> None:
             with open(sit, "w") as f:
                 json.dump(SITUATION, f)
             out["rate_grid_240x180_ms"]["cli_process"] = process([cli, "rate", "--situation", sit], 9) * 1e3
+
+
+def main(argv: List[str]) -> int:
+    p = argparse.ArgumentParser(prog="python -m sslplan.bench", description=__doc__.splitlines()[0])
+    p.add_argument("--cli", help="path of the sslplan CLI to compare rate and evaluate with")
+    p.add_argument("--runs", type=int, default=1000, help="runs of evaluate random (default 1000)")
+    p.add_argument("--threads", type=int, default=None, help="threads of evaluate (default all)")
+    p.add_argument("--reps", type=int, default=3, help="repetitions of evaluate and the CLI's (default 3)")
+    p.add_argument("--evaluate-only", action="store_true", help="only evaluate and the CLI's")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    a = p.parse_args(argv)
+    out = {}
+    if not a.evaluate_only:
+        small_figures(out, a.cli)
+    out["evaluate_random_s"] = evaluate_vs_cli(a.cli, a.runs, a.threads, a.reps)
+    if a.json:
+        print(json.dumps(out))
+    else:
+        for name, figures in out.items():
+            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
+    return 0
 
 
 if __name__ == "__main__":
