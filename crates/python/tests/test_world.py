@@ -77,7 +77,7 @@ def test_the_shape_message_says_what_fits():
 
 
 def test_bad_values_raise():
-    with pytest.raises(ValueError, match=r"blue\[1, 3\] \(vx\) must be finite, got nan"):
+    with pytest.raises(ValueError, match=r"blue\[1, 3\] \(vx\) must be finite, got NaN"):
         sslplan.World(blue=[[0, 0, 0, 0], [1, 0, 0, np.nan]])
     with pytest.raises(ValueError, match=r"yellow\[0, 2\] \(y\) must be finite, got inf"):
         sslplan.World(yellow=[[0, 0, np.inf]])
