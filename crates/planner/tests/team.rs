@@ -246,5 +246,9 @@ fn invalid_models_are_rejected_by_name() {
     assert!(e.to_string().contains("ball.acc_roll"), "{e}");
     let mut m = TeamModel::default();
     m.ball.k_switch = 1.5;
-    assert!(m.validate().unwrap_err().to_string().contains("ball.k_switch"));
+    assert!(m
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("ball.k_switch"));
 }

@@ -1,4 +1,5 @@
-"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N] [--reps K]``.
+"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N] [--reps K]
+[--evaluate-only | --no-evaluate]``.
 
 Prints medians (wall clock and this thread's CPU time, which leaves out the time other
 processes took the core on a busy machine) of: ``Trajectory2d`` construction, ``sample_many``
@@ -159,13 +160,16 @@ def main(argv: List[str]) -> int:
     p.add_argument("--runs", type=int, default=1000, help="runs of evaluate random (default 1000)")
     p.add_argument("--threads", type=int, default=None, help="threads of evaluate (default all)")
     p.add_argument("--reps", type=int, default=3, help="repetitions of evaluate and the CLI's (default 3)")
-    p.add_argument("--evaluate-only", action="store_true", help="only evaluate and the CLI's")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--evaluate-only", action="store_true", help="only evaluate and the CLI's")
+    which.add_argument("--no-evaluate", action="store_true", help="every figure but evaluate's")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     a = p.parse_args(argv)
     out = {}
     if not a.evaluate_only:
         small_figures(out, a.cli)
-    out["evaluate_random_s"] = evaluate_vs_cli(a.cli, a.runs, a.threads, a.reps)
+    if not a.no_evaluate:
+        out["evaluate_random_s"] = evaluate_vs_cli(a.cli, a.runs, a.threads, a.reps)
     if a.json:
         print(json.dumps(out))
     else:
