@@ -1,5 +1,4 @@
-"""Benchmarks of the Python package: ``python -m sslplan.bench [--cli PATH] [--runs N] [--reps K]
-[--evaluate-only | --no-evaluate]``.
+"""Benchmarks of the Python package, ``python -m sslplan.bench [--cli PATH] [options]``.
 
 Prints medians (wall clock and this thread's CPU time, which leaves out the time other
 processes took the core on a busy machine) of: ``Trajectory2d`` construction, ``sample_many``
