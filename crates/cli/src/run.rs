@@ -75,6 +75,11 @@ pub struct Args {
     /// usable vision frame arrives within the first 2 s.
     #[arg(long)]
     require_vision: bool,
+    /// Watch the filtered world and our plans (trajectories, destinations, obstacles) in
+    /// the browser (`sslplan view`'s page) on this address (default 127.0.0.1:8080). The
+    /// loop never waits for the page.
+    #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
+    view: Option<std::net::SocketAddr>,
 }
 
 /// The live status line.
@@ -155,15 +160,33 @@ pub fn run(a: Args) -> Result<()> {
             team, cfg.vision, cfg.iface, cfg.sim, protocol
         );
     }
+    // The view: the loop's tap, a thread converting its frames, the server.
+    let mut view = None;
+    let tap = match a.view {
+        Some(addr) => {
+            let server = crate::view::start(addr, crate::view::live_hello("run"))?;
+            // Two frames in flight at most; at most twice the page's send rate.
+            let (tap, feed) =
+                sslplan_ssl::live::tap::tap(2, 0.5 / sslplan_view::hub::SEND_RATE_HZ);
+            let forward = sslplan_view::live::spawn_forward(feed, server.sink.clone());
+            view = Some((server, forward));
+            Some(tap)
+        }
+        None => None,
+    };
     let quiet = a.quiet;
-    let summary = runner::run(&cfg, &stop, |r| match r {
+    let summary = runner::run_with_tap(&cfg, &stop, |r| match r {
         Report::Status(s) if !quiet => {
             eprint!("\r{}", status_line(s));
             let _ = std::io::stderr().flush();
         }
         Report::Status(_) => {}
         Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
-    })?;
+    }, tap)?;
+    if let Some((_server, forward)) = view {
+        // The loop's tap is gone with the loop: the converter ends.
+        let _ = forward.join();
+    }
     if !quiet {
         let t = &summary.timing;
         eprintln!();

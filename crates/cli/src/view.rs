@@ -216,6 +216,8 @@ impl SimView {
             events,
             playing: true,
             speed: 1.0,
+            // The simulator's ground truth has no planner, so no obstacles.
+            obstacles: vec![],
         };
         self.index += 1;
         sink.publish(frame);

@@ -152,6 +152,8 @@ pub struct TickView<'a> {
     pub plans: &'a [TickPlan],
     /// Contacts that started in the last tick.
     pub events: &'a [TickEvent],
+    /// Our team's obstacles of the last tick's planning call (empty before the first).
+    pub obstacles: Option<&'a ObstacleSet>,
 }
 
 /// One robot's plan of a tick, for traces and the field view.
@@ -404,6 +406,7 @@ impl Sim {
             ball: self.ball_pos(),
             plans: &self.tick_plans,
             events: &self.tick_events,
+            obstacles: Some(self.teams[side_index(Side::Own)].obstacles()),
         }
     }
 

@@ -7,8 +7,10 @@
 //!   (per planner-controlled robot: destination, intermediate destination, the chosen
 //!   trajectory sampled every [`TRAJ_SAMPLE_DT`], safety verdict, planning time) and
 //!   `events` (contacts and bot crashes that started in the tick, where they happened).
+//! * 3 (`"v":3`): as 2, plus per tick `obstacles`: our team's obstacle set as the team
+//!   model built it for the tick's planning call, at that instant ([`TraceObstacle`]).
 //!
-//! [`TraceLine`] reads both versions; missing keys of version 1 read as empty.
+//! [`TraceLine`] reads every version; keys missing in older versions read as empty.
 
 use crate::scenario::Side;
 use crate::sim::TickView;
@@ -19,8 +21,11 @@ use sslplan_trajectory::Composed2d;
 use sslplan_world::Field;
 use std::io::BufRead;
 
+mod obstacle;
+pub use obstacle::{obstacles_at, TraceObstacle, TraceObstacleKind, TraceShape};
+
 /// The version [`trace_line`] writes.
-pub const TRACE_VERSION: u32 = 2;
+pub const TRACE_VERSION: u32 = 3;
 /// Time between two trajectory samples in a trace (s).
 pub const TRAJ_SAMPLE_DT: f64 = 0.1;
 /// Most samples of one trajectory (covering its first 4 s; the end point is always added).
@@ -49,6 +54,9 @@ pub struct TraceLine {
     /// Contacts that started in this tick (version 2).
     #[serde(default)]
     pub events: Vec<TraceEvent>,
+    /// Our team's obstacles of this tick's planning call, at its time (version 3).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<TraceObstacle>,
 }
 
 fn version_one() -> u32 {
@@ -223,6 +231,13 @@ impl TraceLine {
                     robots: [who(e.bodies.0), who(e.bodies.1)],
                 })
                 .collect(),
+            obstacles: {
+                let mut o = Vec::new();
+                if let Some(set) = view.obstacles {
+                    obstacles_at(set, 0.0, &mut o);
+                }
+                o
+            },
         }
     }
 }
@@ -303,5 +318,9 @@ impl TraceLine {
                     && p.traj.iter().all(|q| q.is_finite())
             })
             && self.events.iter().all(|e| e.pos.is_finite())
+            && self
+                .obstacles
+                .iter()
+                .all(|o| o.shape.numbers().iter().all(|v| v.is_finite()))
     }
 }

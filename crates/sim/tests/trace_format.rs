@@ -1,5 +1,5 @@
-//! The trace format, version 2: what `sslplan view` needs is there and agrees with the
-//! motion; version 1 traces still load; bad lines are errors naming the line.
+//! The trace format, version 3: what `sslplan view` needs is there and agrees with the
+//! motion; version 1 and 2 traces still load; bad lines are errors naming the line.
 
 use sslplan_sim::eval::{evaluate, Evaluation};
 use sslplan_sim::scenario;
@@ -7,7 +7,7 @@ use sslplan_sim::trace::{read_trace, TraceError, TRACE_VERSION, TRAJ_SAMPLE_DT};
 use sslplan_sim::SimConfig;
 
 #[test]
-fn version_2_lines_carry_field_plans_and_events() {
+fn version_3_lines_carry_field_plans_events_and_obstacles() {
     let make = |seed: u64| {
         let mut s = scenario::rows(seed, 4);
         s.time_limit_s = 1.0;
@@ -50,6 +50,45 @@ fn version_2_lines_carry_field_plans_and_events() {
     }
     let events: usize = lines.iter().map(|l| l.events.len()).sum();
     assert_eq!(events as u32, results[0].events.contacts);
+    check_obstacles(&lines);
+}
+
+/// Version 3: from the first tick on, our team's obstacles: the field border, one per
+/// robot, each opponent a circle where it stood when our team planned.
+fn check_obstacles(lines: &[sslplan_sim::trace::TraceLine]) {
+    use sslplan_sim::scenario::Side;
+    use sslplan_sim::trace::{TraceObstacleKind as K, TraceShape};
+    assert!(lines[0].obstacles.is_empty(), "nothing planned yet");
+    for w in lines.windows(2) {
+        let (before, now) = (&w[0], &w[1]);
+        let count = |k: K| now.obstacles.iter().filter(|o| o.kind == k).count();
+        let side = |s: Side| before.robots.iter().filter(|r| r.team == s).count();
+        assert_eq!(count(K::Border), 1);
+        assert_eq!(count(K::Own), side(Side::Own));
+        assert_eq!(count(K::Opponent), side(Side::Opponent));
+        for r in before.robots.iter().filter(|r| r.team == Side::Opponent) {
+            let at_robot = now.obstacles.iter().any(|o| match o.shape {
+                TraceShape::Circle([x, y, radius]) => {
+                    o.kind == K::Opponent
+                        && (x - r.pos.x).abs() <= 0.0006
+                        && (y - r.pos.y).abs() <= 0.0006
+                        && radius >= 0.18
+                }
+                _ => false,
+            });
+            assert!(at_robot, "no obstacle at opponent {}", r.id);
+        }
+    }
+}
+
+#[test]
+fn version_2_lines_still_load_without_obstacles() {
+    let v2 = r#"{"v":2,"run":0,"t":0,"robots":[],"ball":null,"plans":[],"events":[]}"#;
+    let lines = read_trace(v2.as_bytes(), 10).unwrap();
+    assert_eq!(lines[0].v, 2);
+    assert!(lines[0].obstacles.is_empty());
+    let nan = r#"{"v":3,"run":0,"t":0,"robots":[],"ball":null,"obstacles":[{"kind":"ball","shape":{"circle":[0,0,1e999]}}]}"#;
+    assert!(read_trace(nan.as_bytes(), 10).is_err());
 }
 
 #[test]
@@ -76,8 +115,8 @@ fn bad_lines_are_errors_naming_the_line() {
     for (bad, why) in [
         ("not json", ""),
         (
-            r#"{"run":0,"t":0,"robots":[],"ball":null,"v":3}"#,
-            "version 3",
+            r#"{"run":0,"t":0,"robots":[],"ball":null,"v":4}"#,
+            "version 4",
         ),
         (r#"{"run":0,"t":1e999,"robots":[],"ball":null}"#, ""),
         (r#"{"run":-1,"t":0,"robots":[],"ball":null}"#, ""),

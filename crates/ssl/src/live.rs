@@ -37,7 +37,8 @@ use sslplan_world::{Field, RobotId, Team};
 use std::collections::{BTreeMap, VecDeque};
 
 mod report;
-pub use report::{Counters, RunSummary, Status, Timing};
+pub mod tap;
+pub use report::{Counters, RunSummary, Status, Timing, ViewFrames};
 use report::{Hists, Interval};
 
 /// Frames whose local capture times are this close (s) belong to one capture time.
@@ -114,6 +115,10 @@ pub struct Live {
     lost: bool,
     checked_vision: bool,
     vision_missing: bool,
+    /// The viewer's tap, if one watches ([`Live::set_tap`]).
+    tap: Option<tap::FrameTap>,
+    /// The last cycle stopped every robot instead of planning.
+    stopped: bool,
 }
 
 impl Live {
@@ -168,7 +173,20 @@ impl Live {
             lost: true,
             checked_vision: false,
             vision_missing: false,
+            tap: None,
+            stopped: true,
         }
+    }
+
+    /// Hands every cycle's frame to a viewer through `tap`, after the cycle's commands are
+    /// sent ([`Live::after_send`]); the loop never waits for it.
+    pub fn set_tap(&mut self, tap: tap::FrameTap) {
+        self.tap = Some(tap);
+    }
+
+    /// The viewer's tap, if any (its counters).
+    pub fn tap(&self) -> Option<&tap::FrameTap> {
+        self.tap.as_ref()
     }
 
     /// Takes one vision datagram that arrived at `now` (s).
@@ -315,6 +333,7 @@ impl Live {
         } else {
             Override::None
         };
+        self.stopped = why != Override::None;
         self.controller
             .cycle(&self.world, now, self.mode.0, why, &mut self.cmds);
         self.contacts.observe(&self.world);
@@ -417,6 +436,14 @@ impl Live {
         // Late by our own doing: commands out more than a period after the trigger.
         if sent - trigger.time() > self.period {
             self.counters.deadline_misses += 1;
+        }
+        if let Some(tap) = self.tap.as_mut() {
+            let (world, planner) = (&self.world, self.controller.team_planner());
+            let head = (start, self.team, self.field);
+            let ball = world.ball.map(|b| b.pos);
+            tap.offer(start, |f| {
+                f.fill(head, &world.robots, ball, planner, self.stopped)
+            });
         }
     }
 

@@ -320,7 +320,17 @@ fn nonblocking(s: &UdpSocket, what: &'static str) -> Result<(), NetError> {
 pub fn run(
     cfg: &RunConfig,
     stop: &AtomicBool,
+    report: impl FnMut(Report<'_>),
+) -> Result<RunSummary, RunError> {
+    run_with_tap(cfg, stop, report, None)
+}
+
+/// [`run`], handing every cycle's frame to a viewer through `tap` (never waiting for it).
+pub fn run_with_tap(
+    cfg: &RunConfig,
+    stop: &AtomicBool,
     mut report: impl FnMut(Report<'_>),
+    tap: Option<crate::live::tap::FrameTap>,
 ) -> Result<RunSummary, RunError> {
     cfg.check()?;
     let vision = net::receiver(cfg.vision, cfg.iface, None)?;
@@ -355,6 +365,9 @@ pub fn run(
     let clock = Instant::now();
     let now = || clock.elapsed().as_secs_f64();
     let mut live = Live::new(cfg);
+    if let Some(tap) = tap {
+        live.set_tap(tap);
+    }
     let (mut next_status, mut warned) = (0.5, 0);
     loop {
         let done = cfg.duration.is_some_and(|d| now() >= d);

@@ -48,30 +48,33 @@ pub fn frame_of(line: &TraceLine, index: usize) -> Frame {
             .collect(),
         playing: true,
         speed: 1.0,
+        obstacles: line.obstacles.clone(),
     }
 }
 
 fn plan_frame(p: &TracePlan) -> PlanFrame {
-    let keep = simplify(&p.traj, TRAJ_TOLERANCE);
-    let mut traj = Vec::with_capacity(3 * keep.len());
-    let last = p.traj.len().saturating_sub(1);
-    for &i in &keep {
-        // Samples are `traj_dt` apart; the last one is the end point.
-        let t = if i == last {
-            p.traj_t
-        } else {
-            i as f64 * p.traj_dt
-        };
-        let [x, y] = point(p.traj[i], 2);
-        traj.extend([round_to(t, 2), x, y]);
-    }
     PlanFrame {
         dest: point(p.dest, 3),
         idest: p.idest.map(|d| point(d, 3)),
-        traj,
+        traj: polyline(&p.traj, p.traj_dt, p.traj_t),
         safety: p.safety,
         ms: round_to(p.ms, 3),
     }
+}
+
+/// A trajectory sampled every `dt` s (its end point, at `total` s, last) as the frame's
+/// flat `[t, x, y, ...]` polyline within [`TRAJ_TOLERANCE`] of the samples.
+pub fn polyline(samples: &[DVec2], dt: f64, total: f64) -> Vec<f64> {
+    let keep = simplify(samples, TRAJ_TOLERANCE);
+    let mut traj = Vec::with_capacity(3 * keep.len());
+    let last = samples.len().saturating_sub(1);
+    for &i in &keep {
+        // Samples are `dt` apart; the last one is the end point.
+        let t = if i == last { total } else { i as f64 * dt };
+        let [x, y] = point(samples[i], 2);
+        traj.extend([round_to(t, 2), x, y]);
+    }
+    traj
 }
 
 /// The indices of the points of `pts` that a polyline within `tol` (m) of every point

@@ -8,10 +8,11 @@
 
 use serde::{Deserialize, Serialize};
 use sslplan_passing::Score;
+pub use sslplan_sim::trace::{TraceObstacle, TraceObstacleKind, TraceShape};
 use sslplan_world::{Field, Team};
 
 /// The version of this format, sent in [`Hello`].
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// A message from the server to the page. JSON objects tagged by `"type"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,6 +67,11 @@ pub struct Frame {
     pub playing: bool,
     /// Replay speed (1 = real time).
     pub speed: f64,
+    /// Our team's obstacles at the frame's time, as its planners saw them (the team
+    /// model's circles and zones); empty where the source has none (the simulator's ground
+    /// truth, traces before version 3). Format version 2.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<TraceObstacle>,
 }
 
 /// A robot in a frame.
@@ -234,6 +240,10 @@ mod tests {
             }],
             playing: false,
             speed: 2.0,
+            obstacles: vec![TraceObstacle {
+                kind: TraceObstacleKind::DefenseArea,
+                shape: TraceShape::Rect([-6.0, -1.8, -4.2, 1.8, 0.2]),
+            }],
         };
         let v: Value = serde_json::from_str(&Message::Frame(f).to_json()).unwrap();
         assert_eq!(v["type"], "frame");
@@ -246,6 +256,8 @@ mod tests {
         assert_eq!(r["plan"]["idest"][0], 0.5);
         assert_eq!(v["events"][0]["robots"][1][0], "yellow");
         assert_eq!(v["ball"][1], 0.1);
+        assert_eq!(v["obstacles"][0]["kind"], "defense_area");
+        assert_eq!(v["obstacles"][0]["shape"]["rect"][4], 0.2);
         let h: Value =
             serde_json::from_str(&Message::Field(sslplan_world::Field::DIVISION_B).to_json())
                 .unwrap();
@@ -320,6 +332,7 @@ mod tests {
         fn frames_round_trip(
             robots in prop::collection::vec((any::<bool>(), 0u32..16, -6.0f64..6.0, -4.5f64..4.5, any::<bool>()), 0..32),
             t in 0.0f64..100.0,
+            obstacles in prop::collection::vec((-6.0f64..6.0, -4.5f64..4.5, 0.0f64..1.0), 0..40),
         ) {
             let f = Frame {
                 index: 7,
@@ -336,6 +349,13 @@ mod tests {
                 events: vec![],
                 playing: true,
                 speed: 1.0,
+                obstacles: obstacles
+                    .iter()
+                    .map(|&(x, y, r)| TraceObstacle {
+                        kind: TraceObstacleKind::Opponent,
+                        shape: TraceShape::Circle([round_to(x, 3), round_to(y, 3), round_to(r, 3)]),
+                    })
+                    .collect(),
             };
             let m = Message::Frame(f);
             let back: Message = serde_json::from_str(&m.to_json()).unwrap();

@@ -257,6 +257,7 @@ mod tests {
             events: vec![],
             playing: true,
             speed: 1.0,
+            obstacles: vec![],
         }
     }
 

@@ -8,6 +8,7 @@
 //!   embedded in the binary.
 //! * [`replay`]: playing a `sslplan evaluate --trace` file.
 //! * [`convert`]: trace lines (the simulator's ticks) to frames.
+//! * [`live`]: the control loop's cycles (`sslplan run --view`) to frames.
 //! * [`heatmap`]: the pass rating layer.
 //!
 //! A producer (an evaluation, the simulator, the control loop) publishes one frame per
@@ -21,7 +22,7 @@
 //! let view = ViewServer::start("127.0.0.1:8080".parse().unwrap(), hello).unwrap();
 //! view.sink.set_field(sslplan_world::Field::DIVISION_A);
 //! let frame = Frame { index: 0, run: 0, t: 0.0, robots: vec![], ball: None, events: vec![],
-//!                     playing: true, speed: 1.0 };
+//!                     playing: true, speed: 1.0, obstacles: vec![] };
 //! view.sink.publish(frame); // false (and dropped) when the page is behind; never blocks
 //! ```
 
@@ -31,6 +32,7 @@ pub mod convert;
 pub mod frame;
 pub mod heatmap;
 pub mod hub;
+pub mod live;
 pub mod replay;
 pub mod server;
 

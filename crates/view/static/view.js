@@ -5,6 +5,11 @@ const ROBOT_RADIUS = 0.09;
 const BALL_RADIUS = 0.0215;
 const TEAM_COLOUR = { blue: "#2f6bff", yellow: "#ffd400" };
 const SAFETY_COLOUR = { free: null, reduce_speed: "#ff9f1a", emergency_brake: "#ff2d2d" };
+// Obstacles by kind (frame.rs, TraceObstacleKind): red, green, blue, alpha.
+const OBSTACLE_FILL = {
+  border: [0, 0, 0, 0.35], defense_area: [255, 60, 170, 0.3], zone: [255, 60, 170, 0.3],
+  own: [120, 190, 255, 0.3], opponent: [255, 70, 70, 0.35], ball: [255, 150, 0, 0.4], other: [255, 255, 255, 0.3],
+};
 
 const canvas = document.getElementById("field");
 const ctx = canvas.getContext("2d", { alpha: false });
@@ -37,7 +42,8 @@ function connect() {
   };
   socket.onopen = () => {
     // A layer named in the address (?heatmap=s_rgoal) is on from the start.
-    const heat = new URLSearchParams(location.search).get("heatmap");
+    const q = new URLSearchParams(location.search), heat = q.get("heatmap");
+    if (q.get("obstacles") === "1") $("l-obst").checked = true;
     if (heat) { $("l-heat").value = heat; send({ cmd: "heatmap", score: heat }); }
   };
   socket.onclose = () => { setStatus("disconnected; retrying"); setTimeout(connect, 1000); };
@@ -143,6 +149,34 @@ function drawHeatmapTo(g) {
   g.drawImage(small, a[0], a[1], h.nx * h.cell * state.view.scale, h.ny * h.cell * state.view.scale);
 }
 
+// The obstacles at the frame's time: circles, rounded rectangles, capsules and the
+// outside of the field border, each filled once (overlaps show darker).
+function drawObstacles(f) {
+  const s = state.view.scale;
+  for (const o of f.obstacles || []) {
+    const c = OBSTACLE_FILL[o.kind] || OBSTACLE_FILL.other, rgba = `rgba(${c[0]},${c[1]},${c[2]},${c[3]})`;
+    const sh = o.shape;
+    ctx.beginPath();
+    if (sh.circle) {
+      const [x, y, r] = sh.circle, p = toScreen(x, y);
+      ctx.arc(p[0], p[1], r * s, 0, 2 * Math.PI);
+      ctx.fillStyle = rgba; ctx.fill();
+    } else if (sh.rect) {
+      const [x0, y0, x1, y1, m] = sh.rect, a = toScreen(x0 - m, y1 + m), b = toScreen(x1 + m, y0 - m);
+      ctx.roundRect(a[0], a[1], b[0] - a[0], b[1] - a[1], m * s);
+      ctx.fillStyle = rgba; ctx.fill();
+    } else if (sh.capsule) {
+      const [ax, ay, bx, by, r] = sh.capsule;
+      ctx.moveTo(...toScreen(ax, ay)); ctx.lineTo(...toScreen(bx, by));
+      ctx.lineCap = "round"; ctx.lineWidth = 2 * r * s; ctx.strokeStyle = rgba; ctx.stroke(); ctx.lineCap = "butt";
+    } else if (sh.outside) {
+      const [x0, y0, x1, y1] = sh.outside, a = toScreen(x0, y1), b = toScreen(x1, y0);
+      ctx.rect(0, 0, canvas.width, canvas.height); ctx.rect(a[0], a[1], b[0] - a[0], b[1] - a[1]);
+      ctx.fillStyle = rgba; ctx.fill("evenodd");
+    }
+  }
+}
+
 // Time along a trajectory as a colour: 0 s white-green, 2 s and later deep violet.
 function timeColour(t) {
   const u = Math.min(1, t / 2);
@@ -230,6 +264,7 @@ function drawOnce(now) {
     }
   }
   if (f) {
+    if ($("l-obst").checked) drawObstacles(f);
     if ($("l-traj").checked) drawPlans(f);
     drawRobots(f);
     if ($("l-events").checked) drawEvents();
@@ -335,6 +370,7 @@ window.sslplanView = {
   state,
   toScreen,
   send,
+  obstacleFill: OBSTACLE_FILL,
   // Draw rate over `seconds`: frames drawn and the median interval (ms).
   measure(seconds) {
     return new Promise((done) => {

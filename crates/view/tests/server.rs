@@ -142,6 +142,7 @@ fn frame(index: usize) -> Frame {
         events: vec![],
         playing: true,
         speed: 1.0,
+        obstacles: vec![],
     }
 }
 

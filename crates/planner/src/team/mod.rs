@@ -158,6 +158,11 @@ impl TeamPlanner {
         &self.obstacles
     }
 
+    /// The plans of the last call, in its request order (empty before the first).
+    pub fn plans(&self) -> &[RobotPlan] {
+        &self.results
+    }
+
     /// The obstacles of the last call, taking the planner apart.
     pub fn into_obstacles(self) -> ObstacleSet {
         self.obstacles

@@ -107,6 +107,18 @@ pub struct RunSummary {
     pub filter: FilterStats,
     /// Controller counters.
     pub control: ControlStats,
+    /// Frames handed to a viewer (`run --view`) and dropped because it was behind.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub view_frames: Option<ViewFrames>,
+}
+
+/// What the viewer's tap did over a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct ViewFrames {
+    /// Frames handed to the viewer.
+    pub sent: u64,
+    /// Frames dropped because the viewer was behind.
+    pub dropped: u64,
 }
 
 /// A live status line.
@@ -244,6 +256,10 @@ impl Live {
             clocks: self.clocks.stats(),
             filter: self.filter.stats(),
             control: self.controller.stats(),
+            view_frames: self.tap.as_ref().map(|t| ViewFrames {
+                sent: t.sent(),
+                dropped: t.dropped(),
+            }),
         }
     }
 }

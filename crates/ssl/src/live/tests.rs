@@ -467,3 +467,45 @@ fn only_garbage_on_the_vision_port_gives_a_warning_too() {
     assert!(b.live.summary(b.now).vision_missing);
     assert_eq!(b.live.status(b.now).referee, "FREE_PLAY");
 }
+
+/// A viewer's tap gets the cycles' frames (the filtered world, our plans, our team's
+/// obstacles) and changes nothing the loop does; a viewer that never reads costs dropped
+/// frames, not waiting.
+#[test]
+fn a_tap_sees_the_cycles_and_changes_no_command() {
+    use sslplan_planner::{ObstacleKind, Shape};
+    let mut plain = Bench::free_play();
+    plain.run_until(1.5);
+    let mut watched = Bench::free_play();
+    let (tap, feed) = tap::tap(4, 0.0);
+    watched.live.set_tap(tap);
+    let mut frames = Vec::new();
+    for k in 1..=15 {
+        watched.run_until(0.1 * f64::from(k));
+        while let Some(f) = feed.try_recv() {
+            frames.push(f.clone());
+            feed.recycle(f);
+        }
+    }
+    assert_eq!(plain.log, watched.log, "the tap changed a command");
+    let cycles = watched.log.len();
+    // Up to 4 frames wait in the channel between two reads: the rest are dropped.
+    assert!(frames.len() >= 15 && frames.len() <= cycles, "{}", frames.len());
+    let last = frames.last().unwrap();
+    assert_eq!(last.robots.len(), watched.live.world().robots.len());
+    let ours = last.robots.iter().filter(|r| r.team == Team::Blue).count();
+    assert_eq!(last.plans.len(), ours, "every robot of ours planned");
+    let kind = |k: ObstacleKind| last.obstacles.iter().filter(|o| o.0 == k).count();
+    assert_eq!(kind(ObstacleKind::FieldBorder), 1);
+    for r in last.robots.iter().filter(|r| r.team == Team::Yellow) {
+        let at = last.obstacles.iter().any(|(k, s)| {
+            *k == ObstacleKind::Opponent
+                && matches!(s, Shape::Circle { center, .. } if (*center - r.pos).length() < 1e-9)
+        });
+        assert!(at, "no obstacle at opponent {}", r.id);
+    }
+    let s = watched.live.summary(watched.now);
+    let v = s.view_frames.unwrap();
+    assert_eq!(v.sent as usize, frames.len());
+    assert_eq!(v.sent + v.dropped, cycles as u64);
+}
