@@ -144,7 +144,11 @@ for (const o of line.obstacles) {
 const usable = candidates.filter((p) => {
   const d = line.obstacles.map((o) => inside(o, p));
   const hits = d.filter((x) => x < -eps).length, edges = d.filter((x) => Math.abs(x) <= eps).length;
-  const nearRobot = line.robots.some((r) => Math.hypot(r.pos[0] - p[0], r.pos[1] - p[1]) < 0.3);
+  // Off the robots' bodies and their id labels (drawn up and right of the body).
+  const nearRobot = line.robots.some((r) => {
+    const dx = p[0] - r.pos[0], dy = p[1] - r.pos[1];
+    return Math.hypot(dx, dy) < 0.12 || (dx > 0.03 && dx < 0.45 && dy > 0.03 && dy < 0.3);
+  });
   const nearBall = line.ball && Math.hypot(line.ball.pos[0] - p[0], line.ball.pos[1] - p[1]) < 0.1;
   return hits === 1 && edges === 0 && !nearRobot && !nearBall;
 }).slice(0, 12);

@@ -166,8 +166,7 @@ pub fn run(a: Args) -> Result<()> {
         Some(addr) => {
             let server = crate::view::start(addr, crate::view::live_hello("run"))?;
             // Two frames in flight at most; at most twice the page's send rate.
-            let (tap, feed) =
-                sslplan_ssl::live::tap::tap(2, 0.5 / sslplan_view::hub::SEND_RATE_HZ);
+            let (tap, feed) = sslplan_ssl::live::tap::tap(2, 0.5 / sslplan_view::hub::SEND_RATE_HZ);
             let forward = sslplan_view::live::spawn_forward(feed, server.sink.clone());
             view = Some((server, forward));
             Some(tap)
@@ -175,14 +174,19 @@ pub fn run(a: Args) -> Result<()> {
         None => None,
     };
     let quiet = a.quiet;
-    let summary = runner::run_with_tap(&cfg, &stop, |r| match r {
-        Report::Status(s) if !quiet => {
-            eprint!("\r{}", status_line(s));
-            let _ = std::io::stderr().flush();
-        }
-        Report::Status(_) => {}
-        Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
-    }, tap)?;
+    let summary = runner::run_with_tap(
+        &cfg,
+        &stop,
+        |r| match r {
+            Report::Status(s) if !quiet => {
+                eprint!("\r{}", status_line(s));
+                let _ = std::io::stderr().flush();
+            }
+            Report::Status(_) => {}
+            Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
+        },
+        tap,
+    )?;
     if let Some((_server, forward)) = view {
         // The loop's tap is gone with the loop: the converter ends.
         let _ = forward.join();

@@ -149,7 +149,10 @@ mod tests {
         // The border's allowed area is the playing area shrunk by the margin.
         assert_eq!(v[0]["shape"]["outside"][0], -4.4);
         assert_eq!(v[1]["kind"], "other");
-        assert_eq!(v[1]["shape"]["circle"], serde_json::json!([1.0, -2.0, 0.25]));
+        assert_eq!(
+            v[1]["shape"]["circle"],
+            serde_json::json!([1.0, -2.0, 0.25])
+        );
         assert_eq!(v[2]["kind"], "opponent");
         assert_eq!(v[2]["shape"]["circle"][2], 0.2);
         let back: Vec<TraceObstacle> = serde_json::from_value(v).unwrap();

@@ -292,7 +292,11 @@ mod tests {
         let ts: Vec<f64> = (0..3).map(|_| feed.recv().unwrap().t).collect();
         assert_eq!(ts, vec![0.0, 1.0, 2.0]);
         drop(feed);
-        assert_eq!(tap.offer(1.0, |_| {}), Offer::Dropped, "a gone viewer drops");
+        assert_eq!(
+            tap.offer(1.0, |_| {}),
+            Offer::Dropped,
+            "a gone viewer drops"
+        );
     }
 
     /// A viewer that keeps up gets every frame, and the frames are the same few buffers.

@@ -490,7 +490,11 @@ fn a_tap_sees_the_cycles_and_changes_no_command() {
     assert_eq!(plain.log, watched.log, "the tap changed a command");
     let cycles = watched.log.len();
     // Up to 4 frames wait in the channel between two reads: the rest are dropped.
-    assert!(frames.len() >= 15 && frames.len() <= cycles, "{}", frames.len());
+    assert!(
+        frames.len() >= 15 && frames.len() <= cycles,
+        "{}",
+        frames.len()
+    );
     let last = frames.last().unwrap();
     assert_eq!(last.robots.len(), watched.live.world().robots.len());
     let ours = last.robots.iter().filter(|r| r.team == Team::Blue).count();
