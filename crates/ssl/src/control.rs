@@ -382,4 +382,6 @@ mod game;
 #[cfg(test)]
 mod rules_tests;
 #[cfg(test)]
+mod seam_tests;
+#[cfg(test)]
 mod tests;

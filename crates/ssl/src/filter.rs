@@ -6,8 +6,15 @@
 //! rejected as an outlier; a track that keeps being contradicted is re-initialised (a robot
 //! put somewhere else by hand); a track that is not seen is predicted for a while (dropouts,
 //! robots hidden or leaving the field) and removed after [`FilterParams::track_timeout`].
+//!
+//! Cameras that disagree by a constant offset are reconciled by a per-camera bias estimated
+//! online where they overlap ([`cameras`]): every detection is corrected by its camera's
+//! bias before it reaches a track, so a robot on the seam does not jump between the
+//! cameras' readings.
 
 use crate::wire::{DetectionFrame, RobotDetection};
+pub use cameras::CameraBiases;
+use cameras::LastSeen;
 use glam::DVec2;
 use sslplan_trajectory::wrap_angle;
 use sslplan_world::{RobotId, Team};
@@ -39,6 +46,9 @@ pub struct FilterParams {
     pub min_detections: u32,
     /// Detections below this confidence are ignored.
     pub min_confidence: f64,
+    /// Averaging window (samples) of the per-camera bias estimate ([`cameras`]); 0 turns the
+    /// camera correction off (every camera taken as it is).
+    pub camera_bias_window: u32,
 }
 
 impl Default for FilterParams {
@@ -56,6 +66,7 @@ impl Default for FilterParams {
             track_timeout: 1.0,
             min_detections: 2,
             min_confidence: 0.1,
+            camera_bias_window: 500,
         }
     }
 }
@@ -129,6 +140,8 @@ struct RobotTrack {
     last_seen: f64,
     detections: u32,
     outliers: u32,
+    /// The last raw detection per camera (for the camera biases).
+    seen: LastSeen,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -214,6 +227,7 @@ pub struct VisionFilter {
     ball: Option<BallTrack>,
     stats: FilterStats,
     latest: f64,
+    cameras: CameraBiases,
 }
 
 impl VisionFilter {
@@ -230,6 +244,11 @@ impl VisionFilter {
         self.stats
     }
 
+    /// The per-camera biases estimated so far.
+    pub fn camera_biases(&self) -> &CameraBiases {
+        &self.cameras
+    }
+
     /// The newest capture time seen (s).
     pub fn latest_capture(&self) -> f64 {
         self.latest
@@ -240,6 +259,7 @@ impl VisionFilter {
         self.robots.clear();
         self.ball = None;
         self.latest = 0.0;
+        self.cameras = CameraBiases::default();
     }
 
     /// Applies one camera's detection frame.
@@ -251,15 +271,15 @@ impl VisionFilter {
         }
         self.latest = self.latest.max(t);
         for r in &frame.robots {
-            self.add_robot(r, t);
+            self.add_robot(r, frame.camera_id, t);
         }
         self.add_balls(frame, t);
         self.expire(self.latest);
     }
 
-    fn add_robot(&mut self, d: &RobotDetection, t: f64) {
+    fn add_robot(&mut self, raw: &RobotDetection, camera: u32, t: f64) {
         let p = self.params;
-        if d.confidence < p.min_confidence || t < self.latest - 0.1 {
+        if raw.confidence < p.min_confidence || t < self.latest - 0.1 {
             self.stats.ignored += 1;
             return;
         }
@@ -268,12 +288,39 @@ impl VisionFilter {
         let Some(track) = self
             .robots
             .iter_mut()
-            .find(|tr| tr.team == d.team && tr.id == d.id)
+            .find(|tr| tr.team == raw.team && tr.id == raw.id)
         else {
-            self.robots.push(new_robot_track(d, t, r_pos, r_ang));
+            self.cameras.learn(
+                camera,
+                raw.pos,
+                t,
+                DVec2::ZERO,
+                &[None; cameras::MAX_CAMERAS],
+                p.camera_bias_window,
+            );
+            let d = RobotDetection {
+                pos: self.cameras.correct(camera, raw.pos),
+                ..*raw
+            };
+            let mut track = new_robot_track(&d, t, r_pos, r_ang);
+            cameras::record(&mut track.seen, camera, raw.pos, t);
+            self.robots.push(track);
             self.robots.sort_by_key(|r| (r.team == Team::Yellow, r.id));
             self.stats.accepted += 1;
             return;
+        };
+        let velocity = DVec2::new(track.x.v, track.y.v);
+        self.cameras.learn(
+            camera,
+            raw.pos,
+            t,
+            velocity,
+            &track.seen,
+            p.camera_bias_window,
+        );
+        let d = &RobotDetection {
+            pos: self.cameras.correct(camera, raw.pos),
+            ..*raw
         };
         let dt = t - track.t;
         let mut x = track.x;
@@ -286,10 +333,12 @@ impl VisionFilter {
             self.stats.outliers += 1;
             if track.outliers >= p.reinit_after {
                 *track = new_robot_track(d, t, r_pos, r_ang);
+                cameras::record(&mut track.seen, camera, raw.pos, t);
                 self.stats.reinitialised += 1;
             }
             return;
         }
+        cameras::record(&mut track.seen, camera, raw.pos, t);
         x.update_innovation(innovation.x, r_pos);
         y.update_innovation(innovation.y, r_pos);
         let mut a = track.a;
@@ -311,10 +360,15 @@ impl VisionFilter {
     fn add_balls(&mut self, frame: &DetectionFrame, t: f64) {
         let p = self.params;
         let r = p.ball_pos_sigma * p.ball_pos_sigma;
+        let cameras = self.cameras;
         let candidates = frame
             .balls
             .iter()
-            .filter(|b| b.confidence >= p.min_confidence);
+            .filter(|b| b.confidence >= p.min_confidence)
+            .map(|b| crate::wire::BallDetection {
+                pos: cameras.correct(frame.camera_id, b.pos),
+                ..*b
+            });
         let Some(track) = self.ball.as_mut() else {
             // Start on the most confident ball.
             if let Some(b) = candidates.max_by(|a, b| a.confidence.total_cmp(&b.confidence)) {
@@ -435,8 +489,10 @@ fn new_robot_track(d: &RobotDetection, t: f64, r_pos: f64, r_ang: f64) -> RobotT
         last_seen: t,
         detections: 1,
         outliers: 0,
+        seen: [None; cameras::MAX_CAMERAS],
     }
 }
 
+pub mod cameras;
 #[cfg(test)]
 mod tests;
