@@ -104,6 +104,15 @@ pub struct ControlParams {
     pub arrive_speed: f64,
     /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
     pub parallel: bool,
+    /// A robot whose plan has run to its end at rest and that is measured within this (m)
+    /// of its destination settles there ([`settle`]); 0 turns settling off.
+    pub settle_distance: f64,
+    /// Deadband (m) of the position correction of a settled robot: the jitter of the
+    /// filtered position at rest, which it does not act on.
+    pub settle_deadband: f64,
+    /// A settled robot measured further than this (m) from its hold position is planned from
+    /// the measurement again.
+    pub settle_release: f64,
 }
 
 impl Default for ControlParams {
@@ -119,6 +128,9 @@ impl Default for ControlParams {
             arrive_distance: 0.05,
             arrive_speed: 0.25,
             parallel: true,
+            settle_distance: 0.03,
+            settle_deadband: 0.003,
+            settle_release: 0.1,
         }
     }
 }
@@ -172,6 +184,7 @@ pub struct Controller {
     requests: Vec<MoveRequest>,
     stats: ControlStats,
     referee: RefereeContext,
+    settling: settle::Settling,
 }
 
 impl Controller {
@@ -197,6 +210,7 @@ impl Controller {
             requests: Vec::with_capacity(16),
             stats: ControlStats::default(),
             referee: RefereeContext::default(),
+            settling: settle::Settling::default(),
         }
     }
 
@@ -240,6 +254,12 @@ impl Controller {
     /// Replaces the targets (robots without one are stopped).
     pub fn set_targets(&mut self, targets: BTreeMap<RobotId, Target>) {
         self.targets = targets;
+        self.settling.clear();
+    }
+
+    /// Where robot `id` is held after settling at its destination (m), if it is.
+    pub fn settled_at(&self, id: RobotId) -> Option<DVec2> {
+        self.settling.hold(id)
     }
 
     /// Whether robot `id` is at its target in `world`.
@@ -293,6 +313,7 @@ impl Controller {
         if stop_all != Override::None {
             // Every robot we drive, seen or not, gets a stop command.
             self.planner.reset();
+            self.settling.clear();
             out.extend(
                 self.targets
                     .keys()
@@ -301,6 +322,18 @@ impl Controller {
             return;
         }
         self.fill_snapshot(world, now, referee);
+        // Settled robots are planned from where they are held, at rest.
+        for r in self
+            .snapshot
+            .robots
+            .iter_mut()
+            .filter(|r| r.team == self.team)
+        {
+            if let Some(h) = self.settling.hold(r.id) {
+                r.pos = h;
+                r.vel = DVec2::ZERO;
+            }
+        }
         self.requests.clear();
         for (&id, t) in &self.targets {
             if world.robot(self.team, id).is_some() {
@@ -313,7 +346,15 @@ impl Controller {
             let Some(r) = world.robot(self.team, req.id) else {
                 continue;
             };
-            let (cmd, verdict) = follow(&self.params, plan, r.pos, (r.orientation, r.angular_vel));
+            let deadband = match self.settling.hold(req.id) {
+                Some(_) => self.params.settle_deadband,
+                None => 0.0,
+            };
+            let heading = (r.orientation, r.angular_vel);
+            let (cmd, verdict) = follow(&self.params, plan, r.pos, heading, deadband);
+            if self.params.settle_distance > 0.0 {
+                self.settling.update(&self.params, plan, r.pos);
+            }
             match verdict {
                 Verdict::ReducedSpeed => self.stats.reduced_speed += 1,
                 Verdict::EmergencyBrake => self.stats.emergency_brakes += 1,
@@ -327,20 +368,22 @@ impl Controller {
 
 /// Turns one robot's plan into a velocity command as the robot's on-board trajectory
 /// follower would: feed-forward velocity at the look-ahead plus a position correction
-/// towards the plan's start, the safety verdict applied, orientation by its own
-/// trajectory. No plan (an error, HALT): the stop command.
+/// towards the plan's start (less `deadband`, m), the safety verdict applied, orientation
+/// by its own trajectory. No plan (an error, HALT): the stop command.
 fn follow(
     p: &ControlParams,
     plan: &RobotPlan,
     measured: DVec2,
     (orientation, angular_vel): (f64, f64),
+    deadband: f64,
 ) -> (RobotCmd, Verdict) {
     let stop = (RobotCmd::moving(plan.id, Motion::STOP), Verdict::Error);
     let Ok(res) = &plan.result else {
         return stop;
     };
     let la = p.lookahead;
-    let mut vel = res.trajectory.velocity(la) + p.position_gain * (res.start_pos - measured);
+    let gap = settle::deadband(res.start_pos - measured, deadband);
+    let mut vel = res.trajectory.velocity(la) + p.position_gain * gap;
     let mut verdict = Verdict::Free;
     match res.safety {
         Safety::ReduceSpeed { vmax, .. } => {
@@ -383,5 +426,6 @@ mod game;
 mod rules_tests;
 #[cfg(test)]
 mod seam_tests;
+pub mod settle;
 #[cfg(test)]
 mod tests;

@@ -274,6 +274,14 @@ fn robots_settle_on_the_seam_of_two_offset_cameras() {
     }
 }
 
+/// The follower as before issue 17: no settling.
+fn unsettled() -> ControlParams {
+    ControlParams {
+        settle_distance: 0.0,
+        ..ControlParams::default()
+    }
+}
+
 /// The filter as before issue 17: every camera taken as it is.
 fn uncorrected() -> FilterParams {
     FilterParams {
@@ -290,7 +298,7 @@ fn without_the_camera_correction_the_seam_case_does_not_settle() {
         0.02,
         Phase::Alternating,
         uncorrected(),
-        ControlParams::default(),
+        unsettled(),
         12.0,
     );
     print("seam offset 2 cm, no camera correction", &s);
@@ -300,23 +308,20 @@ fn without_the_camera_correction_the_seam_case_does_not_settle() {
 
 #[test]
 fn without_offsets_the_camera_correction_changes_nothing() {
-    let run = |f| {
-        seam_run(
-            &seam_targets(),
-            0.0,
-            Phase::Alternating,
-            f,
-            ControlParams::default(),
-            12.0,
-        )
-    };
-    let (new, crashes) = run(FilterParams::default());
-    let (old, _) = run(uncorrected());
-    print("seam offset 0, camera correction", &new);
-    print("seam offset 0, no camera correction", &old);
+    // The camera correction and settling against the filter and follower before issue 17.
+    let run = |f, c| seam_run(&seam_targets(), 0.0, Phase::Alternating, f, c, 12.0);
+    let (new, crashes) = run(FilterParams::default(), ControlParams::default());
+    let (old, _) = run(uncorrected(), unsettled());
+    print("seam offset 0, camera correction and settling", &new);
+    print("seam offset 0, as before", &old);
     assert_eq!(crashes, 0);
+    let deadband = ControlParams::default().settle_deadband;
     for (a, b) in new.iter().zip(&old) {
-        assert!((a.error_truth - b.error_truth).abs() < 0.002, "{a:?} {b:?}");
+        // At most the settling deadband further from the target.
+        assert!(
+            a.error_truth <= b.error_truth + deadband + 0.001,
+            "{a:?} {b:?}"
+        );
         assert!(a.spread_truth <= b.spread_truth + 0.001, "{a:?} {b:?}");
         assert!(a.error_truth <= 0.01, "{a:?}");
     }
