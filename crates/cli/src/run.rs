@@ -56,7 +56,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "ssl-sim")]
     protocol: ProtocolArg,
     /// Targets: a JSON file {"id": {"x": m, "y": m, "orientation": rad}, ...} or the demo
-    /// `rows` (every robot to a row on the other side of the center line).
+    /// `rows` (every robot to a row on the far side of the center line from the team's
+    /// centroid, so that two teams cross wherever they start).
     #[arg(long, default_value = "rows")]
     targets: String,
     /// Stop cleanly after this many seconds.
@@ -92,8 +93,12 @@ fn status_line(s: &Status) -> String {
         (Some(code), n) if n > 0 => format!(" | sim errors {n} ({code})"),
         _ => String::new(),
     };
+    let rows = match s.rows {
+        Some(r) => format!(" | rows at x {:+.1} m (from {:+.1})", r.x, r.centroid_x),
+        None => String::new(),
+    };
     format!(
-        "{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target | loop {:.2} ms (max {:.2}) | {}{why}{lost}{errors}   ",
+        "{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target{rows} | loop {:.2} ms (max {:.2}) | {}{why}{lost}{errors}   ",
         s.vision_rate, s.robots_seen, s.reached, s.controlled, s.loop_ms, s.loop_max_ms, s.referee
     )
 }
@@ -184,6 +189,13 @@ pub fn run(a: Args) -> Result<()> {
             t.latency.p99_ms,
             summary.counters.deadline_misses
         );
+        if let Some(r) = summary.rows {
+            eprintln!(
+                "run: rows: {} robots sent to x = {:+.2} m, the far side of the center line from \
+                 the team's centroid at x = {:+.2} m",
+                r.robots, r.x, r.centroid_x
+            );
+        }
     }
     if let Some(out) = json_out {
         out.write(&serde_json::to_string_pretty(&summary)?)?;

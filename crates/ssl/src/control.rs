@@ -38,20 +38,34 @@ impl Target {
     }
 }
 
-/// The `rows` demo: the robots of `team` line up in a row across the field on the other
-/// side of the center line (blue at x = +1 m, yellow at x = -1 m), facing the opponent goal,
-/// so that both teams cross each other when both play it. `ids` are the robots to place.
-pub fn rows_targets(team: Team, field: &Field, ids: &[RobotId]) -> BTreeMap<RobotId, Target> {
+/// Where the `rows` demo sends a team: the row's x (m), on the far side of the center line
+/// from `centroid`, the team's current centroid (m), so that two teams cross whatever their
+/// start positions (grSim's kick-off formation, the ER-Force simulator's touch line). A
+/// centroid within 0.1 m of the center line, or none, sends blue to +x and yellow to -x.
+/// When `opponents` (their centroid) stand on the same half, yellow's row is 0.6 m
+/// further out so that the two rows do not coincide.
+pub fn rows_x(team: Team, centroid: Option<DVec2>, opponents: Option<DVec2>) -> f64 {
+    let side = |c: Option<DVec2>, default: f64| match c {
+        Some(c) if c.x.abs() > 0.1 && c.x.is_finite() => -c.x.signum(),
+        _ => default,
+    };
+    let default = |t: Team| if t == Team::Blue { 1.0 } else { -1.0 };
+    let ours = side(centroid, default(team));
+    let theirs = side(opponents, default(team.opponent()));
+    let depth = if ours == theirs && team == Team::Yellow {
+        1.6
+    } else {
+        1.0
+    };
+    ours * depth
+}
+
+/// The `rows` demo: the robots `ids` line up in a row across the field at `x` (m, from
+/// [`rows_x`]), facing away from where they came from.
+pub fn rows_targets(x: f64, field: &Field, ids: &[RobotId]) -> BTreeMap<RobotId, Target> {
     let n = ids.len().max(1) as f64;
     let spacing = ((field.width - 1.0) / n).min(0.6);
-    let x = match team {
-        Team::Blue => 1.0,
-        Team::Yellow => -1.0,
-    };
-    let orientation = match team {
-        Team::Blue => 0.0,
-        Team::Yellow => std::f64::consts::PI,
-    };
+    let orientation = if x >= 0.0 { 0.0 } else { std::f64::consts::PI };
     ids.iter()
         .enumerate()
         .map(|(k, &id)| {

@@ -25,7 +25,7 @@
 //! ```
 
 use crate::contacts::ContactWatch;
-use crate::control::{rows_targets, Controller, Override};
+use crate::control::{rows_targets, rows_x, Controller, Override};
 use crate::filter::{VisionFilter, WorldState};
 use crate::referee::{Reason, RefereeConfig, RefereeWatch};
 use crate::runner::{Protocol, RunConfig, Targets};
@@ -33,11 +33,12 @@ use crate::vclock::CameraClocks;
 use crate::wire::{
     decode_grsim_status, decode_robot_control_response, decode_vision, Motion, RefCommand, RobotCmd,
 };
+use glam::DVec2;
 use sslplan_world::{Field, RobotId, Team};
 use std::collections::{BTreeMap, VecDeque};
 
 mod report;
-pub use report::{Counters, RunSummary, Status, Timing};
+pub use report::{Counters, RowsChoice, RunSummary, Status, Timing};
 use report::{Hists, Interval};
 
 /// Frames whose local capture times are this close (s) belong to one capture time.
@@ -94,6 +95,7 @@ pub struct Live {
     controller: Controller,
     field: Field,
     rows_pending: bool,
+    rows: Option<report::RowsChoice>,
     world: WorldState,
     cmds: Vec<RobotCmd>,
     contacts: ContactWatch,
@@ -114,6 +116,16 @@ pub struct Live {
     lost: bool,
     checked_vision: bool,
     vision_missing: bool,
+}
+
+/// The centroid of `team`'s robots in `world` (m), if any is seen.
+fn centroid(world: &WorldState, team: Team) -> Option<DVec2> {
+    let (sum, n) = world
+        .robots
+        .iter()
+        .filter(|r| r.team == team)
+        .fold((DVec2::ZERO, 0u32), |(s, n), r| (s + r.pos, n + 1));
+    (n > 0).then(|| sum / f64::from(n))
 }
 
 impl Live {
@@ -148,6 +160,7 @@ impl Live {
             controller: Controller::new(cfg.team, field, cfg.control, initial),
             field,
             rows_pending: cfg.targets == Targets::Rows,
+            rows: None,
             world: WorldState::default(),
             cmds: Vec::with_capacity(16),
             contacts: ContactWatch::default(),
@@ -295,8 +308,16 @@ impl Live {
         self.check_vision(now);
         if self.rows_pending && now > 0.3 && !self.world.robots.is_empty() {
             let ids: Vec<RobotId> = self.our_seen().collect();
-            let targets = rows_targets(self.team, &self.field, &ids);
-            self.controller.set_targets(targets);
+            let ours = centroid(&self.world, self.team);
+            let theirs = centroid(&self.world, self.team.opponent());
+            let x = rows_x(self.team, ours, theirs);
+            self.controller
+                .set_targets(rows_targets(x, &self.field, &ids));
+            self.rows = Some(report::RowsChoice {
+                centroid_x: ours.map_or(0.0, |c| c.x),
+                x,
+                robots: ids.len(),
+            });
             self.rows_pending = false;
         }
         // Losing every track is losing vision.

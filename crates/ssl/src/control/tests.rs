@@ -14,7 +14,13 @@ fn rows_slots_are_distinct_inside_and_across_the_center_line() {
         let field = Field::of(div);
         let ids: Vec<RobotId> = (0..n).collect();
         for team in [Team::Blue, Team::Yellow] {
-            let t = rows_targets(team, &field, &ids);
+            // Kick-off formation: blue on negative x, yellow on positive x.
+            let start = |t: Team| Some(DVec2::new(if t == Team::Blue { -2.0 } else { 2.0 }, 0.3));
+            let t = rows_targets(
+                rows_x(team, start(team), start(team.opponent())),
+                &field,
+                &ids,
+            );
             assert_eq!(t.len(), n as usize);
             let slots: Vec<DVec2> = t.values().map(|t| t.pos()).collect();
             for (i, a) in slots.iter().enumerate() {
@@ -188,6 +194,16 @@ fn test_params() -> ControlParams {
     p
 }
 
+fn centroid(sim: &PeerSim, team: Team) -> Option<DVec2> {
+    let p: Vec<DVec2> = sim
+        .robots
+        .iter()
+        .filter(|r| r.team == team)
+        .map(|r| r.pos)
+        .collect();
+    (!p.is_empty()).then(|| p.iter().sum::<DVec2>() / p.len() as f64)
+}
+
 /// `delay`: commands reach the simulator this many 10 ms frames late (0: at once), as over
 /// the network.
 fn closed_loop(
@@ -196,16 +212,34 @@ fn closed_loop(
     seconds: f64,
     delay: usize,
 ) -> (PeerSim, Vec<Controller>, WorldState) {
+    let (sim, ctl, world, _) = closed_loop_from(div, teams, seconds, delay, |_| {});
+    (sim, ctl, world)
+}
+
+/// [`closed_loop`] from the start positions `place` sets; also returns the smallest
+/// blue-yellow distance (m, true state) during the run.
+fn closed_loop_from(
+    div: Division,
+    teams: &[Team],
+    seconds: f64,
+    delay: usize,
+    place: impl Fn(&mut PeerSim),
+) -> (PeerSim, Vec<Controller>, WorldState, f64) {
     let mut queue: std::collections::VecDeque<(Team, Vec<RobotCmd>)> = Default::default();
     let mut cfg = PeerSimConfig::new(div);
     cfg.seed = envf("SEED").map(|s| s as u64).unwrap_or(1);
     let mut sim = PeerSim::new(cfg);
+    place(&mut sim);
     let field = *sim.field();
     let ids: Vec<RobotId> = (0..cfg.robots_per_team).collect();
     let mut ctl: Vec<Controller> = teams
         .iter()
-        .map(|&t| Controller::new(t, field, test_params(), rows_targets(t, &field, &ids)))
+        .map(|&t| {
+            let x = rows_x(t, centroid(&sim, t), centroid(&sim, t.opponent()));
+            Controller::new(t, field, test_params(), rows_targets(x, &field, &ids))
+        })
         .collect();
+    let mut min_distance = f64::INFINITY;
     let mut filter = VisionFilter::new(FilterParams::default());
     let mut world = WorldState::default();
     let mut out = Vec::new();
@@ -237,9 +271,66 @@ fn closed_loop(
         for _ in 0..5 {
             sim.step(0.002);
         }
+        for b in sim.robots.iter().filter(|r| r.team == Team::Blue) {
+            for y in sim.robots.iter().filter(|r| r.team == Team::Yellow) {
+                min_distance = min_distance.min((b.pos - y.pos).length());
+            }
+        }
     }
     filter.world_at(sim.time, &mut world);
-    (sim, ctl, world)
+    (sim, ctl, world, min_distance)
+}
+
+#[test]
+fn rows_cross_from_one_touch_line_as_the_er_force_simulator_starts() {
+    // Both teams on one touch line: blue at x = +2.8 ... +5.8, yellow at -2.8 ... -5.8.
+    let (sim, ctl, world, min_distance) = closed_loop_from(
+        Division::DivisionA,
+        &[Team::Blue, Team::Yellow],
+        12.0,
+        1,
+        |sim| {
+            let y = -sim.field().width / 2.0 + 0.3;
+            for r in &mut sim.robots {
+                let x = 2.8 + 0.3 * f64::from(r.id);
+                r.pos = DVec2::new(if r.team == Team::Blue { x } else { -x }, y);
+            }
+        },
+    );
+    eprintln!(
+        "rows from one touch line: min blue-yellow distance {min_distance:.3} m, crashes {}",
+        sim.contact_stats().crashes
+    );
+    for c in &ctl {
+        for (&id, t) in c.targets() {
+            // Blue started on +x, so its rows are on -x; yellow the other way.
+            assert_eq!(t.x < 0.0, c.team() == Team::Blue);
+            let r = sim.robots.iter().find(|r| r.team == c.team() && r.id == id);
+            assert!((r.unwrap().pos - t.pos()).length() < 0.05, "{r:?} vs {t:?}");
+            assert!(c.arrived(&world, id));
+        }
+    }
+    assert!(
+        min_distance < 0.5,
+        "the teams never came close: {min_distance}"
+    );
+    assert_eq!(sim.contact_stats().crashes, 0, "{:?}", sim.contact_log);
+}
+
+#[test]
+fn rows_side_is_across_from_the_centroid() {
+    let at = |x: f64| Some(DVec2::new(x, -1.0));
+    // Opposite halves: each team to the other one, 1 m from the center line.
+    assert_eq!(rows_x(Team::Blue, at(4.3), at(-4.3)), -1.0);
+    assert_eq!(rows_x(Team::Yellow, at(-4.3), at(4.3)), 1.0);
+    assert_eq!(rows_x(Team::Blue, at(-2.0), at(2.0)), 1.0);
+    // The same half: both across, yellow's row further out.
+    assert_eq!(rows_x(Team::Blue, at(3.0), at(2.0)), -1.0);
+    assert_eq!(rows_x(Team::Yellow, at(2.0), at(3.0)), -1.6);
+    // Nothing seen or on the center line: blue to +x, yellow to -x.
+    assert_eq!(rows_x(Team::Blue, None, None), 1.0);
+    assert_eq!(rows_x(Team::Yellow, at(0.05), None), -1.0);
+    assert_eq!(rows_x(Team::Blue, at(f64::NAN), None), 1.0);
 }
 
 #[test]

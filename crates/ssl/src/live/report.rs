@@ -65,6 +65,17 @@ pub struct Timing {
     pub timer_lateness: Quantiles,
 }
 
+/// Where the `rows` demo sent the team ([`crate::control::rows_x`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RowsChoice {
+    /// The team's centroid x when the rows were chosen (m).
+    pub centroid_x: f64,
+    /// The row's x (m): on the far side of the center line from the centroid.
+    pub x: f64,
+    /// Robots placed.
+    pub robots: usize,
+}
+
 /// What `run` reports at the end (`--json`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RunSummary {
@@ -81,6 +92,8 @@ pub struct RunSummary {
     pub targets_reached: usize,
     /// Ids not at their target in that sense.
     pub not_reached: Vec<RobotId>,
+    /// With `--targets rows`: where the team was sent.
+    pub rows: Option<RowsChoice>,
     /// Robot-robot contacts seen in the filtered world (pairs closer than two radii).
     pub contacts: u64,
     /// Of those, with relative speed above 1.5 m/s (bot crashes).
@@ -135,6 +148,8 @@ pub struct Status {
     pub sim_errors: u64,
     /// The most frequent simulator error code so far.
     pub sim_error_code: Option<String>,
+    /// With `--targets rows`, once chosen: where the team was sent.
+    pub rows: Option<RowsChoice>,
 }
 
 /// The distributions of a run.
@@ -202,6 +217,7 @@ impl Live {
                 .iter()
                 .max_by_key(|(_, &n)| n)
                 .map(|(c, _)| c.clone()),
+            rows: self.rows,
         }
     }
 
@@ -218,6 +234,7 @@ impl Live {
             robots_controlled: self.controller.targets().len(),
             targets_reached: reached,
             not_reached,
+            rows: self.rows,
             contacts: self.contacts.contacts,
             bot_crashes: self.contacts.crashes,
             timing: Timing {
