@@ -318,6 +318,11 @@ impl VisionFilter {
             &track.seen,
             p.camera_bias_window,
         );
+        if self.cameras.defer(camera, t, &track.seen) {
+            cameras::record(&mut track.seen, camera, raw.pos, t);
+            self.stats.ignored += 1;
+            return;
+        }
         let d = &RobotDetection {
             pos: self.cameras.correct(camera, raw.pos),
             ..*raw

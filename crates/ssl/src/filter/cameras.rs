@@ -9,7 +9,8 @@
 //! times) goes into a running mean of `b_c`, which turns into an exponential average after
 //! `window` samples so that the bias follows a slow change (a camera recalibrated during a
 //! match). A camera's detections are corrected by its bias once `MIN_SAMPLES` samples are
-//! in; before that they are used as they are.
+//! in; before that they only feed the estimate while a camera of known bias sees the same
+//! object, and are used as they are where no such camera does.
 //!
 //! Limits: only a constant offset per camera is modelled (no rotation, scale or height
 //! dependent error across the overlap); a camera that never shares an object with a camera
@@ -62,6 +63,19 @@ impl CameraBiases {
         } else {
             None
         }
+    }
+
+    /// Whether a detection of `camera` at `t` (s) should wait: its bias is not known yet and
+    /// the object was seen by a camera of known bias within [`PAIR_WINDOW`] (so the track
+    /// keeps to that camera until the bias is learned instead of jumping to this reading).
+    pub fn defer(&self, camera: u32, t: f64, seen: &LastSeen) -> bool {
+        self.bias(camera).is_none()
+            && (camera as usize) < MAX_CAMERAS
+            && seen.iter().enumerate().any(|(k, last)| {
+                k != camera as usize
+                    && self.bias(k as u32).is_some()
+                    && last.is_some_and(|(_, tk)| (t - tk).abs() <= PAIR_WINDOW)
+            })
     }
 
     /// The detection `z` (m) of `camera` corrected by its bias (unchanged if unknown).

@@ -224,3 +224,142 @@ fn ball_track_ignores_a_decoy() {
         f.stats()
     );
 }
+
+/// Two cameras split at x = 0 with a 1 m overlap, each shifting its detections `offset`
+/// (m) towards itself (camera 0 to -x), noise 1.3 mm, 66.7 Hz, camera 1 half a frame later
+/// (`alternating`) or at the same time. Feeds a robot on `path(t)` for `seconds` and returns
+/// the estimate at every frame with the true position.
+fn seam_estimates(
+    params: FilterParams,
+    offset: f64,
+    alternating: bool,
+    seconds: f64,
+    path: impl Fn(f64) -> DVec2,
+) -> Vec<(f64, DVec2, DVec2)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut f = VisionFilter::new(params);
+    let mut w = WorldState::default();
+    let mut out = Vec::new();
+    let period = 1.0 / 66.7;
+    let frames = (seconds / period) as u32;
+    for k in 0..frames {
+        for cam in 0..2u32 {
+            let shift = if alternating {
+                0.5 * f64::from(cam)
+            } else {
+                0.0
+            };
+            let t = (f64::from(k) + shift) * period;
+            let p = path(t);
+            let side = if cam == 0 { -1.0 } else { 1.0 };
+            let mut robots = Vec::new();
+            if side * p.x >= -0.5 {
+                let noise = 0.0013 * DVec2::new(gauss(&mut rng), gauss(&mut rng));
+                robots.push(det(0, p + DVec2::new(side * offset, 0.0) + noise, 0.0));
+            }
+            f.add_frame(&frame(cam, t, robots, vec![]));
+            f.world_at(t, &mut w);
+            if let Some(r) = w.robot(Team::Blue, 0) {
+                out.push((t, r.pos, p));
+            }
+        }
+    }
+    out
+}
+
+fn rms_about_mean(p: &[DVec2]) -> f64 {
+    let mean = p.iter().copied().sum::<DVec2>() / p.len() as f64;
+    (p.iter().map(|q| (*q - mean).length_squared()).sum::<f64>() / p.len() as f64).sqrt()
+}
+
+fn uncorrected() -> FilterParams {
+    FilterParams {
+        camera_bias_window: 0,
+        ..FilterParams::default()
+    }
+}
+
+#[test]
+fn stationary_robot_on_the_seam_of_offset_cameras_does_not_jump() {
+    for alternating in [true, false] {
+        let at = |_| DVec2::new(0.0, 0.4);
+        let spread = |params| {
+            let e = seam_estimates(params, 0.02, alternating, 5.0, at);
+            // After the first second (the bias converges in well under that).
+            let p: Vec<DVec2> = e.iter().filter(|e| e.0 > 1.0).map(|e| e.1).collect();
+            let steps = p
+                .windows(2)
+                .map(|w| (w[1] - w[0]).length())
+                .fold(0.0, f64::max);
+            (rms_about_mean(&p), steps)
+        };
+        let (new, new_step) = spread(FilterParams::default());
+        let (old, old_step) = spread(uncorrected());
+        eprintln!(
+            "seam, alternating {alternating}: spread {:.2} mm (uncorrected {:.2}), largest \
+             frame-to-frame step {:.2} mm (uncorrected {:.2})",
+            new * 1e3,
+            old * 1e3,
+            new_step * 1e3,
+            old_step * 1e3
+        );
+        assert!(new < 0.0015, "spread {new}");
+        assert!(new_step < 0.004, "step {new_step}");
+        // Uncorrected, the estimate follows whichever camera spoke last.
+        assert!(old_step > 2.0 * new_step, "{old_step} vs {new_step}");
+    }
+}
+
+#[test]
+fn robot_crossing_the_seam_of_offset_cameras_does_not_jump() {
+    // 1.5 m/s along x from camera 0's side across the overlap into camera 1's.
+    let path = |t: f64| DVec2::new(-1.5 + 1.5 * t, -0.7);
+    for alternating in [true, false] {
+        let e = seam_estimates(FilterParams::default(), 0.02, alternating, 2.0, path);
+        // Estimated minus true position: in camera 0's frame (the reference) throughout,
+        // so it changes only by noise from frame to frame, also where camera 1 takes over.
+        let err: Vec<DVec2> = e.iter().filter(|e| e.0 > 0.3).map(|e| e.1 - e.2).collect();
+        let jump = err
+            .windows(2)
+            .map(|w| (w[1] - w[0]).length())
+            .fold(0.0, f64::max);
+        let worst = err.iter().map(|d| (*d - DVec2::new(-0.02, 0.0)).length());
+        let worst = worst.fold(0.0, f64::max);
+        eprintln!(
+            "crossing, alternating {alternating}: largest step of the error {:.2} mm, worst \
+             distance from camera 0's frame {:.2} mm",
+            jump * 1e3,
+            worst * 1e3
+        );
+        assert!(jump < 0.004, "{jump}");
+        assert!(worst < 0.012, "{worst}");
+    }
+}
+
+#[test]
+fn without_offsets_the_camera_correction_changes_nothing() {
+    let path = |t: f64| DVec2::new(-1.0 + 0.8 * t, 0.2 * t);
+    let new = seam_estimates(FilterParams::default(), 0.0, true, 3.0, path);
+    let old = seam_estimates(uncorrected(), 0.0, true, 3.0, path);
+    assert_eq!(new.len(), old.len());
+    let diff = new
+        .iter()
+        .zip(&old)
+        .map(|(a, b)| (a.1 - b.1).length())
+        .fold(0.0, f64::max);
+    // The biases learned are noise-sized; the few detections of camera 1 held back while
+    // its bias is learned move the estimate by less than two noise sigmas.
+    assert!(diff < 0.003, "{diff}");
+    let rms = |e: &[(f64, DVec2, DVec2)]| {
+        (e.iter().map(|e| (e.1 - e.2).length_squared()).sum::<f64>() / e.len() as f64).sqrt()
+    };
+    assert!(
+        rms(&new) <= rms(&old) + 0.0002,
+        "{} vs {}",
+        rms(&new),
+        rms(&old)
+    );
+    // One camera only: exactly the old filter.
+    let one = |params| seam_estimates(params, 0.0, true, 2.0, |_| DVec2::new(-2.0, 0.0));
+    assert_eq!(one(FilterParams::default()), one(uncorrected()));
+}
