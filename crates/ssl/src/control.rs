@@ -335,7 +335,12 @@ impl Controller {
             );
             return;
         }
+        let previous_game = self.snapshot.game;
         self.fill_snapshot(world, now, referee);
+        if self.snapshot.game != previous_game {
+            // New rules, new zones: every robot is planned from its measurement again.
+            self.settling.clear();
+        }
         // Settled robots are planned from where they are held, at rest.
         for r in self
             .snapshot

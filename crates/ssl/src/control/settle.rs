@@ -12,7 +12,8 @@
 //! [`ControlParams::settle_deadband`] of the gap. The robot is released (planned from the
 //! measurement again) when it is measured more than [`ControlParams::settle_release`] from
 //! the hold position (pushed away), when its plan leaves the hold position (a new target, an
-//! opponent to avoid), or when the team planner is reset (HALT, vision lost, new targets).
+//! opponent to avoid), when the game state changes, or when the team planner is reset (HALT,
+//! vision lost, new targets).
 
 use super::ControlParams;
 use glam::DVec2;
