@@ -28,7 +28,7 @@ pub const MAX_CAMERAS: usize = 8;
 pub const PAIR_WINDOW: f64 = 0.02;
 
 /// A bias is applied once this many samples are in.
-pub const MIN_SAMPLES: u32 = 3;
+pub const MIN_SAMPLES: u32 = 1;
 
 /// Samples further than this (m) from the bias so far (0 at first) are rejected: a wrong
 /// association, the velocity bridging a hard acceleration, or a camera off by more than a
