@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::{Args as ClapArgs, Subcommand, ValueEnum};
+use sslplan_sim::realism::Realism;
 use sslplan_ssl::net;
 use sslplan_ssl::peer_sim::PeerSimConfig;
 use sslplan_ssl::serve::{ServeConfig, Server};
@@ -67,15 +68,21 @@ pub struct Args {
     /// grSim legacy command port (0 to disable).
     #[arg(long, default_value_t = net::GRSIM_COMMAND_PORT)]
     grsim_port: u16,
-    /// Vision frames per second.
-    #[arg(long, default_value_t = 100.0)]
-    rate: f64,
-    /// Number of cameras (1, 2 or 4; default 4 on A, 2 on B).
+    /// Realism profile: `ideal`, `realistic`, `realistic-seam` (see the README's table) or
+    /// a JSON file of custom values. Without it: 2 mm noise, 4 cameras on A (2 on B), 100 Hz,
+    /// no delay, no loss.
+    #[arg(long)]
+    realism: Option<String>,
+    /// Vision frames per second (default 100, or the realism profile's).
+    #[arg(long)]
+    rate: Option<f64>,
+    /// Number of cameras (1, 2 or 4; default the profile's, or 4 on A, 2 on B).
     #[arg(long)]
     cameras: Option<u32>,
-    /// Position noise of detections, standard deviation in metres.
-    #[arg(long, default_value_t = 0.002)]
-    noise: f64,
+    /// Position noise of detections, standard deviation in metres (default the profile's,
+    /// or 0.002).
+    #[arg(long)]
+    noise: Option<f64>,
     /// Seed of the noise.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -101,6 +108,9 @@ fn serve(a: Args) -> Result<()> {
         Div::B => Division::DivisionB,
     };
     let mut sim = PeerSimConfig::new(division);
+    if let Some(r) = &a.realism {
+        sim.realism = Realism::load(r)?;
+    }
     if let Some(n) = a.robots {
         anyhow::ensure!(n <= 16, "--robots must be at most 16 per team, got {n}");
         sim.robots_per_team = n;
@@ -110,18 +120,20 @@ fn serve(a: Args) -> Result<()> {
             matches!(c, 1 | 2 | 4),
             "--cameras must be 1, 2 or 4, got {c}"
         );
-        sim.cameras = c;
+        sim.realism.cameras = c;
     }
+    let noise = a.noise.unwrap_or(sim.realism.robot_pos_sigma_m);
     // SSL-Vision's noise is a few mm: 0.1 m is a stress test already.
     anyhow::ensure!(
-        a.noise.is_finite() && (0.0..=0.1).contains(&a.noise),
+        noise.is_finite() && (0.0..=0.1).contains(&noise),
         "--noise must be in [0, 0.1] m, got {}",
-        Compact(a.noise)
+        Compact(noise)
     );
+    let rate = a.rate.unwrap_or(sim.realism.vision_rate_hz);
     anyhow::ensure!(
-        a.rate.is_finite() && a.rate > 0.0 && a.rate <= 1000.0,
+        rate.is_finite() && rate > 0.0 && rate <= 1000.0,
         "--rate must be in (0, 1000] Hz, got {}",
-        Compact(a.rate)
+        Compact(rate)
     );
     if let Some(d) = a.duration {
         anyhow::ensure!(
@@ -130,7 +142,10 @@ fn serve(a: Args) -> Result<()> {
             Compact(d)
         );
     }
-    sim.noise_pos = a.noise;
+    if a.noise.is_some() {
+        sim.realism.robot_pos_sigma_m = noise;
+        sim.realism.ball_pos_sigma_m = noise;
+    }
     sim.seed = a.seed;
     let mut cfg = ServeConfig::new(sim);
     cfg.vision_addr = net::resolve(&a.vision, net::SIM_VISION_ADDR.port())?;
@@ -141,7 +156,7 @@ fn serve(a: Args) -> Result<()> {
     cfg.blue_port = a.blue_port;
     cfg.yellow_port = a.yellow_port;
     cfg.grsim_port = (a.grsim_port != 0).then_some(a.grsim_port);
-    cfg.vision_rate = a.rate;
+    cfg.vision_rate = rate;
     cfg.duration = a.duration;
     let server = Server::bind(cfg).context("starting the simulator")?;
     let stop = Arc::new(AtomicBool::new(false));

@@ -9,6 +9,12 @@ pub mod scenario;
 
 pub use file::{FileError, ScenarioFile};
 pub use scenario::{BallSetup, Motion, RobotSetup, Scenario, ScenarioError, Side};
+pub mod contact;
+pub mod dynamics;
+pub mod realism;
+pub mod vision;
+pub mod world;
+pub use world::World;
 pub mod sim;
 pub use sim::{RunResult, Sim, SimConfig};
 pub mod eval;

@@ -2,7 +2,7 @@
 //! contact, a bot crash when they close faster than [`CRASH_SPEED`].
 
 use crate::filter::WorldState;
-use crate::peer_sim::CRASH_SPEED;
+use sslplan_sim::contact::{closing_speed, CRASH_SPEED};
 use sslplan_world::{RobotId, Team, ROBOT_RADIUS};
 
 type Pair = ((Team, RobotId), (Team, RobotId));
@@ -31,8 +31,7 @@ impl ContactWatch {
                 let key = ((a.team, a.id), (b.team, b.id));
                 if !self.in_contact.contains(&key) {
                     self.contacts += 1;
-                    let n = d.try_normalize().unwrap_or(glam::DVec2::X);
-                    if (a.vel - b.vel).dot(n) > CRASH_SPEED {
+                    if closing_speed(a.pos, a.vel, b.pos, b.vel) > CRASH_SPEED {
                         self.crashes += 1;
                     }
                 }

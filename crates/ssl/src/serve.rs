@@ -1,6 +1,8 @@
 //! `sim serve`: the peer simulator on the network. Publishes SSL-Vision wrapper packets
 //! (multicast by default, through loopback) and accepts simulation-protocol robot control
-//! (blue and yellow ports), simulator control, and grSim's legacy command packets.
+//! (blue and yellow ports), simulator control, and grSim's legacy command packets. The
+//! world, its cameras and the realism profile are the one simulator's ([`PeerSim`] adapts
+//! them to the wire); frames leave after the profile's vision delay.
 
 use crate::net::{self, NetError};
 use crate::peer_sim::{ContactStats, PeerSim, PeerSimConfig};
@@ -78,6 +80,8 @@ pub struct ServeSummary {
     pub packets_rejected: u64,
     /// Robot commands applied.
     pub commands_applied: u64,
+    /// Robot commands lost on purpose (the realism profile's `command_loss`).
+    pub commands_lost: u64,
     /// Simulated time at the end (s).
     pub sim_time: f64,
     /// Robot-robot contacts and crashes.
@@ -223,6 +227,8 @@ impl Server {
         let dest = self.cfg.vision_addr;
         let mut prev_frame: Option<Instant> = None;
         let mut intervals = crate::stats::Histogram::new();
+        let delay = self.sim.config().realism.total_delay_s();
+        let mut in_flight: sslplan_sim::vision::DelayLine<Vec<u8>> = Default::default();
         loop {
             let now = Instant::now();
             let elapsed = now.duration_since(start).as_secs_f64();
@@ -259,16 +265,18 @@ impl Server {
             }
             for mut p in self.sim.detection_packets() {
                 if let Some(d) = p.detection.as_mut() {
-                    d.t_sent = self.sim.time;
+                    d.t_sent = self.sim.time + self.sim.config().realism.processing_delay_s;
                 }
-                bytes.clear();
-                let _ = p.encode(&mut bytes);
-                let _ = self.vision.send_to(&bytes, dest);
+                in_flight.push(self.sim.time + delay, p.encode_to_vec());
+            }
+            while let Some(b) = in_flight.pop_due(self.sim.time) {
+                let _ = self.vision.send_to(&b, dest);
             }
             out.frames += 1;
         }
         out.sim_time = self.sim.time;
         out.contacts = self.sim.contact_stats();
+        out.commands_lost = self.sim.commands_lost();
         out.contact_log = self.sim.contact_log.clone();
         out.frame_interval = intervals.quantiles();
         out

@@ -121,8 +121,11 @@ fn stop_limits_speed_and_keeps_away_from_the_ball() {
     );
     let mut sim = PeerSim::new(PeerSimConfig {
         robots_per_team: 1,
-        noise_pos: 0.0,
-        noise_angle: 0.0,
+        realism: sslplan_sim::realism::Realism {
+            cameras: 4,
+            camera_overlap_m: 0.2,
+            ..sslplan_sim::realism::Realism::IDEAL
+        },
         ..PeerSimConfig::new(Division::DivisionA)
     });
     let mut filter = VisionFilter::new(FilterParams::default());

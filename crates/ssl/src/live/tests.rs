@@ -35,7 +35,8 @@ struct Bench {
 impl Bench {
     fn new(cfg: RunConfig) -> Self {
         let mut sim_cfg = PeerSimConfig::new(Division::DivisionB);
-        sim_cfg.noise_pos = 0.001;
+        sim_cfg.realism.robot_pos_sigma_m = 0.001;
+        sim_cfg.realism.ball_pos_sigma_m = 0.001;
         Bench {
             sim: PeerSim::new(sim_cfg),
             live: Live::new(&cfg),

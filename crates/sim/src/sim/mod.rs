@@ -6,223 +6,31 @@
 //! bot crashes, defense area entries and reaching are detected every tick; planning time is
 //! measured around each planning call alone, with a monotonic clock.
 
+mod events;
+mod execute;
+mod types;
+
+use execute::stationary;
+pub use execute::{command, executable};
+pub use types::*;
+
+use crate::contact::ContactState;
 use crate::scenario::{Motion, Scenario, Side};
 use glam::DVec2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use sslplan_planner::team::{MoveRequest, RobotPlan, TeamModel, TeamPlanner};
+use sslplan_planner::team::{MoveRequest, RobotPlan, TeamPlanner};
 use sslplan_planner::{DebugCandidate, ObstacleSet, PlanResult, Safety};
-use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::noise::standard_normal;
 use sslplan_world::{
-    BallModel, BallSnapshot, BallTrajectory, RobotSnapshot, Team, WorldSnapshot, ROBOT_RADIUS,
+    BallSnapshot, BallTrajectory, RobotSnapshot, Team, WorldSnapshot, ROBOT_RADIUS,
 };
 
 /// A robot has reached its destination within this distance (m) ...
 pub const REACH_DISTANCE: f64 = 0.05;
 /// ... at a speed below this (m/s).
 pub const REACH_SPEED: f64 = 0.1;
-/// A contact with a relative speed above this (m/s) is a bot crash (automatic referee).
-pub const CRASH_SPEED: f64 = sslplan_world::rules::BOT_CRASH_SPEED;
-
-/// Measurement noise added to what planner-controlled robots see of themselves.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Noise {
-    /// Standard deviation of the measured position per axis (m).
-    pub pos_sigma: f64,
-    /// Standard deviation of the measured velocity per axis (m/s).
-    pub vel_sigma: f64,
-}
-
-/// Simulator settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SimConfig {
-    /// Tick length (s). Default 0.01 (100 Hz).
-    pub dt: f64,
-    /// How both teams turn the world into obstacles and limits, with every robot's planner
-    /// parameters: the one team model of real play ([`TeamModel::default`]). The scenario's
-    /// `defense_areas: false` turns the defense areas off on top of it.
-    pub team: TeamModel,
-    /// Measurement noise; default none (the paper's assumption: exact execution).
-    pub noise: Option<Noise>,
-    /// Execute each plan one tick late (the command reaches the robot a tick after it was
-    /// planned). Default off.
-    pub execution_delay: bool,
-    /// The ball's physics (the team model's ball model is what the planners predict).
-    pub ball_model: BallModel,
-    /// Apply the planner's safety verdict (section 2.6) as a robot would: drive the plan with
-    /// the reduced velocity limit, or brake at full deceleration on an emergency brake.
-    /// Default on (a robot's firmware acts on it); off, robots follow the planned trajectory
-    /// exactly, as the paper's evaluation assumes. Measured on `rows` seeds 0-9 together
-    /// with the team model's margins: 0 bot crashes with it, 4 without.
-    pub apply_safety: bool,
-}
-
-impl Default for SimConfig {
-    fn default() -> Self {
-        SimConfig {
-            dt: 0.01,
-            team: TeamModel::default(),
-            noise: None,
-            execution_delay: false,
-            ball_model: BallModel::default(),
-            apply_safety: true,
-        }
-    }
-}
-
-/// One robot's state as the simulator holds it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyState {
-    /// Robot id.
-    pub id: u32,
-    /// Team.
-    pub side: Side,
-    /// Position (m).
-    pub pos: DVec2,
-    /// Velocity (m/s).
-    pub vel: DVec2,
-    /// Whether a planner controls it.
-    pub planned: bool,
-}
-
-/// A planner-controlled robot's controller.
-#[derive(Debug, Clone)]
-pub(crate) struct Controller {
-    pub(crate) body: usize,
-    pub(crate) dest: DVec2,
-    pub(crate) limits: Limits,
-    /// The trajectory being executed and its time at the current tick (s).
-    pub(crate) exec: Composed2d,
-    pub(crate) exec_t: f64,
-    pub(crate) reached_at: Option<f64>,
-    pub(crate) has_plan: bool,
-    /// The intermediate destination of the last plan, and how often it changed.
-    pub(crate) intermediate: Option<DVec2>,
-    pub(crate) switches: u32,
-}
-
-/// Per-call planning statistics of one run.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct CallStats {
-    /// Planning time of every call (ms, monotonic clock), in call order.
-    pub planning_ms: Vec<f64>,
-    /// CPU time of the planning thread during every call (ms), in call order: unlike the
-    /// clock time it does not grow when other processes take the core.
-    pub planning_cpu_ms: Vec<f64>,
-    /// Trajectories generated per call, in call order.
-    pub trajectories: Vec<u32>,
-    /// Calls that returned an error (the robot kept its previous trajectory).
-    pub errors: u32,
-    /// Calls whose safety verdict was a reduced velocity limit (not applied: robots follow
-    /// the planned trajectory exactly).
-    pub reduce_speed: u32,
-    /// Calls whose safety verdict was the emergency brake (not applied, see above).
-    pub emergency_brakes: u32,
-    /// Calls that reset the planner's assumed state from the measurement.
-    pub state_resets: u32,
-}
-
-/// Event counts of one run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Events {
-    /// Starts of an overlap of two robots' circles, at least one planner-controlled.
-    pub contacts: u32,
-    /// Contacts whose relative speed at the start exceeded [`CRASH_SPEED`].
-    pub bot_crashes: u32,
-    /// Times a planner-controlled robot's circle started to overlap a defense area (when
-    /// defense areas are obstacles).
-    pub defense_area_entries: u32,
-    /// Times a planner-controlled robot's center left the field (crossed a field line into
-    /// the run-off area).
-    pub field_exits: u32,
-}
-
-/// One tick as seen from outside, for traces and pictures.
-#[derive(Debug, Clone, Copy)]
-pub struct TickView<'a> {
-    /// Simulated time (s).
-    pub t: f64,
-    /// All robots.
-    pub robots: &'a [BodyState],
-    /// Ball position (m), if there is a ball.
-    pub ball: Option<DVec2>,
-    /// The plans made in the last tick, one per planner-controlled robot that planned
-    /// successfully (empty before the first tick).
-    pub plans: &'a [TickPlan],
-    /// Contacts that started in the last tick.
-    pub events: &'a [TickEvent],
-}
-
-/// One robot's plan of a tick, for traces and the field view.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TickPlan {
-    /// Index of the robot in [`TickView::robots`].
-    pub body: usize,
-    /// The destination asked for (m).
-    pub dest: DVec2,
-    /// The chosen trajectory's intermediate destination (m); `None` for the direct one.
-    pub intermediate_destination: Option<DVec2>,
-    /// The chosen trajectory, starting at the planning state (time 0 = the tick).
-    pub trajectory: Composed2d,
-    /// The planner's safety verdict.
-    pub safety: Safety,
-    /// Planning time of the call (ms, monotonic clock).
-    pub planning_ms: f64,
-}
-
-/// A contact between two robots that started in a tick.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TickEvent {
-    /// Indices of the two robots in [`TickView::robots`].
-    pub bodies: (usize, usize),
-    /// Where (m): the middle between the two centers.
-    pub pos: DVec2,
-    /// Whether the contact is a bot crash ([`CRASH_SPEED`]).
-    pub crash: bool,
-}
-
-/// The outcome of one run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunResult {
-    /// Per planner-controlled robot (in scenario order): when it reached (s), if it did.
-    pub reach_times: Vec<Option<f64>>,
-    /// Per planner-controlled robot: distance to its destination at the end (m).
-    pub final_distance: Vec<f64>,
-    /// Per planner-controlled robot: executed path, one point per tick from the start.
-    pub paths: Vec<Vec<DVec2>>,
-    /// Per planner-controlled robot: its destination (m).
-    pub dests: Vec<DVec2>,
-    /// Per planner-controlled robot: time its circle overlapped another robot's (s, ticks
-    /// counted after they end), including an overlap present at the start.
-    pub time_inside: Vec<f64>,
-    /// Per planner-controlled robot: how often the intermediate destination of its plan
-    /// changed from one call to the next (to another point, or to or from none).
-    pub intermediate_switches: Vec<u32>,
-    /// Per planner-controlled robot: the smallest gap between its body and another robot's
-    /// over the run (m, negative when they overlapped; infinite when alone).
-    pub min_clearance: Vec<f64>,
-    /// Simulated time at the end (s).
-    pub end_time: f64,
-    /// Planning calls.
-    pub calls: CallStats,
-    /// Collisions and rule events.
-    pub events: Events,
-}
-
-impl RunResult {
-    /// Whether every planner-controlled robot reached.
-    pub fn all_reached(&self) -> bool {
-        self.reach_times.iter().all(|t| t.is_some())
-    }
-
-    /// The latest reach time of all robots, when all reached (s).
-    pub fn reach_time(&self) -> Option<f64> {
-        self.reach_times
-            .iter()
-            .try_fold(0.0f64, |m, t| t.map(|t| m.max(t)))
-    }
-}
+pub use crate::contact::CRASH_SPEED;
 
 /// A running simulation.
 #[derive(Debug, Clone)]
@@ -235,7 +43,7 @@ pub struct Sim {
     ball: Option<(BallTrajectory, f64)>,
     t: f64,
     tick: u64,
-    contact: Vec<bool>,
+    contact: ContactState,
     /// Per body: time overlapping another robot (s).
     inside_s: Vec<f64>,
     /// Per body: smallest gap to another robot's body so far (m).
@@ -267,31 +75,6 @@ fn side_index(side: Side) -> usize {
         Side::Own => 0,
         Side::Opponent => 1,
     }
-}
-
-fn stationary(p: DVec2) -> Composed2d {
-    // A trajectory from rest to the same point: stays at p.
-    let l = Limits {
-        vmax: 1.0,
-        amax: 1.0,
-    };
-    let t = Traj2d::new(p, DVec2::ZERO, p, l).unwrap_or_else(|_| {
-        Traj2d::new(DVec2::ZERO, DVec2::ZERO, DVec2::ZERO, l).expect("finite zero trajectory")
-    });
-    Composed2d::single(t)
-}
-
-/// Which pairs `(i, j)` (at `i * n + j`, `i < j`) of robots overlap at the start: these
-/// overlaps are not contacts (only scenarios with `allow_start_overlap` have any).
-fn start_overlaps(bodies: &[BodyState]) -> Vec<bool> {
-    let n = bodies.len();
-    let mut c = vec![false; n * n];
-    for i in 0..n {
-        for j in (i + 1)..n {
-            c[i * n + j] = (bodies[i].pos - bodies[j].pos).length() < 2.0 * ROBOT_RADIUS;
-        }
-    }
-    c
 }
 
 impl Sim {
@@ -335,7 +118,7 @@ impl Sim {
             .iter()
             .map(|c| vec![bodies[c.body].pos])
             .collect();
-        let contact = start_overlaps(&bodies);
+        let contact = ContactState::new(bodies.iter().map(|b| b.pos));
         let mut model = config.team;
         model.defense_areas &= scenario.defense_areas;
         let team_planner = |side| {
@@ -653,74 +436,6 @@ impl Sim {
         }
     }
 
-    fn detect_events(&mut self, dt: f64) {
-        let n = self.bodies.len();
-        self.tick_events.clear();
-        for i in 0..n {
-            for j in (i + 1)..n {
-                let (a, b) = (&self.bodies[i], &self.bodies[j]);
-                if !(a.planned || b.planned) {
-                    continue;
-                }
-                let gap = (a.pos - b.pos).length() - 2.0 * ROBOT_RADIUS;
-                let overlap = gap < 0.0;
-                for k in [i, j] {
-                    self.min_gap[k] = self.min_gap[k].min(gap);
-                }
-                let was = self.contact[i * n + j];
-                if overlap && !was {
-                    self.events.contacts += 1;
-                    let crash = (a.vel - b.vel).length() > CRASH_SPEED;
-                    if crash {
-                        self.events.bot_crashes += 1;
-                    }
-                    self.tick_events.push(TickEvent {
-                        bodies: (i, j),
-                        pos: 0.5 * (a.pos + b.pos),
-                        crash,
-                    });
-                }
-                self.contact[i * n + j] = overlap;
-                if overlap {
-                    for k in [i, j] {
-                        if self.bodies[k].planned {
-                            self.inside_s[k] += dt;
-                        }
-                    }
-                }
-            }
-        }
-        let play = self.scenario.field.playing_area();
-        for (i, b) in self.bodies.iter().enumerate() {
-            if !b.planned {
-                continue;
-            }
-            let out = !play.contains(b.pos);
-            if out && !self.outside[i] {
-                self.events.field_exits += 1;
-            }
-            self.outside[i] = out;
-        }
-        if self.scenario.defense_areas {
-            let das = [
-                self.scenario.field.own_defense_area(),
-                self.scenario.field.opponent_defense_area(),
-            ];
-            for (i, b) in self.bodies.iter().enumerate() {
-                if !b.planned {
-                    continue;
-                }
-                let inside = das
-                    .iter()
-                    .any(|da| da.signed_distance(b.pos) < ROBOT_RADIUS);
-                if inside && !self.in_defense[i] {
-                    self.events.defense_area_entries += 1;
-                }
-                self.in_defense[i] = inside;
-            }
-        }
-    }
-
     /// Runs to the end, calling `on_tick` with the start and after every tick.
     pub fn run(mut self, mut on_tick: impl FnMut(&TickView<'_>)) -> RunResult {
         on_tick(&self.view());
@@ -756,56 +471,6 @@ impl Sim {
             end_time: self.t,
             calls: self.calls.clone(),
             events: self.events,
-        }
-    }
-}
-
-/// The trajectory a robot at `pos` (m) with `vel` (m/s) executes for a plan: the planned
-/// trajectory itself when it starts there (the noise-free case, executed exactly as the
-/// paper assumes); otherwise, when the planner started from a measured or assumed state that
-/// differs from the true one, the same plan (intermediate destination, switch time,
-/// destination) generated from the true state, as the robot's own trajectory generation
-/// would do. The robot's motion thus never jumps.
-pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> Composed2d {
-    const SAME: f64 = 1e-6;
-    if (plan.start_pos - pos).length() < SAME && (plan.start_vel - vel).length() < SAME {
-        return plan.trajectory;
-    }
-    plan.regenerate(pos, vel, limits).unwrap_or(plan.trajectory)
-}
-
-/// What the robot executes for a plan: [`executable`], and with `apply_safety` the safety
-/// verdict on top: a reduced velocity limit regenerates the plan under that limit, an
-/// emergency brake stops along the current velocity at full deceleration.
-pub fn command(
-    plan: &PlanResult,
-    pos: DVec2,
-    vel: DVec2,
-    limits: Limits,
-    apply_safety: bool,
-) -> Composed2d {
-    if !apply_safety {
-        return executable(plan, pos, vel, limits);
-    }
-    match plan.safety {
-        Safety::Free => executable(plan, pos, vel, limits),
-        Safety::ReduceSpeed { vmax, .. } => {
-            let reduced = Limits {
-                vmax: vmax.clamp(1e-3, limits.vmax),
-                amax: limits.amax,
-            };
-            // Faster than the reduced limit now: the trajectory brakes down to it.
-            plan.regenerate(pos, vel, reduced)
-                .unwrap_or_else(|| executable(plan, pos, vel, limits))
-        }
-        Safety::EmergencyBrake { .. } => {
-            // The stopping point at full deceleration along the velocity: the time-optimal
-            // trajectory there brakes all the way.
-            let speed = vel.length();
-            let stop = pos + vel * (speed / (2.0 * limits.amax));
-            Traj2d::new(pos, vel, stop, limits)
-                .map(Composed2d::single)
-                .unwrap_or_else(|_| executable(plan, pos, vel, limits))
         }
     }
 }
