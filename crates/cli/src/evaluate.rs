@@ -91,6 +91,24 @@ pub struct Args {
     /// address (default 127.0.0.1:8080); the view stays open after the evaluation.
     #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
     pub view: Option<std::net::SocketAddr>,
+    /// `ideal`: robots follow their plans exactly (the paper's evaluation); `closed`: the
+    /// control stack of `sslplan run` without the network (simulated cameras, vision
+    /// filter, team planner, trajectory follower, velocity commands, robot dynamics).
+    #[arg(long = "loop", value_enum, default_value = "ideal")]
+    pub loop_kind: LoopKind,
+    /// Realism profile of the closed loop: `ideal`, `realistic`, `realistic-seam` or a
+    /// JSON file (see the README); default `ideal`.
+    #[arg(long)]
+    pub realism: Option<String>,
+}
+
+/// Which loop `evaluate` runs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoopKind {
+    /// Plans executed exactly.
+    Ideal,
+    /// The control stack that plays.
+    Closed,
 }
 
 /// A target of one table row: its text and, where it can be decided from the summary,
@@ -364,6 +382,13 @@ pub fn run(args: Args) -> Result<()> {
         border_margin: args.border_margin,
     };
     let prepared = options.prepare(ScenarioSource::load(&args.scenario)?)?;
+    if args.loop_kind == LoopKind::Closed {
+        return crate::closed::run(&args, &prepared);
+    }
+    anyhow::ensure!(
+        args.realism.is_none(),
+        "--realism applies to the closed loop: add --loop closed"
+    );
     let (name, runs) = (prepared.name.clone(), prepared.runs);
     // Every output is checked (and created) before any run starts.
     let figures_dir = match &args.figures {

@@ -246,7 +246,8 @@ impl World {
         for i in 0..n {
             for j in i + 1..n {
                 let (a, b) = (self.robots[i], self.robots[j]);
-                if !(a.present && b.present) {
+                // Two constant-velocity robots pass through each other unobserved.
+                if !(a.present && b.present) || (a.constant_velocity && b.constant_velocity) {
                     continue;
                 }
                 let start = self.contacts.update((i, a.pos, a.vel), (j, b.pos, b.vel));
@@ -266,8 +267,7 @@ impl World {
                 }
                 // A constant-velocity robot is not pushed; two of them pass through.
                 let share_a = match (a.constant_velocity, b.constant_velocity) {
-                    (true, true) => continue,
-                    (true, false) => 0.0,
+                    (true, _) => 0.0,
                     (false, true) => 1.0,
                     (false, false) => 0.5,
                 };

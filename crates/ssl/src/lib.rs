@@ -30,6 +30,7 @@
 //! # Ok::<(), wire::WireError>(())
 //! ```
 
+pub mod closed_loop;
 pub mod contacts;
 pub mod control;
 pub mod filter;

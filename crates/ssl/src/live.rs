@@ -434,6 +434,11 @@ impl Live {
         &self.cmds
     }
 
+    /// The team's controller (its team planner holds the last cycle's plans).
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
     /// The filtered world of the last cycle.
     pub fn world(&self) -> &WorldState {
         &self.world

@@ -163,6 +163,11 @@ impl TeamPlanner {
         self.obstacles
     }
 
+    /// The plans of the last [`TeamPlanner::plan`] call, in request order.
+    pub fn last_plans(&self) -> &[RobotPlan] {
+        &self.results
+    }
+
     /// The planner of robot `id`, once it has been requested.
     pub fn planner(&self, id: RobotId) -> Option<&Planner> {
         self.slots.iter().find(|s| s.id == id).map(|s| &s.planner)
