@@ -138,6 +138,7 @@ mod border;
 mod bound;
 mod destination;
 mod error;
+mod global;
 mod intermediate;
 pub mod obstacle;
 mod obstacle_samples;

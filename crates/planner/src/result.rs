@@ -124,6 +124,10 @@ pub enum CandidateKind {
     Sampled,
     /// Through the previous frame's intermediate destination (hysteresis).
     Previous,
+    /// Seeded by the global path when the sampled destinations leave no way (ours): its
+    /// trajectory ends at a waypoint of that path, short of the destination, or at the
+    /// reachable point nearest to it when there is no way.
+    Global,
 }
 
 /// What a planning call returns.

@@ -21,6 +21,7 @@
 
 use crate::border::{allowed_area, point_excursion};
 use crate::destination::{destination_clear, project_destination};
+use crate::global;
 use crate::intermediate::{intermediate_destination, SwitchGrid, PRUNE_EPS};
 use crate::penalty::{continuation_penalty, grace_start};
 use crate::rating::{RatedCandidate, Rater};
@@ -129,14 +130,17 @@ pub(crate) fn plan(
     } else {
         search_intermediates(&mut rater, direct, &hysteresis, calls)?
     };
+    // Ours: the global path when the sampled destinations leave no way (crate::global).
+    let (chosen, end) = global::escape(&mut rater, &mut state.global, req, obstacles, chosen)?;
     let counters = rater.counters;
 
     // The chosen trajectory, generated again from the same inputs (deterministic).
     let trajectory = match chosen.intermediate {
-        None => Composed2d::single(direct_traj),
+        None if end == dest => Composed2d::single(direct_traj),
+        None => Composed2d::single(Traj2d::new(start.pos, start_vel, end, req.limits)?),
         Some(p) => {
             let first = Traj2d::new(start.pos, start_vel, p, req.limits)?;
-            Composed2d::new(first, chosen.t_switch, dest, req.limits)?
+            Composed2d::new(first, chosen.t_switch, end, req.limits)?
         }
     };
     let safety = safety_verdict(
