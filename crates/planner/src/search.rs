@@ -125,13 +125,14 @@ pub(crate) fn plan(
         counters: Default::default(),
     };
     let direct = rate_direct(&mut rater, direct_traj, hysteresis.direct_continues);
-    let chosen = if direct.collision_free() {
-        direct
-    } else {
-        search_intermediates(&mut rater, direct, &hysteresis, calls)?
-    };
-    // Ours: the global path when the sampled destinations leave no way (crate::global).
-    let (chosen, end) = global::escape(&mut rater, &mut state.global, req, obstacles, chosen)?;
+    let (chosen, end) = choose(
+        &mut rater,
+        &mut state.global,
+        (req, obstacles),
+        direct,
+        &hysteresis,
+        calls,
+    )?;
     let counters = rater.counters;
 
     // The chosen trajectory, generated again from the same inputs (deterministic).
@@ -171,6 +172,32 @@ pub(crate) fn plan(
         safety,
         counters,
     })
+}
+
+/// The chosen candidate and where its trajectory ends (m): the direct trajectory when it
+/// is free, else the search of sections 2.3 and 2.4, then the global path (ours,
+/// [`crate::global`]) when they leave no way. While the robot follows the global path, its
+/// candidate is tried first and the search only runs when it is not collision-free.
+fn choose(
+    rater: &mut Rater,
+    global: &mut global::GlobalPlanner,
+    (req, obstacles): (&PlanRequest, &ObstacleSet),
+    direct: RatedCandidate,
+    hysteresis: &Hysteresis,
+    calls: u64,
+) -> Result<(RatedCandidate, DVec2), PlanError> {
+    if global.active {
+        let (c, end) = global::escape(rater, global, req, obstacles, direct)?;
+        if c.collision_free() && (c.kind == CandidateKind::Global || !global.active) {
+            return Ok((c, end));
+        }
+    }
+    let normal = if direct.collision_free() {
+        direct
+    } else {
+        search_intermediates(rater, direct, hysteresis, calls)?
+    };
+    global::escape(rater, global, req, obstacles, normal)
 }
 
 /// Rates the direct trajectory (section 2.3), compared with the hysteresis grace when it

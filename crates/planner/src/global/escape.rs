@@ -32,7 +32,10 @@ pub(crate) fn escape(
 ) -> Result<(RatedCandidate, DVec2), PlanError> {
     let dest = rater.dest;
     let free = normal.collision_free();
-    if !global.active && free && normal.kind == CandidateKind::Direct {
+    // A start inside an obstacle is left by the search's front-collision rule (eq. (5)).
+    let inside =
+        normal.collision.front_collision_duration > 0.0 || normal.collision.always_colliding;
+    if inside || (!global.active && free && normal.kind == CandidateKind::Direct) {
         return Ok((normal, dest));
     }
     let route = global.route(req, obstacles, rater.start_pos, dest);
