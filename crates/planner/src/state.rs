@@ -47,6 +47,7 @@ impl State {
         self.previous_intermediate = None;
         self.previous_graced = false;
         self.global.active = false;
+        self.global.previous_waypoint = None;
     }
 
     pub(crate) fn previous_intermediate(&self) -> Option<DVec2> {

@@ -1,6 +1,7 @@
 //! Escaping a trap (ours): when the search of sections 2.3 and 2.4 chose a candidate that
 //! collides, or one whose whole trajectory runs into a standing obstacle beyond the
-//! lookahead, or when the way round is much longer than the straight line, the robot
+//! lookahead while the way round is much longer than the straight line or the candidate
+//! backs away from the destination (the hovering of the paper's planner), the robot
 //! follows the global path: candidates through its first waypoint ending at its second
 //! (or at the destination), rated like every other candidate, compared by their penalty
 //! plus the rest of the path at full speed. The mode holds until the destination is in
@@ -38,28 +39,41 @@ pub(crate) fn escape(
     if inside || (!global.active && free && normal.kind == CandidateKind::Direct) {
         return Ok((normal, dest));
     }
-    let route = global.route(req, obstacles, rater.start_pos, dest);
+    global.build_grid(req, obstacles, rater.start_pos, dest);
+    // A collision-free choice that stays clear of the standing obstacles is kept as is.
+    if !global.active && free && !runs_into_standing(rater, global, &normal)? {
+        return Ok((normal, dest));
+    }
+    let route = global.search(rater.start_pos, dest);
     if route.reaches && global.waypoints.len() <= 1 {
         global.active = false;
+        global.previous_waypoint = None;
         return Ok((normal, dest));
     }
     let straight = rater.start_pos.distance(dest);
-    let trapped = !free
-        || !route.reaches
-        || route.length > DETOUR_RATIO * straight
-        || runs_into_standing(rater, global, &normal)?;
+    // Trapped: no way, a long way round, or backing away (the intermediate destination
+    // lies behind the robot) from a plan that runs into a standing obstacle.
+    let backs_away = normal
+        .intermediate
+        .is_some_and(|p| (p - rater.start_pos).dot(dest - rater.start_pos) < 0.0);
+    let trapped = !free || !route.reaches || route.length > DETOUR_RATIO * straight || backs_away;
     if !global.active && !trapped {
         return Ok((normal, dest));
     }
     global.active = true;
-    let Some((cand, end)) = global_candidate(rater, global)? else {
-        return Ok((normal, dest));
-    };
+    let best = global_candidate(rater, global)?;
     rater.dest = dest;
-    if cand.collision_free() || cand.compared_penalty < normal.compared_penalty {
-        Ok((cand, end))
-    } else {
-        Ok((normal, dest))
+    match best {
+        Some((cand, end))
+            if cand.collision_free() || cand.compared_penalty < normal.compared_penalty =>
+        {
+            global.previous_waypoint = cand.intermediate;
+            Ok((cand, end))
+        }
+        _ => {
+            global.previous_waypoint = None;
+            Ok((normal, dest))
+        }
     }
 }
 
@@ -110,6 +124,7 @@ fn global_candidate(
         return Ok(Some((c, here)));
     };
     if let Some(&w2) = w.get(1) {
+        let w1 = global.keep_waypoint(rater.start_pos, w1, w2);
         set_end(rater, w2);
         let grid = SwitchGrid {
             step: rater.params.switch_step,

@@ -35,7 +35,17 @@ pub(crate) struct GlobalPlanner {
     /// The robot follows the global path (set when it was needed, cleared once the
     /// destination is in sight).
     pub(crate) active: bool,
+    /// Where the robot holds when the last call found no way (m).
+    hold: Option<DVec2>,
+    /// The first waypoint of the last global candidate chosen (m): kept while it still
+    /// leads on (hysteresis, [`GlobalPlanner::keep_waypoint`]).
+    pub(crate) previous_waypoint: Option<DVec2>,
 }
+
+/// A hold point is kept while the robot is this close to it (m).
+const HOLD_RADIUS: f64 = 0.3;
+/// The previous first waypoint is dropped once the robot is this close to it (m).
+const PASSED_RADIUS: f64 = 0.3;
 
 /// One call's global path.
 #[derive(Debug, Clone, Copy)]
@@ -47,16 +57,39 @@ pub(crate) struct Route {
 }
 
 impl GlobalPlanner {
-    /// Plans the global path from `start` to `dest` (m) over this call's standing
-    /// obstacles; the waypoints are in [`GlobalPlanner::waypoints`].
-    pub(crate) fn route(
+    /// Builds the clearance grid of this call's standing obstacles (then [`GlobalPlanner::search`]).
+    pub(crate) fn build_grid(
         &mut self,
         req: &PlanRequest,
         obstacles: &ObstacleSet,
         start: DVec2,
         dest: DVec2,
-    ) -> Route {
+    ) {
         self.grid.build(req, obstacles, start, dest);
+        let n = self.grid.nx * self.grid.ny;
+        if self.points.capacity() < n + 2 {
+            self.points.reserve(n + 2);
+        }
+        if self.waypoints.capacity() < n + 2 {
+            self.waypoints.reserve(n + 2);
+        }
+    }
+
+    /// The global path from `start` to `dest` (m) on the grid built last; its waypoints
+    /// are in [`GlobalPlanner::waypoints`].
+    pub(crate) fn search(&mut self, start: DVec2, dest: DVec2) -> Route {
+        if let Some(h) = self.hold.filter(|h| h.distance(start) <= HOLD_RADIUS) {
+            // Still no way? Searching from the destination ends as soon as its (small)
+            // region is exhausted; then the robot keeps holding where it holds.
+            if !self.astar.search(&self.grid, dest, start).reached_goal {
+                self.waypoints.clear();
+                self.waypoints.push(h);
+                return Route {
+                    reaches: false,
+                    length: start.distance(h),
+                };
+            }
+        }
         let found = self.astar.search(&self.grid, start, dest);
         self.points.clear();
         let mut i = found.end;
@@ -81,9 +114,40 @@ impl GlobalPlanner {
             length += from.distance(*w);
             from = *w;
         }
+        self.hold = if found.reached_goal {
+            None
+        } else {
+            Some(self.waypoints.last().copied().unwrap_or(start))
+        };
         Route {
             reaches: found.reached_goal,
             length,
+        }
+    }
+
+    /// The first waypoint to use from `start` (m) on the way to `next`: the previous one
+    /// while the robot has not come near it and both legs through it keep the clearance
+    /// of the new path's ends (hysteresis), else the new one `w1`.
+    pub(crate) fn keep_waypoint(&self, start: DVec2, w1: DVec2, next: DVec2) -> DVec2 {
+        let Some(p) = self.previous_waypoint else {
+            return w1;
+        };
+        if p.distance(start) <= PASSED_RADIUS || p == w1 {
+            return w1;
+        }
+        let g = &self.grid;
+        let threshold = grid::CLEARANCE_CAP
+            .min(g.clearance_at(start))
+            .min(g.clearance_at(w1))
+            .min(g.clearance_at(next))
+            - 1e-3;
+        if g.clearance_at(p) >= threshold
+            && smooth::visible(g, start, p, threshold)
+            && smooth::visible(g, p, next, threshold)
+        {
+            p
+        } else {
+            w1
         }
     }
 

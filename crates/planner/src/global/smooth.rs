@@ -8,7 +8,7 @@ use glam::DVec2;
 
 /// Whether the segment from `a` to `b` (m) keeps at least `min_clearance` (m) at samples
 /// half a cell apart.
-fn visible(grid: &Grid, a: DVec2, b: DVec2, min_clearance: f32) -> bool {
+pub(crate) fn visible(grid: &Grid, a: DVec2, b: DVec2, min_clearance: f32) -> bool {
     let d = b - a;
     let n = ((d.length() / (0.5 * grid.cell)).ceil() as usize).max(1);
     (0..=n).all(|k| grid.clearance_at(a + d * (k as f64 / n as f64)) >= min_clearance)
