@@ -134,7 +134,8 @@ pub enum CandidateKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct PlanResult {
-    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`).
+    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`; a
+    /// [`CandidateKind::Global`] one at a waypoint of the global path).
     pub trajectory: Composed2d,
     /// Which candidate it is.
     pub kind: CandidateKind,
