@@ -130,7 +130,7 @@
 //! | assumed start state (2.6) | `state.rs` |
 //! | destination projection (2.6) | `destination.rs` |
 //! | safety verdict (2.6) | `safety.rs` |
-| traps (ours): global path on a clearance grid (A*), its waypoints as intermediate destinations | `global/` |
+//! | traps (ours): global path on a clearance grid (A*), its waypoints as intermediate destinations | `global/` |
 //! | time-dependent obstacles (2.5) | `obstacle/` |
 //! | parameters, request, result, errors | `params.rs`, `request.rs`, `result.rs`, `error.rs` |
 

@@ -103,25 +103,44 @@ fn the_global_path_allocates_nothing_in_steady_state() {
     let limits = Limits::new(3.0, 3.0).unwrap();
     for (set, start, dest) in global_cases() {
         let mut planner = Planner::default();
+        // Warm up: one whole pass grows the buffers; the second, identical one is counted.
+        global_pass(&mut planner, &set, start, dest, limits, false);
+        planner.reset();
+        let (global_plans, n) = global_pass(&mut planner, &set, start, dest, limits, true);
+        assert!(
+            global_plans > 100,
+            "the global path ran: {global_plans} plans"
+        );
+        assert_eq!(n, 0, "allocations in 330 frames following the global path");
+    }
+}
+
+/// Drives robot 0 for 330 frames; returns the global plans among them and the allocations
+/// counted (when `count`).
+fn global_pass(
+    planner: &mut Planner,
+    set: &ObstacleSet,
+    start: DVec2,
+    dest: DVec2,
+    limits: Limits,
+    count: bool,
+) -> (usize, usize) {
+    {
         let (mut pos, mut vel, mut t) = (start, DVec2::ZERO, 0.0);
         let mut global_plans = 0;
-        for frame in 0..330 {
-            if frame == 30 {
-                sslplan_alloc_count::start_this_thread();
-            }
+        if count {
+            sslplan_alloc_count::start_this_thread();
+        }
+        for _ in 0..330 {
             let req = PlanRequest::new(0, pos, vel, dest, limits).at_time(t);
-            let r = planner.plan(&req, &set).expect("plan");
-            if frame >= 30 && r.kind == sslplan_planner::CandidateKind::Global {
+            let r = planner.plan(&req, set).expect("plan");
+            if r.kind == sslplan_planner::CandidateKind::Global {
                 global_plans += 1;
             }
             let s = r.trajectory.state(0.01);
             (pos, vel, t) = (s.pos, s.vel, t + 0.01);
         }
         let n = sslplan_alloc_count::stop();
-        assert!(
-            global_plans > 100,
-            "the global path ran: {global_plans} plans"
-        );
-        assert_eq!(n, 0, "allocations in 300 frames following the global path");
+        (global_plans, if count { n } else { 0 })
     }
 }

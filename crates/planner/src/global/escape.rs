@@ -56,11 +56,13 @@ pub(crate) fn escape(
     let backs_away = normal
         .intermediate
         .is_some_and(|p| (p - rater.start_pos).dot(dest - rater.start_pos) < 0.0);
-    let trapped = !free || !route.reaches || route.length > DETOUR_RATIO * straight || backs_away;
-    if !global.active && !trapped {
+    // Held from call to call only in a real trap; a call without a free candidate in a
+    // crowd takes the global candidate for this call only.
+    let strong = !route.reaches || route.length > DETOUR_RATIO * straight || backs_away;
+    if !global.active && !strong && free {
         return Ok((normal, dest));
     }
-    global.active = true;
+    global.active = global.active || strong;
     let best = global_candidate(rater, global)?;
     rater.dest = dest;
     match best {
