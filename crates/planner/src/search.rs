@@ -95,6 +95,7 @@ pub(crate) fn plan(
 ) -> Result<PlanResult, PlanError> {
     check_request(req)?;
     state.calls += 1;
+    state.global.reserve();
     state.debug.clear();
     let start = state.assumed_start(params, req);
     let dest = project_destination(req, obstacles, params.destination_clearance);

@@ -49,6 +49,17 @@ fn key(f: f32) -> u32 {
 }
 
 impl AStar {
+    /// Room for `n` cells.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        for v in [&mut self.g] {
+            v.reserve(n.saturating_sub(v.len()));
+        }
+        for v in [&mut self.parent, &mut self.stamp, &mut self.closed] {
+            v.reserve(n.saturating_sub(v.len()));
+        }
+        self.heap.reserve((4 * n).saturating_sub(self.heap.len()));
+    }
+
     fn prepare(&mut self, n: usize) {
         if self.g.len() != n {
             self.g.clear();

@@ -56,10 +56,9 @@ pub(crate) fn escape(
     let backs_away = normal
         .intermediate
         .is_some_and(|p| (p - rater.start_pos).dot(dest - rater.start_pos) < 0.0);
-    // Held from call to call only in a real trap; a call without a free candidate in a
-    // crowd takes the global candidate for this call only.
+    // Only a real trap: without a free candidate in a crowd the search's choice stands.
     let strong = !route.reaches || route.length > DETOUR_RATIO * straight || backs_away;
-    if !global.active && !strong && free {
+    if !global.active && !strong {
         return Ok((normal, dest));
     }
     global.active = global.active || strong;

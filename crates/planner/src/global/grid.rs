@@ -18,7 +18,7 @@ pub(crate) const CLEARANCE_CAP: f32 = 0.3;
 /// A cell whose center is closer than this to an obstacle is blocked (m).
 pub(crate) const BLOCKED_CLEARANCE: f32 = 0.02;
 /// Most cells of a grid; a larger area gets larger cells.
-const MAX_CELLS: usize = 20_000;
+pub(crate) const MAX_CELLS: usize = 20_000;
 /// Around start and destination without a field border, the grid reaches this far (m).
 const UNBOUNDED_MARGIN: f64 = 3.0;
 /// An obstacle whose center moves more than this within [`REST_TIME`] is moving (m).
@@ -67,6 +67,12 @@ fn in_grid(req: &PlanRequest, e: &ObstacleEntry) -> bool {
 }
 
 impl Grid {
+    /// Room for `n` cells.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        self.clearance
+            .reserve(n.saturating_sub(self.clearance.len()));
+    }
+
     /// The cell containing `p`, clamped into the grid.
     pub(crate) fn cell_of(&self, p: DVec2) -> usize {
         let q = (p - self.origin) / self.cell;

@@ -57,6 +57,19 @@ pub(crate) struct Route {
 }
 
 impl GlobalPlanner {
+    /// Grows every buffer to the largest grid once (the first call), so that a robot that
+    /// needs the global path for the first time later allocates nothing.
+    pub(crate) fn reserve(&mut self) {
+        let n = grid::MAX_CELLS;
+        if self.points.capacity() >= n + 2 {
+            return;
+        }
+        self.grid.reserve(n);
+        self.astar.reserve(n);
+        self.points.reserve(n + 2);
+        self.waypoints.reserve(n + 2);
+    }
+
     /// Builds the clearance grid of this call's standing obstacles (then [`GlobalPlanner::search`]).
     pub(crate) fn build_grid(
         &mut self,
