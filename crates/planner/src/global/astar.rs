@@ -51,9 +51,7 @@ fn key(f: f32) -> u32 {
 impl AStar {
     /// Room for `n` cells.
     pub(crate) fn reserve(&mut self, n: usize) {
-        for v in [&mut self.g] {
-            v.reserve(n.saturating_sub(v.len()));
-        }
+        self.g.reserve(n.saturating_sub(self.g.len()));
         for v in [&mut self.parent, &mut self.stamp, &mut self.closed] {
             v.reserve(n.saturating_sub(v.len()));
         }
