@@ -20,6 +20,9 @@ enum What {
     /// Trajectory generation, sampling and composition on random requests (positions uniform
     /// in the 12 x 9 m field, start speed up to 3 m/s, vmax 3 m/s, amax 3 m/s^2).
     Traj(TrajArgs),
+    /// Planning calls of fixed workloads (`random`, `rows`, the scenario files) through the
+    /// team planner on the simulator, with the baseline planner in the same run.
+    Plan(crate::bench_plan::PlanArgs),
 }
 
 #[derive(clap::Args)]
@@ -41,6 +44,7 @@ struct TrajArgs {
 pub fn run(args: Args) -> Result<()> {
     match args.what {
         What::Traj(a) => traj(a),
+        What::Plan(a) => crate::bench_plan::run(a),
     }
 }
 

@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench;
+mod bench_plan;
 mod evaluate;
 mod output;
 mod rate;
@@ -27,7 +28,7 @@ struct Cli {
 enum Command {
     /// Generate trajectories: JSON lines in on stdin, JSON lines out on stdout.
     Traj(traj::Args),
-    /// Benchmarks (`sslplan bench traj`).
+    /// Benchmarks (`sslplan bench traj`, `sslplan bench plan`).
     Bench(bench::Args),
     /// The built-in simulator (`sslplan sim serve`: a network peer speaking the league's
     /// protocols).

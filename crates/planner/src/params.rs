@@ -135,6 +135,10 @@ pub struct PlannerParams {
     /// Destinations inside a defense area or outside the field border obstacle are moved
     /// this far beyond the border of the obstacle (m, ours). Default 0.01.
     pub destination_clearance: f64,
+    /// Collision stepping tests the circle obstacles several at a time, from samples
+    /// shared by the team's robots (ours; the same verdicts as one at a time). `false`: the
+    /// scalar loop, kept as the baseline of `sslplan bench plan`. Default true.
+    pub batched_stepping: bool,
 }
 
 impl Default for PlannerParams {
@@ -169,6 +173,7 @@ impl Default for PlannerParams {
             emergency_brake_speed: 1.0,
             max_trajectories_per_call: 3000,
             destination_clearance: 0.01,
+            batched_stepping: true,
         }
     }
 }
@@ -243,6 +248,15 @@ impl PlannerParams {
             });
         }
         Ok(())
+    }
+
+    /// These parameters with the fast paths off ([`Self::batched_stepping`]): the baseline
+    /// that `sslplan bench plan` measures in the same run, planning the same trajectories.
+    pub fn baseline(self) -> PlannerParams {
+        PlannerParams {
+            batched_stepping: false,
+            ..self
+        }
     }
 
     /// Number of intermediate destinations per call (default 60).

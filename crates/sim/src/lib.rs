@@ -3,6 +3,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod bounds;
 pub mod file;
 pub mod scenario;
