@@ -53,6 +53,11 @@ pub(crate) struct SampledObstacles {
     pub(crate) n_others: usize,
     /// `circles[k * n_circles + j]`: circle obstacle j at step k.
     pub(crate) circles: Vec<Circle>,
+    /// The same circles as separate coordinate arrays, `cx[k * n_circles + j]` (the layout
+    /// that collision stepping tests several circles at a time from).
+    pub(crate) cx: Vec<f64>,
+    pub(crate) cy: Vec<f64>,
+    pub(crate) r2: Vec<f64>,
     pub(crate) circle_kind: Vec<ObstacleKind>,
     /// `circle_box[w * n_circles + j]`: its bounding box over the steps of window w (and the
     /// step before, which the swept check of the window's first step reaches back to).
@@ -143,18 +148,38 @@ impl SampledObstacles {
         self.circle_box
             .resize(n_windows * self.n_circles, Aabb::EMPTY);
         self.others.resize(n_steps * self.n_others, Shape::Empty);
+        // The team's samples when it took them, else every obstacle asked here.
+        let shared = if params.batched_stepping {
+            obstacles.step_samples(params.collision_step, n_steps)
+        } else {
+            None
+        };
+        let n_all = obstacles.len();
+        let dt = params.collision_step;
         let (mut circle, mut other) = (0usize, 0usize);
-        for e in obstacles.entries().iter().filter(|e| counts_for(req, e)) {
+        let counted = obstacles.entries().iter().enumerate();
+        for (idx, e) in counted.filter(|(_, e)| counts_for(req, e)) {
+            let shape_at = |k: usize| match shared {
+                Some(sh) => sh[k * n_all + idx],
+                None => e.shape_at(k as f64 * dt),
+            };
             if is_circle(e) {
-                self.sample_circle(params, e, circle);
+                self.sample_circle(shape_at, circle);
                 circle += 1;
             } else {
                 for k in 0..n_steps {
-                    let t = k as f64 * params.collision_step;
-                    self.others[k * self.n_others + other] = e.shape_at(t);
+                    self.others[k * self.n_others + other] = shape_at(k);
                 }
                 other += 1;
             }
+        }
+        self.cx.clear();
+        self.cy.clear();
+        self.r2.clear();
+        for c in &self.circles {
+            self.cx.push(c.center.x);
+            self.cy.push(c.center.y);
+            self.r2.push(c.radius_sq);
         }
         self.box_min_x.clear();
         self.box_min_y.clear();
@@ -169,12 +194,12 @@ impl SampledObstacles {
         Ok(())
     }
 
-    /// Circle obstacle number `j` at every step, and its box per window.
-    fn sample_circle(&mut self, params: &PlannerParams, e: &ObstacleEntry, j: usize) {
+    /// Circle obstacle number `j` at every step (`shape_at(k)`: its shape at step k), and
+    /// its box per window.
+    fn sample_circle(&mut self, shape_at: impl Fn(usize) -> Shape, j: usize) {
         let nc = self.n_circles;
         for k in 0..self.n_steps {
-            let t = k as f64 * params.collision_step;
-            let (center, radius) = match e.shape_at(t) {
+            let (center, radius) = match shape_at(k) {
                 Shape::Circle { center, radius } => (center, radius),
                 _ => (DVec2::ZERO, 0.0),
             };

@@ -112,6 +112,34 @@ pub(crate) fn collision_at_step(
         return None;
     }
     let near = track.circles_near(s, w);
+    let hit = if params.batched_stepping {
+        first_circle_hit(s, k, near, prev, p, swept)
+    } else {
+        first_circle_hit_scalar(s, k, near, prev, p, swept)
+    };
+    if let Some(i) = hit {
+        counters.collision_checks += i as u32 + 1;
+        return Some(s.circle_kind[near[i] as usize]);
+    }
+    counters.collision_checks += near.len() as u32;
+    None
+}
+
+/// Circles tested together by [`first_circle_hit`].
+const LANES: usize = 4;
+
+/// The first of the `near` circles (index into `near`) that the robot hits at step `k`
+/// (from `prev` to `p` when `swept`, else at `p`), one circle at a time (the baseline).
+#[inline(always)]
+fn first_circle_hit_scalar(
+    s: &SampledObstacles,
+    k: usize,
+    near: &[u16],
+    prev: DVec2,
+    p: DVec2,
+    swept: bool,
+) -> Option<usize> {
+    let nc = s.n_circles;
     let row = &s.circles[k * nc..(k + 1) * nc];
     if swept {
         let row_prev = &s.circles[(k - 1) * nc..k * nc];
@@ -121,21 +149,74 @@ pub(crate) fn collision_at_step(
             let b = p - c.center;
             let a = prev - row_prev[j as usize].center;
             if segment_meets_circle(a, b - a, c.radius_sq) {
-                counters.collision_checks += i as u32 + 1;
-                return Some(s.circle_kind[j as usize]);
+                return Some(i);
             }
         }
     } else {
         for (i, &j) in near.iter().enumerate() {
             let c = row[j as usize];
             if (p - c.center).length_squared() < c.radius_sq {
-                counters.collision_checks += i as u32 + 1;
-                return Some(s.circle_kind[j as usize]);
+                return Some(i);
             }
         }
     }
-    counters.collision_checks += near.len() as u32;
     None
+}
+
+/// [`first_circle_hit_scalar`] with [`LANES`] circles tested at a time, branch-free, from
+/// the coordinate arrays: the same arithmetic, so the same verdict bit for bit.
+#[inline(always)]
+fn first_circle_hit(
+    s: &SampledObstacles,
+    k: usize,
+    near: &[u16],
+    prev: DVec2,
+    p: DVec2,
+    swept: bool,
+) -> Option<usize> {
+    let nc = s.n_circles;
+    let (cx, cy, r2) = (
+        &s.cx[k * nc..(k + 1) * nc],
+        &s.cy[k * nc..(k + 1) * nc],
+        &s.r2[k * nc..(k + 1) * nc],
+    );
+    // The previous step's centres (the current ones for the point check: then unused).
+    let kp = if swept { k - 1 } else { k };
+    let (px, py) = (&s.cx[kp * nc..(kp + 1) * nc], &s.cy[kp * nc..(kp + 1) * nc]);
+    let lane = |j: usize| {
+        let b = DVec2::new(p.x - cx[j], p.y - cy[j]);
+        if swept {
+            let a = DVec2::new(prev.x - px[j], prev.y - py[j]);
+            segment_meets_circle_lane(a, b - a, r2[j])
+        } else {
+            b.length_squared() < r2[j]
+        }
+    };
+    let mut chunks = near.chunks_exact(LANES);
+    let mut base = 0;
+    for c in &mut chunks {
+        let hits: [bool; LANES] = core::array::from_fn(|l| lane(c[l] as usize));
+        if hits.iter().any(|&h| h) {
+            return hits.iter().position(|&h| h).map(|l| base + l);
+        }
+        base += LANES;
+    }
+    let rest = chunks.remainder();
+    rest.iter()
+        .position(|&j| lane(j as usize))
+        .map(|l| base + l)
+}
+
+/// [`segment_meets_circle`] without branches (both tests computed, then combined), for
+/// several circles at a time; the same verdict.
+#[inline(always)]
+fn segment_meets_circle_lane(a: DVec2, d: DVec2, radius_sq: f64) -> bool {
+    let dd = d.length_squared();
+    let mid = a + 0.5 * d;
+    let far = mid.length_squared() >= 2.0 * (radius_sq + 0.25 * dd);
+    let u = (-a.dot(d) / dd).clamp(0.0, 1.0);
+    let u = if dd > 0.0 { u } else { 0.0 };
+    !far & ((a + d * u).length_squared() < radius_sq)
 }
 
 /// Whether the segment from `a` along `d` comes strictly closer than `sqrt(radius_sq)` to
@@ -282,4 +363,36 @@ pub(crate) fn obstacle_moving(
         }
     }
     moving
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The branch-free lane test gives the scalar test's verdict, and both agree with
+        /// the distance of the segment computed here by dense sampling (away from the
+        /// boundary, where sampling cannot decide).
+        #[test]
+        fn lane_test_is_the_scalar_test(
+            ax in -3.0f64..3.0, ay in -3.0f64..3.0,
+            dx in -1.0f64..1.0, dy in -1.0f64..1.0,
+            r in 0.0f64..1.5, zero in proptest::bool::weighted(0.1),
+        ) {
+            let a = DVec2::new(ax, ay);
+            let d = if zero { DVec2::ZERO } else { DVec2::new(dx, dy) };
+            let r2 = r * r;
+            let lane = segment_meets_circle_lane(a, d, r2);
+            prop_assert_eq!(lane, segment_meets_circle(a, d, r2));
+            let dist = (0..=2000)
+                .map(|i| (a + d * (i as f64 / 2000.0)).length())
+                .fold(f64::INFINITY, f64::min);
+            if dist < r - 1e-3 {
+                prop_assert!(lane);
+            } else if dist > r + 1e-3 {
+                prop_assert!(!lane);
+            }
+        }
+    }
 }

@@ -88,6 +88,17 @@ impl ObstacleEntry {
 #[derive(Debug, Default)]
 pub struct ObstacleSet {
     items: Vec<ObstacleEntry>,
+    steps: StepSamples,
+}
+
+/// Every obstacle of the set at the collision steps `t = k dt`, `k < n_steps`:
+/// `shapes[k * len + e]`, sampled once for all the planners of a team ([`ObstacleSet::sample_steps`]).
+/// `n_steps == 0`: none (any change of the set forgets them).
+#[derive(Debug, Default)]
+struct StepSamples {
+    dt: f64,
+    n_steps: usize,
+    shapes: Vec<Shape>,
 }
 
 impl ObstacleSet {
@@ -100,21 +111,25 @@ impl ObstacleSet {
     pub fn with_capacity(n: usize) -> Self {
         ObstacleSet {
             items: Vec::with_capacity(n),
+            steps: StepSamples::default(),
         }
     }
 
     /// Adds an obstacle (built-in ones without allocation once capacity is there).
     pub fn push(&mut self, o: impl Obstacle + 'static) {
+        self.steps.n_steps = 0;
         self.items.push(o.into_entry());
     }
 
     /// Adds an already boxed obstacle.
     pub fn push_boxed(&mut self, o: Box<dyn Obstacle>) {
+        self.steps.n_steps = 0;
         self.items.push(ObstacleEntry::Custom(o));
     }
 
     /// Removes all obstacles, keeping the capacity.
     pub fn clear(&mut self) {
+        self.steps.n_steps = 0;
         self.items.clear();
     }
 
@@ -136,6 +151,39 @@ impl ObstacleSet {
     /// The obstacles.
     pub fn iter(&self) -> impl Iterator<Item = &dyn Obstacle> {
         self.items.iter().map(|e| e.as_obstacle())
+    }
+
+    /// Samples every obstacle once at the collision steps of `params` (`t = 0, dt, ...` up
+    /// to the lookahead), for all the planners that then plan against this set with
+    /// [`PlannerParams::batched_stepping`]: they read these samples instead of asking
+    /// every obstacle again (the same shapes). Invalid parameters: nothing is sampled.
+    /// Any change of the set forgets the samples. Allocates only to grow.
+    ///
+    /// [`PlannerParams::batched_stepping`]: crate::PlannerParams::batched_stepping
+    pub fn sample_steps(&mut self, params: &crate::PlannerParams) {
+        self.steps.n_steps = 0;
+        if params.validate().is_err() {
+            return;
+        }
+        let n_steps = crate::obstacle_samples::SampledObstacles::steps_of(params);
+        let n = self.items.len();
+        self.steps.shapes.clear();
+        self.steps.shapes.resize(n_steps * n, Shape::Empty);
+        for k in 0..n_steps {
+            let t = k as f64 * params.collision_step;
+            for (e, item) in self.items.iter().enumerate() {
+                self.steps.shapes[k * n + e] = item.shape_at(t);
+            }
+        }
+        self.steps.dt = params.collision_step;
+        self.steps.n_steps = n_steps;
+    }
+
+    /// The samples of [`Self::sample_steps`], if they were taken at step `dt` (s) for
+    /// `n_steps` steps: `shapes[k * len + e]`.
+    pub(crate) fn step_samples(&self, dt: f64, n_steps: usize) -> Option<&[Shape]> {
+        let s = &self.steps;
+        (s.n_steps == n_steps && n_steps > 0 && s.dt == dt).then_some(&s.shapes[..])
     }
 
     /// Whether `point` (m) collides with any obstacle at `t` (s).

@@ -238,8 +238,9 @@ impl TeamPlanner {
             &self.roles,
             &mut self.obstacles,
         );
+        let shared_cpu_ms = self.sample_shared();
         self.run_jobs();
-        self.collect_results(snapshot, requests);
+        self.collect_results(snapshot, requests, shared_cpu_ms);
         &self.results
     }
 
@@ -322,6 +323,22 @@ impl TeamPlanner {
         }
     }
 
+    /// Step 2b: with several jobs, the obstacles sampled once at the collision steps for all
+    /// of them ([`ObstacleSet::sample_steps`]); returns each job's share of the thread CPU
+    /// time it took (ms), counted in every plan's `cpu_ms`.
+    fn sample_shared(&mut self) -> f64 {
+        let jobs = self.slots.iter().filter(|s| s.job.is_some()).count();
+        if jobs < 2 || !self.model.planner.batched_stepping {
+            return 0.0;
+        }
+        let cpu = thread_cpu_time();
+        self.obstacles.sample_steps(&self.model.planner);
+        match (cpu, thread_cpu_time()) {
+            (Some(a), Some(b)) => (b - a) * 1e3 / jobs as f64,
+            _ => 0.0,
+        }
+    }
+
     /// Step 3: every job planned against the shared obstacles, in parallel.
     fn run_jobs(&mut self) {
         let obstacles = &self.obstacles;
@@ -340,14 +357,20 @@ impl TeamPlanner {
     }
 
     /// Step 4: the results in request order; each plan becomes what its robot drives.
-    fn collect_results(&mut self, snapshot: &WorldSnapshot, requests: &[MoveRequest]) {
+    fn collect_results(
+        &mut self,
+        snapshot: &WorldSnapshot,
+        requests: &[MoveRequest],
+        shared_cpu_ms: f64,
+    ) {
         for (index, r) in requests.iter().enumerate() {
             let slot = self.slots.iter_mut().find(|s| s.id == r.id);
             let out = match slot {
                 None => RobotPlan::failed(r.id, TeamPlanError::NotSeen { id: r.id }),
                 Some(s) => match &mut s.job {
                     Some(job) if job.index == index => {
-                        let out = job.out.take().expect("every job was planned");
+                        let mut out = job.out.take().expect("every job was planned");
+                        out.cpu_ms += shared_cpu_ms;
                         if let Ok(p) = &out.result {
                             s.driving = Some((p.trajectory, Along::StartedAt(snapshot.time)));
                         }
