@@ -152,8 +152,12 @@ fn seam_run(
 ) -> (Vec<Settle>, u64) {
     let mut cfg = PeerSimConfig::new(Division::DivisionA);
     cfg.robots_per_team = 6;
-    cfg.noise_pos = 0.0;
-    cfg.noise_angle = 0.0;
+    // Truth without noise: the test's own two cameras film it.
+    cfg.realism = sslplan_sim::realism::Realism {
+        cameras: 4,
+        camera_overlap_m: 0.2,
+        ..sslplan_sim::realism::Realism::IDEAL
+    };
     let mut sim = PeerSim::new(cfg);
     let field = *sim.field();
     let mut cams = TwoCameras::new(offset, phase, 7);

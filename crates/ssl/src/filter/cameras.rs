@@ -110,7 +110,9 @@ impl CameraBiases {
                 continue;
             };
             let dt = t - tk;
-            if !(dt.abs() <= PAIR_WINDOW) {
+            // Also skips a NaN time difference.
+            let paired = dt.abs() <= PAIR_WINDOW;
+            if !paired {
                 continue;
             }
             // The other camera's reading brought to t and into the reference's frame.
