@@ -321,25 +321,37 @@ impl World {
 
 /// Constant velocity, reflected at the field lines (position and velocity).
 fn bounce(r: &mut SimRobot, play: sslplan_world::Rect, dt: f64) {
-    if r.vel == DVec2::ZERO {
-        return;
+    (r.pos, r.vel) = bounce_step(r.pos, r.vel, play, dt);
+}
+
+/// One step `dt` (s) of a robot at constant velocity `vel` (m/s) from `pos` (m), reflected
+/// at the edges of `play` (position and velocity mirrored), then kept inside it. The one
+/// motion of robots without a planner, for both ways robots execute.
+pub(crate) fn bounce_step(
+    pos: DVec2,
+    vel: DVec2,
+    play: sslplan_world::Rect,
+    dt: f64,
+) -> (DVec2, DVec2) {
+    if vel == DVec2::ZERO {
+        return (pos, vel);
     }
-    r.pos += r.vel * dt;
-    if r.pos.x < play.min.x {
-        r.pos.x = 2.0 * play.min.x - r.pos.x;
-        r.vel.x = r.vel.x.abs();
-    } else if r.pos.x > play.max.x {
-        r.pos.x = 2.0 * play.max.x - r.pos.x;
-        r.vel.x = -r.vel.x.abs();
+    let (mut pos, mut vel) = (pos + vel * dt, vel);
+    if pos.x < play.min.x {
+        pos.x = 2.0 * play.min.x - pos.x;
+        vel.x = vel.x.abs();
+    } else if pos.x > play.max.x {
+        pos.x = 2.0 * play.max.x - pos.x;
+        vel.x = -vel.x.abs();
     }
-    if r.pos.y < play.min.y {
-        r.pos.y = 2.0 * play.min.y - r.pos.y;
-        r.vel.y = r.vel.y.abs();
-    } else if r.pos.y > play.max.y {
-        r.pos.y = 2.0 * play.max.y - r.pos.y;
-        r.vel.y = -r.vel.y.abs();
+    if pos.y < play.min.y {
+        pos.y = 2.0 * play.min.y - pos.y;
+        vel.y = vel.y.abs();
+    } else if pos.y > play.max.y {
+        pos.y = 2.0 * play.max.y - pos.y;
+        vel.y = -vel.y.abs();
     }
-    r.pos = r.pos.clamp(play.min, play.max);
+    (pos.clamp(play.min, play.max), vel)
 }
 
 #[cfg(test)]

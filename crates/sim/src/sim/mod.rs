@@ -386,26 +386,7 @@ impl Sim {
         // 3. Robots without a planner.
         let play = self.scenario.field.playing_area().grown(-ROBOT_RADIUS);
         for b in self.bodies.iter_mut().filter(|b| !b.planned) {
-            if b.vel == DVec2::ZERO {
-                continue;
-            }
-            b.pos += b.vel * dt;
-            // Bounce off the field lines (reflect position and velocity).
-            if b.pos.x < play.min.x {
-                b.pos.x = 2.0 * play.min.x - b.pos.x;
-                b.vel.x = b.vel.x.abs();
-            } else if b.pos.x > play.max.x {
-                b.pos.x = 2.0 * play.max.x - b.pos.x;
-                b.vel.x = -b.vel.x.abs();
-            }
-            if b.pos.y < play.min.y {
-                b.pos.y = 2.0 * play.min.y - b.pos.y;
-                b.vel.y = b.vel.y.abs();
-            } else if b.pos.y > play.max.y {
-                b.pos.y = 2.0 * play.max.y - b.pos.y;
-                b.vel.y = -b.vel.y.abs();
-            }
-            b.pos = b.pos.clamp(play.min, play.max);
+            (b.pos, b.vel) = crate::world::bounce_step(b.pos, b.vel, play, dt);
         }
         // 4. The ball; it stops at the boundary wall.
         if let Some((traj, t)) = &mut self.ball {
