@@ -310,7 +310,8 @@ class TeamModel:
     ``reset_velocity_threshold``, ``emergency_brake_speed`` (m/s), ``num_angles``,
     ``num_distances``, ``max_trajectories_per_call``, ``random_seed`` (int), ``sampling``
     (``"systematic"`` or ``"random"``), ``swept_collision_check``,
-    ``direct_continuation_grace``, ``committed_moving_obstacles`` (bool).
+    ``direct_continuation_grace``, ``committed_moving_obstacles``, ``batched_stepping``
+    (bool).
 
     Each field reads back as an attribute (``m.border_margin``; a nested struct as a fresh
     dict, ``m.planner["collision_lookahead"]``); ``repr`` is the Rust value. The model is
