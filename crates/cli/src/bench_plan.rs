@@ -3,12 +3,12 @@
 //! baseline planner and once with the default one, back to back, so that the figures are
 //! ratios measured on the same machine at the same moment.
 
-use anyhow::{ensure, Context, Result};
+use anyhow::{ensure, Result};
 use serde::Serialize;
-use sslplan_sim::bench::{replay, same_outcome, CallFigures};
+use sslplan_sim::bench::{replay, same_outcome, scenario_files, CallFigures};
 use sslplan_sim::scenario::Scenario;
-use sslplan_sim::{RunResult, ScenarioFile};
-use std::path::{Path, PathBuf};
+use sslplan_sim::RunResult;
+use std::path::PathBuf;
 
 /// Arguments of `sslplan bench plan`.
 #[derive(clap::Args)]
@@ -69,28 +69,6 @@ fn report(name: &str, results: &[[RunResult; 2]]) -> WorkloadReport {
             .filter(|r| same_outcome(&r[0], &r[1]))
             .count(),
     }
-}
-
-/// The scenario files of `dir`, sorted by name.
-fn scenario_files(dir: &Path) -> Result<Vec<(String, Scenario)>> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read the scenario directory {}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|p| {
-            let name = p
-                .file_stem()
-                .map_or(String::new(), |s| s.to_string_lossy().into());
-            let s = ScenarioFile::load(&p)?;
-            s.validate()
-                .map_err(|e| anyhow::anyhow!("scenario {}: {e}", p.display()))?;
-            Ok((name, s))
-        })
-        .collect()
 }
 
 pub fn run(a: PlanArgs) -> Result<()> {

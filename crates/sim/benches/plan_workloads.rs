@@ -7,25 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sslplan_sim::bench::{random, rows, run_with, variants};
-use sslplan_sim::{Scenario, ScenarioFile};
 use std::hint::black_box;
-
-fn scenario_files() -> Vec<(String, Scenario)> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .expect("the scenarios directory")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|p| {
-            let name = p.file_stem().expect("a file name").to_string_lossy().into();
-            (name, ScenarioFile::load(&p).expect("a valid scenario file"))
-        })
-        .collect()
-}
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("plan_workloads");
@@ -39,7 +21,10 @@ fn bench(c: &mut Criterion) {
         ("random_4_runs".to_string(), random4),
         ("rows_1s".into(), rows1),
     ];
-    workloads.extend(scenario_files().into_iter().map(|(n, s)| (n, vec![s])));
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+    let files =
+        sslplan_sim::bench::scenario_files(std::path::Path::new(dir)).expect("the scenario files");
+    workloads.extend(files.into_iter().map(|(n, s)| (n, vec![s])));
     for (name, scenarios) in &workloads {
         for (variant, team) in variants() {
             g.bench_function(format!("{name}/{variant}"), |b| {

@@ -5,11 +5,13 @@
 //!
 //! [`PlannerParams::baseline`]: sslplan_planner::PlannerParams::baseline
 
-use crate::scenario::{self, Scenario};
+use crate::scenario::{self, Scenario, ScenarioError};
+use crate::{FileError, ScenarioFile};
 use crate::{RunResult, Sim, SimConfig};
 use rayon::prelude::*;
 use serde::Serialize;
 use sslplan_planner::TeamModel;
+use std::path::{Path, PathBuf};
 
 /// The `random` workload: the first `runs` crowded constellations.
 pub fn random(runs: usize) -> Vec<Scenario> {
@@ -113,4 +115,56 @@ pub fn replay(
             .map(|s| vs.map(|(_, team)| run_with(s, team)))
             .collect()
     }))
+}
+
+/// Why the scenario files of the benchmark could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum WorkloadError {
+    /// The directory could not be listed.
+    #[error("cannot read the scenario directory {dir}: {source}")]
+    Dir {
+        /// The directory.
+        dir: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A file could not be loaded.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A file loaded but its scenario is invalid.
+    #[error("scenario {path}: {source}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: ScenarioError,
+    },
+}
+
+/// The scenario-file workload: every `*.json` of `dir`, sorted by name, as (file stem,
+/// checked scenario).
+pub fn scenario_files(dir: &Path) -> Result<Vec<(String, Scenario)>, WorkloadError> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|source| WorkloadError::Dir {
+            dir: dir.display().to_string(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|p| {
+            let name = p
+                .file_stem()
+                .map_or(String::new(), |s| s.to_string_lossy().into());
+            let s = ScenarioFile::load(&p)?;
+            s.validate().map_err(|source| WorkloadError::Invalid {
+                path: p.display().to_string(),
+                source,
+            })?;
+            Ok((name, s))
+        })
+        .collect()
 }
