@@ -280,11 +280,29 @@ fn segments_closer_than(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2, radius: f64)
     radius > 0.0 && d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
+/// Slack of the bounding-box reject in [`segment_meets_rounded_rect`] (m): far above the
+/// rounding of the exact test (about 1e-15 m on the field), so a rejected segment is one
+/// the exact test rejects too.
+const BOX_REJECT_SLACK: f64 = 1e-9;
+
 /// Whether the segment from `a` to `b` meets the rectangle grown by `margin` with rounded
 /// corners (the points closer than `margin` to `rect` or in it): it meets the rectangle
 /// grown in x only, the one grown in y only, or a disc of radius `margin` at a corner.
+/// A segment whose bounding box lies apart from the rectangle grown by `margin` (plus
+/// [`BOX_REJECT_SLACK`]) misses it without the exact test (most steps: the defense areas
+/// are far from most robots).
 #[inline]
 fn segment_meets_rounded_rect(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
+    let grow = DVec2::splat(margin + BOX_REJECT_SLACK);
+    if a.max(b).cmplt(rect.min - grow).any() || a.min(b).cmpgt(rect.max + grow).any() {
+        return false;
+    }
+    segment_meets_rounded_rect_exact(a, b, rect, margin)
+}
+
+/// The exact test of [`segment_meets_rounded_rect`], without the bounding-box reject.
+#[inline]
+fn segment_meets_rounded_rect_exact(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
     let grow_x = DVec2::new(margin, 0.0);
     let grow_y = DVec2::new(0.0, margin);
     if segment_meets_box(a, b, rect.min - grow_x, rect.max + grow_x)
@@ -392,6 +410,43 @@ mod tests {
                 prop_assert!(lane);
             } else if dist > r + 1e-3 {
                 prop_assert!(!lane);
+            }
+        }
+
+        /// The bounding-box reject keeps the exact test's verdict, also for segments that
+        /// end within a hair of the grown rectangle, and both agree with the distance to
+        /// the rectangle computed here by dense sampling of the segment (away from the
+        /// boundary).
+        #[test]
+        fn box_reject_keeps_the_exact_verdict(
+            ax in -3.0f64..3.0, ay in -3.0f64..3.0,
+            dx in -1.5f64..1.5, dy in -1.5f64..1.5,
+            margin in 0.0f64..0.5, touch in 0usize..5, hair in -1e-12f64..1e-12,
+        ) {
+            let rect = Rect { min: DVec2::new(-1.0, -0.5), max: DVec2::new(1.2, 0.7) };
+            let a = DVec2::new(ax, ay);
+            // Some segments end exactly on (or a hair off) a side of the grown rectangle.
+            let mut b = a + DVec2::new(dx, dy);
+            match touch {
+                1 => b.x = rect.min.x - margin + hair,
+                2 => b.x = rect.max.x + margin + hair,
+                3 => b.y = rect.min.y - margin + hair,
+                4 => b.y = rect.max.y + margin + hair,
+                _ => {}
+            }
+            let fast = segment_meets_rounded_rect(a, b, rect, margin);
+            prop_assert_eq!(fast, segment_meets_rounded_rect_exact(a, b, rect, margin));
+            let dist = (0..=4000)
+                .map(|i| {
+                    let p = a + (b - a) * (i as f64 / 4000.0);
+                    let q = p.clamp(rect.min, rect.max);
+                    (p - q).length()
+                })
+                .fold(f64::INFINITY, f64::min);
+            if dist < margin - 2e-3 {
+                prop_assert!(fast);
+            } else if dist > margin + 2e-3 {
+                prop_assert!(!fast);
             }
         }
     }
