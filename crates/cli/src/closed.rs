@@ -24,6 +24,7 @@ pub fn run(args: &Args, prepared: &Prepared) -> Result<()> {
     );
     let realism_name = args.realism.clone().unwrap_or_else(|| "ideal".into());
     let realism = Realism::load(&realism_name)?;
+    let latency = args.latency.latency()?;
     let json_file = match &args.json {
         Some(p) => Some(OutputFile::create(p, "--json file")?),
         None => None,
@@ -51,7 +52,12 @@ pub fn run(args: &Args, prepared: &Prepared) -> Result<()> {
             .into_par_iter()
             .map(|r| {
                 let seed = prepared.seed.wrapping_add(r as u64);
-                let out = run_closed(&prepared.scenario(r), &prepared.config, realism, seed);
+                let out = run_closed(
+                    &prepared.scenario(r),
+                    &prepared.config,
+                    (realism, latency),
+                    seed,
+                );
                 bar.inc(1);
                 out
             })
@@ -63,7 +69,7 @@ pub fn run(args: &Args, prepared: &Prepared) -> Result<()> {
         prepared.threads,
         &runs,
         start.elapsed().as_secs_f64(),
-        (&realism_name, realism),
+        (&realism_name, realism, latency),
     );
     if let Some(f) = json_file {
         let text = serde_json::to_string_pretty(&summary)? + "\n";
@@ -76,8 +82,11 @@ pub fn run(args: &Args, prepared: &Prepared) -> Result<()> {
 /// The ideal loop's table and the closed loop's own figures.
 fn closed_table(s: &ClosedSummary) -> String {
     let mut out = format!(
-        "closed loop, realism {}: the control stack of `sslplan run` on the simulator\n",
-        s.realism_name
+        "closed loop, realism {}, latency {} ms vision + {} ms command: the control stack of \
+         `sslplan run` on the simulator\n",
+        s.realism_name,
+        s.latency_s.vision * 1000.0,
+        s.latency_s.command * 1000.0
     );
     out.push_str(&table(&s.summary));
     let mm = |v: f64| format!("{:.1}", v * 1000.0);

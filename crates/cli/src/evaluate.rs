@@ -100,6 +100,9 @@ pub struct Args {
     /// JSON file (see the README); default `ideal`.
     #[arg(long)]
     pub realism: Option<String>,
+    /// The closed loop's latency calibration, as `run`'s.
+    #[command(flatten)]
+    pub latency: crate::run::LatencyArgs,
 }
 
 /// Which loop `evaluate` runs.
@@ -388,6 +391,10 @@ pub fn run(args: Args) -> Result<()> {
     anyhow::ensure!(
         args.realism.is_none(),
         "--realism applies to the closed loop: add --loop closed"
+    );
+    anyhow::ensure!(
+        args.latency.is_default(),
+        "--vision-delay and --command-delay apply to the closed loop: add --loop closed"
     );
     let (name, runs) = (prepared.name.clone(), prepared.runs);
     // Every output is checked (and created) before any run starts.

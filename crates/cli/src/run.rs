@@ -4,7 +4,9 @@ use anyhow::{Context, Result};
 use clap::{Args as ClapArgs, ValueEnum};
 use sslplan_ssl::control::parse_targets;
 use sslplan_ssl::net;
-use sslplan_ssl::runner::{self, default_port, Protocol, Report, RunConfig, Status, Targets};
+use sslplan_ssl::runner::{
+    self, default_port, Latency, Protocol, Report, RunConfig, Status, Targets,
+};
 use sslplan_world::Team;
 use std::io::Write;
 use std::net::Ipv4Addr;
@@ -24,6 +26,39 @@ enum ProtocolArg {
     SslSim,
     /// grSim's legacy command packets (port 20011).
     Grsim,
+}
+
+/// The live loop's latency calibration (README, "Latency"), shared by `run` and
+/// `evaluate --loop closed`.
+#[derive(ClapArgs, Debug, Clone, Copy)]
+pub struct LatencyArgs {
+    /// Vision latency (s): from a frame's capture to its arrival here. The filter places
+    /// every frame this long before its arrival, whatever the camera's clock.
+    #[arg(long, default_value_t = Latency::default().vision)]
+    pub vision_delay: f64,
+    /// Command latency (s): from sending a command to the robot driving it. Plans start
+    /// from the world predicted this far ahead (our robots by the commands sent).
+    #[arg(long, default_value_t = Latency::default().command)]
+    pub command_delay: f64,
+}
+
+impl LatencyArgs {
+    /// The checked latency.
+    pub fn latency(&self) -> Result<Latency> {
+        let l = Latency {
+            vision: self.vision_delay,
+            command: self.command_delay,
+        };
+        l.validate()
+            .map_err(|e| anyhow::anyhow!("--vision-delay / --command-delay: {e}"))?;
+        Ok(l)
+    }
+
+    /// Whether both are their defaults.
+    pub fn is_default(&self) -> bool {
+        let d = Latency::default();
+        self.vision_delay == d.vision && self.command_delay == d.command
+    }
 }
 
 /// Options of `run`.
@@ -81,6 +116,9 @@ pub struct Args {
     /// loop never waits for the page.
     #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
     view: Option<std::net::SocketAddr>,
+    /// Latency calibration.
+    #[command(flatten)]
+    latency: LatencyArgs,
 }
 
 /// The live status line.
@@ -132,6 +170,7 @@ pub fn run(a: Args) -> Result<()> {
     cfg.require_vision = a.require_vision;
     cfg.sim = net::resolve(&a.sim, default_port(team, protocol))?;
     cfg.period = a.period;
+    a.latency.latency()?.apply(&mut cfg);
     if let Some(d) = a.duration {
         anyhow::ensure!(
             d.is_finite() && d >= 0.0,

@@ -14,7 +14,7 @@
 use crate::control::Target;
 use crate::live::Live;
 use crate::peer_sim::{frame_packet, geometry_packet, vel_command};
-use crate::runner::{RunConfig, Targets};
+use crate::runner::{Latency, RunConfig, Targets};
 use glam::DVec2;
 use prost::Message;
 use rand::SeedableRng;
@@ -75,7 +75,12 @@ struct Driven {
 }
 
 /// One team's loop as `sslplan run` would run it for the scenario's robots of `side`.
-fn team_loop(s: &Scenario, config: &SimConfig, realism: &Realism, side: Side) -> Option<Live> {
+fn team_loop(
+    s: &Scenario,
+    config: &SimConfig,
+    (realism, latency): (&Realism, Latency),
+    side: Side,
+) -> Option<Live> {
     let mut targets = BTreeMap::new();
     let mut limits = None;
     for r in s.robots.iter().filter(|r| r.side == side) {
@@ -100,6 +105,7 @@ fn team_loop(s: &Scenario, config: &SimConfig, realism: &Realism, side: Side) ->
     team.limits = limits?;
     cfg.control.team = team;
     cfg.control.parallel = false;
+    latency.apply(&mut cfg);
     Some(Live::new(&cfg))
 }
 
@@ -132,11 +138,13 @@ fn world_of(s: &Scenario, config: &SimConfig, realism: &Realism) -> World {
     w
 }
 
-/// Runs `scenario` in the closed loop under `realism`; noise and losses from `seed`.
+/// Runs `scenario` in the closed loop under `realism`, each team's loop calibrated for
+/// `latency` (as `run` is; the loop is not told the profile's delays); noise and losses from
+/// `seed`.
 pub fn run_closed(
     scenario: &Scenario,
     config: &SimConfig,
-    realism: Realism,
+    (realism, latency): (Realism, Latency),
     seed: u64,
 ) -> ClosedRun {
     let mut world = world_of(scenario, config, &realism);
@@ -144,7 +152,7 @@ pub fn run_closed(
     let mut loss = ChaCha8Rng::seed_from_u64(seed ^ 0x10_55);
     let mut lives: Vec<Live> = [Side::Own, Side::Opponent]
         .into_iter()
-        .filter_map(|side| team_loop(scenario, config, &realism, side))
+        .filter_map(|side| team_loop(scenario, config, (&realism, latency), side))
         .collect();
     let mut driven: Vec<Driven> = scenario
         .robots
@@ -273,7 +281,9 @@ fn control_cycle(
         }
         world.command(team, c.id, vel_command(&m));
     }
-    let filtered = live.world();
+    let filtered = live.filtered();
+    // The plans start when the cycle's commands take effect.
+    let t_plan = live.world().time;
     let calls = &mut out.result.calls;
     for plan in live.controller().team_planner().last_plans() {
         let Some(d) = driven
@@ -285,7 +295,7 @@ fn control_cycle(
         let truth = world.robots[d.body].pos;
         if let Some((t0, traj)) = &d.plan {
             out.tracking_m
-                .push((traj.position(now - t0) - truth).length());
+                .push((traj.position((now - t0).max(0.0)) - truth).length());
         }
         if let Some(f) = filtered.robot(team, d.id) {
             out.filter_m.push((f.pos - truth).length());
@@ -308,7 +318,7 @@ fn control_cycle(
                     d.switches += 1;
                 }
                 d.intermediate = Some(r.intermediate_destination);
-                d.plan = Some((now, r.trajectory));
+                d.plan = Some((t_plan, r.trajectory));
             }
             Err(_) => {
                 calls.trajectories.push(0);

@@ -127,6 +127,12 @@ pub struct ControlParams {
     /// A settled robot measured further than this (m) from its hold position is planned from
     /// the measurement again.
     pub settle_release: f64,
+    /// Command latency (s): from sending a command to the robot driving it (radio, the
+    /// robot's own velocity loop). The team planner's snapshot is predicted to `now` plus
+    /// this, our robots by the commands already sent ([`predict`]), the others at constant
+    /// velocity. Calibrate with [`crate::filter::FilterParams::vision_delay`] (README,
+    /// "Latency"); default 20 ms, the response lag of the `realistic` profile.
+    pub command_delay: f64,
 }
 
 impl Default for ControlParams {
@@ -145,6 +151,7 @@ impl Default for ControlParams {
             settle_distance: 0.03,
             settle_deadband: 0.003,
             settle_release: 0.1,
+            command_delay: 0.02,
         }
     }
 }
@@ -199,6 +206,7 @@ pub struct Controller {
     stats: ControlStats,
     referee: RefereeContext,
     settling: settle::Settling,
+    sent: predict::CommandHistory,
 }
 
 impl Controller {
@@ -225,6 +233,7 @@ impl Controller {
             stats: ControlStats::default(),
             referee: RefereeContext::default(),
             settling: settle::Settling::default(),
+            sent: predict::CommandHistory::default(),
         }
     }
 
@@ -287,10 +296,27 @@ impl Controller {
         }
     }
 
-    /// The filtered world as the team planner's snapshot at `now` (s).
-    fn fill_snapshot(&mut self, world: &WorldState, now: f64, referee: RefCommand) {
+    /// The time (s) a command sent at `now` takes effect: the time of the team planner's
+    /// snapshot ([`ControlParams::command_delay`]).
+    pub fn effect_time(&self, now: f64) -> f64 {
+        now + self.params.command_delay.max(0.0)
+    }
+
+    /// Advances our robots in `world` (the filter's, predicted at constant velocity to
+    /// [`Controller::effect_time`]) by the commands sent to them since their capture, for a
+    /// cycle at `now` (s) ([`predict`]).
+    pub fn compensate(&self, world: &mut WorldState, now: f64) {
+        let delay = self.params.command_delay.max(0.0);
+        let time = world.time;
+        for r in world.robots.iter_mut().filter(|r| r.team == self.team) {
+            self.sent.predict(r, time, now, delay);
+        }
+    }
+
+    /// The filtered world as the team planner's snapshot at `time` (s).
+    fn fill_snapshot(&mut self, world: &WorldState, time: f64, referee: RefCommand) {
         let s = &mut self.snapshot;
-        s.clear(now);
+        s.clear(time);
         s.field = self.field;
         s.robots.extend(world.robots.iter().map(|r| RobotSnapshot {
             team: r.team,
@@ -310,7 +336,8 @@ impl Controller {
         s.yellow_goalkeeper = self.referee.goalkeeper(Team::Yellow);
     }
 
-    /// Runs one cycle at time `now` (s, the vision clock) on `world` and writes one command
+    /// Runs one cycle at time `now` (s, the vision clock) on `world` (predicted to
+    /// [`Controller::effect_time`], see [`Controller::compensate`]) and writes one command
     /// per controlled robot that is visible into `out` (cleared first). Robots not seen get
     /// no command (the simulator's watchdog stops them), except under an [`Override`], where
     /// every controlled robot is told to stop.
@@ -328,6 +355,13 @@ impl Controller {
             // Every robot we drive, seen or not, gets a stop command.
             self.planner.reset();
             self.settling.clear();
+            for &id in self.targets.keys() {
+                let stop = predict::Sent {
+                    t: now,
+                    ..Default::default()
+                };
+                self.sent.record(id, stop);
+            }
             out.extend(
                 self.targets
                     .keys()
@@ -336,7 +370,7 @@ impl Controller {
             return;
         }
         let previous_game = self.snapshot.game;
-        self.fill_snapshot(world, now, referee);
+        self.fill_snapshot(world, self.effect_time(now), referee);
         if self.snapshot.game != previous_game {
             // New rules, new zones: every robot is planned from its measurement again.
             self.settling.clear();
@@ -370,7 +404,16 @@ impl Controller {
                 None => 0.0,
             };
             let heading = (r.orientation, r.angular_vel);
-            let (cmd, verdict) = follow(&self.params, plan, r.pos, heading, deadband);
+            let (cmd, verdict, (vel, angular)) =
+                follow(&self.params, plan, r.pos, heading, deadband);
+            self.sent.record(
+                req.id,
+                predict::Sent {
+                    t: now,
+                    vel,
+                    angular,
+                },
+            );
             if self.params.settle_distance > 0.0 {
                 self.settling.update(&self.params, plan, r.pos);
             }
@@ -388,15 +431,20 @@ impl Controller {
 /// Turns one robot's plan into a velocity command as the robot's on-board trajectory
 /// follower would: feed-forward velocity at the look-ahead plus a position correction
 /// towards the plan's start (less `deadband`, m), the safety verdict applied, orientation
-/// by its own trajectory. No plan (an error, HALT): the stop command.
+/// by its own trajectory. No plan (an error, HALT): the stop command. Also returns the
+/// command's velocity in the field frame and its angular velocity.
 fn follow(
     p: &ControlParams,
     plan: &RobotPlan,
     measured: DVec2,
     (orientation, angular_vel): (f64, f64),
     deadband: f64,
-) -> (RobotCmd, Verdict) {
-    let stop = (RobotCmd::moving(plan.id, Motion::STOP), Verdict::Error);
+) -> (RobotCmd, Verdict, (DVec2, f64)) {
+    let stop = (
+        RobotCmd::moving(plan.id, Motion::STOP),
+        Verdict::Error,
+        (DVec2::ZERO, 0.0),
+    );
     let Ok(res) = &plan.result else {
         return stop;
     };
@@ -437,10 +485,11 @@ fn follow(
             angular,
         },
     );
-    (cmd, verdict)
+    (cmd, verdict, (vel, angular))
 }
 
 mod game;
+pub mod predict;
 #[cfg(test)]
 mod rules_tests;
 #[cfg(test)]

@@ -49,6 +49,15 @@ pub struct FilterParams {
     /// Averaging window (samples) of the per-camera bias estimate ([`cameras`]); 0 turns the
     /// camera correction off (every camera taken as it is).
     pub camera_bias_window: u32,
+    /// Vision latency (s): from a frame's capture to its arrival at the loop. The camera
+    /// clocks ([`crate::vclock`]) map every capture time onto the local clock up to this
+    /// constant, which no clock offset reveals; the loop subtracts it, so the filter works
+    /// in capture time on any camera clock. Calibrate it as the time from a commanded
+    /// velocity step to the first frame that shows the robot move, less
+    /// [`crate::control::ControlParams::command_delay`] (README, "Latency"). Default 40 ms:
+    /// the ER-Force simulator's realistic 35 ms plus 5 ms processing, and about what an
+    /// SSL-Vision field measures.
+    pub vision_delay: f64,
 }
 
 impl Default for FilterParams {
@@ -67,6 +76,7 @@ impl Default for FilterParams {
             min_detections: 2,
             min_confidence: 0.1,
             camera_bias_window: 500,
+            vision_delay: 0.04,
         }
     }
 }

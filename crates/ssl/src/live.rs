@@ -6,6 +6,12 @@
 //! mapped onto that clock ([`crate::vclock`]), so the filter, the planner and the referee share
 //! one time base whatever the cameras' clocks do.
 //!
+//! Latency: the clocks place a frame at its arrival up to a constant, the vision latency
+//! ([`crate::filter::FilterParams::vision_delay`]), which is subtracted, so the filter works
+//! in capture time. The team planner gets the world predicted to when the cycle's commands
+//! take effect ([`crate::control::ControlParams::command_delay`]): our robots by the
+//! commands already sent, the others at constant velocity ([`crate::control::predict`]).
+//!
 //! Timing: a cycle runs as soon as a detection frame of a new capture time arrives (after the
 //! other active cameras of that capture time, waiting at most [`RunConfig::merge_wait`]), and
 //! at the latest one period and a quarter after the previous cycle, on the filter's
@@ -91,6 +97,7 @@ pub struct Live {
     vision_grace: f64,
     vision_addr: String,
     filter: VisionFilter,
+    vision_delay: f64,
     clocks: CameraClocks,
     referee: RefereeWatch,
     controller: Controller,
@@ -98,6 +105,7 @@ pub struct Live {
     rows_pending: bool,
     rows: Option<report::RowsChoice>,
     world: WorldState,
+    filtered: WorldState,
     cmds: Vec<RobotCmd>,
     contacts: ContactWatch,
     pending: Option<Pending>,
@@ -160,6 +168,11 @@ impl Live {
             vision_grace: cfg.vision_grace,
             vision_addr: format!("{} on interface {}", cfg.vision, cfg.iface),
             filter: VisionFilter::new(cfg.filter),
+            vision_delay: if cfg.filter.vision_delay.is_finite() {
+                cfg.filter.vision_delay.clamp(0.0, 0.5)
+            } else {
+                0.0
+            },
             clocks: CameraClocks::default(),
             referee,
             controller: Controller::new(cfg.team, field, cfg.control, initial),
@@ -167,6 +180,7 @@ impl Live {
             rows_pending: cfg.targets == Targets::Rows,
             rows: None,
             world: WorldState::default(),
+            filtered: WorldState::default(),
             cmds: Vec::with_capacity(16),
             contacts: ContactWatch::default(),
             pending: None,
@@ -222,7 +236,8 @@ impl Live {
         let Some(t) = self.clocks.map(d.camera_id, d.t_capture, now) else {
             return;
         };
-        d.t_capture = t;
+        // Capture time on the local clock: the mapped time less the latency it hides.
+        d.t_capture = t - self.vision_delay;
         self.filter.add_frame(&d);
         self.last_frame = Some(now);
         if self.newest_t.is_none_or(|n| t > n + SAME_FRAME) {
@@ -322,12 +337,15 @@ impl Live {
         };
         self.record_start(now, trigger);
         self.filter.expire(now);
-        self.filter.world_at(now, &mut self.world);
+        self.filter.world_at(now, &mut self.filtered);
+        self.filter
+            .world_at(self.controller.effect_time(now), &mut self.world);
+        self.controller.compensate(&mut self.world, now);
         self.check_vision(now);
         if self.rows_pending && now > 0.3 && !self.world.robots.is_empty() {
             let ids: Vec<RobotId> = self.our_seen().collect();
-            let ours = centroid(&self.world, self.team);
-            let theirs = centroid(&self.world, self.team.opponent());
+            let ours = centroid(&self.filtered, self.team);
+            let theirs = centroid(&self.filtered, self.team.opponent());
             let x = rows_x(self.team, ours, theirs);
             self.controller
                 .set_targets(rows_targets(x, &self.field, &ids));
@@ -357,7 +375,7 @@ impl Live {
         self.stopped = why != Override::None;
         self.controller
             .cycle(&self.world, now, self.mode.0, why, &mut self.cmds);
-        self.contacts.observe(&self.world);
+        self.contacts.observe(&self.filtered);
         self.record_arrivals(now);
         &self.cmds
     }
@@ -432,7 +450,7 @@ impl Live {
             .controller
             .targets()
             .keys()
-            .filter(|&&id| self.controller.arrived(&self.world, id))
+            .filter(|&&id| self.controller.arrived(&self.filtered, id))
             .fold(0u16, |m, &id| m | 1u16.checked_shl(id).unwrap_or(0));
         if self.arrivals.len() == ARRIVAL_CYCLES {
             self.arrivals.pop_front();
@@ -487,9 +505,16 @@ impl Live {
         &self.controller
     }
 
-    /// The filtered world of the last cycle.
+    /// The world the team planner got in the last cycle: filtered and predicted to when its
+    /// commands take effect.
     pub fn world(&self) -> &WorldState {
         &self.world
+    }
+
+    /// The filtered world at the last cycle's start (capture-time filter, constant velocity
+    /// from the last frame to the cycle).
+    pub fn filtered(&self) -> &WorldState {
+        &self.filtered
     }
 
     /// Warnings so far (newest last).

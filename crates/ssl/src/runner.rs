@@ -110,6 +110,43 @@ impl RunConfig {
     }
 }
 
+/// The loop's latency calibration (s): [`FilterParams::vision_delay`] and
+/// [`ControlParams::command_delay`], set alike for `run` and the closed-loop evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Latency {
+    /// From capture to arrival of a vision frame (s).
+    pub vision: f64,
+    /// From sending a command to the robot driving it (s).
+    pub command: f64,
+}
+
+impl Default for Latency {
+    fn default() -> Self {
+        Latency {
+            vision: FilterParams::default().vision_delay,
+            command: ControlParams::default().command_delay,
+        }
+    }
+}
+
+impl Latency {
+    /// Checks the values: finite, in [0, 0.5] s.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [("vision", self.vision), ("command", self.command)] {
+            if !(v.is_finite() && (0.0..=0.5).contains(&v)) {
+                return Err(format!("{name} delay must be in [0, 0.5] s, got {v}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets the latency of `cfg`.
+    pub fn apply(&self, cfg: &mut RunConfig) {
+        cfg.filter.vision_delay = self.vision;
+        cfg.control.command_delay = self.command;
+    }
+}
+
 /// The command port of `team` under `protocol`.
 pub fn default_port(team: Team, protocol: Protocol) -> u16 {
     match (protocol, team) {

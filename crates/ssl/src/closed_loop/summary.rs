@@ -2,6 +2,7 @@
 //! loop measures (tracking and filter errors, lost commands), with the profile used.
 
 use super::ClosedRun;
+use crate::runner::Latency;
 use serde::Serialize;
 use sslplan_sim::eval::{summarize, Evaluation, Summary};
 use sslplan_sim::realism::Realism;
@@ -45,6 +46,8 @@ pub struct ClosedSummary {
     pub realism_name: String,
     /// Its values.
     pub realism: Realism,
+    /// The loops' latency calibration (s): `--vision-delay`, `--command-delay`.
+    pub latency_s: Latency,
     /// Distance between where a robot's last plan said it would be at a control cycle and
     /// where it was (m), over every cycle of every planned robot.
     pub tracking_error_m: Spread,
@@ -65,13 +68,14 @@ pub fn summarize_closed(
     threads: usize,
     runs: &[ClosedRun],
     wall_clock_s: f64,
-    (realism_name, realism): (&str, Realism),
+    (realism_name, realism, latency): (&str, Realism, Latency),
 ) -> ClosedSummary {
     let results: Vec<_> = runs.iter().map(|r| r.result.clone()).collect();
     ClosedSummary {
         loop_kind: "closed",
         realism_name: realism_name.to_string(),
         realism,
+        latency_s: latency,
         tracking_error_m: Spread::of(
             runs.iter()
                 .flat_map(|r| r.tracking_m.iter().copied())

@@ -2,6 +2,17 @@ use super::*;
 use sslplan_sim::scenario::{RobotSetup, DEFAULT_LIMITS};
 use sslplan_world::Field;
 
+/// A loop calibrated for no latency (the ideal profile's).
+const NO_LATENCY: Latency = Latency {
+    vision: 0.0,
+    command: 0.0,
+};
+
+/// The realistic profile, the loop at its default calibration.
+fn realistic() -> (Realism, Latency) {
+    (Realism::REALISTIC, Latency::default())
+}
+
 fn one_robot(dest: DVec2) -> Scenario {
     Scenario {
         field: Field::DIVISION_B,
@@ -25,7 +36,7 @@ fn one_robot(dest: DVec2) -> Scenario {
 #[test]
 fn a_robot_reaches_in_both_profiles_and_the_realistic_loop_loses_commands() {
     let s = one_robot(DVec2::new(1.0, 1.0));
-    let ideal = run_closed(&s, &SimConfig::default(), Realism::IDEAL, 1);
+    let ideal = run_closed(&s, &SimConfig::default(), (Realism::IDEAL, NO_LATENCY), 1);
     let t_ideal = ideal
         .result
         .reach_time()
@@ -34,29 +45,53 @@ fn a_robot_reaches_in_both_profiles_and_the_realistic_loop_loses_commands() {
     assert!(t_ideal > 2.0 && t_ideal < 4.0, "{t_ideal}");
     assert_eq!(ideal.commands_lost, 0);
     assert!(ideal.commands > 50);
-    let real = run_closed(&s, &SimConfig::default(), Realism::REALISTIC, 1);
+    let real = run_closed(&s, &SimConfig::default(), realistic(), 1);
     let t_real = real
         .result
         .reach_time()
         .expect("reached in the realistic profile");
     assert!(t_real > 2.0 && t_real < 5.0, "{t_real}");
     assert!(real.commands_lost > 0 && real.commands_lost < real.commands / 10);
-    // Without noise and delay the filter sees the truth; with them it errs by the distance
-    // driven during the 40 ms delay at most (3 m/s: 0.12 m) plus the noise.
+    // Without noise and delay the filter sees the truth; with them, compensated, it errs by
+    // the noise and the acceleration over the 40 ms delay (6 m/s^2: 5 mm) at most.
     let fi = Spread::of(ideal.filter_m.clone());
     let f = Spread::of(real.filter_m.clone());
     assert!(fi.median < 1e-3, "{fi:?}");
-    assert!(f.median > fi.median && f.max < 0.15, "{f:?}");
+    assert!(f.median > fi.median && f.max < 0.03, "{f:?}");
     let (ti, tr) = (Spread::of(ideal.tracking_m), Spread::of(real.tracking_m));
-    assert!(ti.median <= tr.median, "{ti:?} {tr:?}");
+    assert!(ti.median < 0.03 && tr.median < 0.03, "{ti:?} {tr:?}");
     assert_eq!(real.result.events.contacts, 0);
 }
 
 #[test]
 fn runs_are_reproducible_from_the_seed() {
     let s = one_robot(DVec2::new(0.0, 2.0));
-    let a = run_closed(&s, &SimConfig::default(), Realism::REALISTIC, 5);
-    let b = run_closed(&s, &SimConfig::default(), Realism::REALISTIC, 5);
+    let a = run_closed(&s, &SimConfig::default(), realistic(), 5);
+    let b = run_closed(&s, &SimConfig::default(), realistic(), 5);
     assert_eq!(a.result.paths, b.result.paths);
     assert_eq!(a.commands_lost, b.commands_lost);
+}
+
+#[test]
+fn latency_compensation_removes_the_filter_lag() {
+    // 40 ms of vision delay at up to 3 m/s: uncompensated, the filter lags about 0.1 m at
+    // speed (the distance driven during the delay, computed here from the profile).
+    let s = one_robot(DVec2::new(2.0, 2.0));
+    let cfg = SimConfig::default();
+    let lagging = run_closed(&s, &cfg, (Realism::REALISTIC, NO_LATENCY), 3);
+    let compensated = run_closed(&s, &cfg, realistic(), 3);
+    let (l, c) = (
+        Spread::of(lagging.filter_m.clone()),
+        Spread::of(compensated.filter_m.clone()),
+    );
+    let lag_at_speed = Realism::REALISTIC.total_delay_s() * DEFAULT_LIMITS.vmax;
+    assert!(l.p99 > 0.7 * lag_at_speed, "{l:?}");
+    assert!(c.p99 < 0.15 * lag_at_speed, "{c:?} {l:?}");
+    let (tl, tc) = (
+        Spread::of(lagging.tracking_m.clone()),
+        Spread::of(compensated.tracking_m.clone()),
+    );
+    assert!(tc.median < 0.5 * tl.median, "{tc:?} {tl:?}");
+    let reach = |r: &ClosedRun| r.result.reach_time().expect("reached");
+    assert!(reach(&compensated) <= reach(&lagging) + 0.05);
 }

@@ -33,7 +33,10 @@ struct Bench {
 }
 
 impl Bench {
-    fn new(cfg: RunConfig) -> Self {
+    fn new(mut cfg: RunConfig) -> Self {
+        // The loop calibrated for this bench: 4 ms transport, commands applied at once.
+        cfg.filter.vision_delay = 0.004;
+        cfg.control.command_delay = 0.0;
         let mut sim_cfg = PeerSimConfig::new(Division::DivisionB);
         sim_cfg.realism.robot_pos_sigma_m = 0.001;
         sim_cfg.realism.ball_pos_sigma_m = 0.001;
