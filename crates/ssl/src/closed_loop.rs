@@ -27,7 +27,7 @@ use sslplan_sim::sim::{
     team_of, CallStats, Events, RunResult, SimConfig, REACH_DISTANCE, REACH_SPEED,
 };
 use sslplan_sim::vision::{CameraFrame, DelayLine, Vision};
-use sslplan_sim::world::{SimRobot, World};
+use sslplan_sim::world::{ContactEvent, SimRobot, World};
 use sslplan_trajectory::Composed2d;
 use sslplan_world::{Team, ROBOT_RADIUS};
 use std::collections::BTreeMap;
@@ -55,6 +55,8 @@ pub struct ClosedRun {
     pub commands: u64,
     /// Of those, lost on the way (the profile's `command_loss`).
     pub commands_lost: u64,
+    /// The contacts, in order (at most [`sslplan_sim::world::MAX_CONTACT_LOG`]).
+    pub contact_log: Vec<ContactEvent>,
 }
 
 /// A planned robot of the scenario.
@@ -199,6 +201,7 @@ pub fn run_closed(
         filter_m: Vec::new(),
         commands: 0,
         commands_lost: 0,
+        contact_log: Vec::new(),
     };
     let delay = realism.total_delay_s();
     let frame_period = 1.0 / realism.vision_rate_hz;
@@ -256,6 +259,7 @@ pub fn run_closed(
     r.time_inside = driven.iter().map(|d| d.inside_s).collect();
     r.intermediate_switches = driven.iter().map(|d| d.switches).collect();
     r.min_clearance = driven.iter().map(|d| d.min_gap).collect();
+    out.contact_log = world.contact_log.clone();
     out
 }
 

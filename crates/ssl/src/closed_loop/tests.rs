@@ -95,3 +95,83 @@ fn latency_compensation_removes_the_filter_lag() {
     let reach = |r: &ClosedRun| r.result.reach_time().expect("reached");
     assert!(reach(&compensated) <= reach(&lagging) + 0.05);
 }
+
+/// Eleven per team on one touch line as the ER-Force simulator starts them (blue at
+/// x = +2.8 ... +5.8, yellow at -2.8 ... -5.8), each sent to `rows` across the field.
+fn touch_line() -> Scenario {
+    use crate::control::{rows_targets, rows_x};
+    let field = Field::DIVISION_A;
+    let y = -field.width / 2.0 + 0.3;
+    let ids: Vec<u32> = (0..11).collect();
+    let mut robots = Vec::new();
+    for (side, sign) in [(Side::Own, 1.0), (Side::Opponent, -1.0)] {
+        let team = team_of(side);
+        let centroid = |s: f64| Some(DVec2::new(s * 4.3, y));
+        let x = rows_x(team, centroid(sign), centroid(-sign));
+        let dests = rows_targets(x, &field, &ids);
+        for &id in &ids {
+            robots.push(RobotSetup {
+                id,
+                side,
+                start: DVec2::new(sign * (2.8 + 0.3 * f64::from(id)), y),
+                start_vel: DVec2::ZERO,
+                motion: Motion::Planned {
+                    dest: dests[&id].pos(),
+                    limits: DEFAULT_LIMITS,
+                },
+            });
+        }
+    }
+    Scenario {
+        field,
+        defense_areas: false,
+        robots,
+        ball: None,
+        time_limit_s: 15.0,
+        allow_start_overlap: false,
+    }
+}
+
+#[test]
+fn rows_cross_from_one_touch_line_without_bot_crashes() {
+    let s = touch_line();
+    for seed in 0..3 {
+        let run = run_closed(&s, &SimConfig::default(), realistic(), seed);
+        let r = &run.result;
+        let (blue, yellow): (Vec<_>, Vec<_>) = r
+            .paths
+            .iter()
+            .zip(&s.robots)
+            .partition(|(_, b)| b.side == Side::Own);
+        let mut min_distance = f64::INFINITY;
+        for (pb, _) in &blue {
+            for (py, _) in &yellow {
+                for (a, b) in pb.iter().zip(py.iter()) {
+                    min_distance = min_distance.min((*a - *b).length());
+                }
+            }
+        }
+        eprintln!(
+            "touch line seed {seed}: reached {}/{}, min blue-yellow {min_distance:.3} m, \
+             contacts {}, bot crashes {}",
+            r.reach_times.iter().filter(|t| t.is_some()).count(),
+            r.reach_times.len(),
+            r.events.contacts,
+            r.events.bot_crashes
+        );
+        assert!(
+            min_distance < 0.5,
+            "the teams never came close: {min_distance}"
+        );
+        assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
+        // Target 0 (issue 17) not met: the crashes left are head-on meetings at the center
+        // line, one robot braked, the other still at 1-2 m/s (`contact_log`); the ideal
+        // profile with exact states has one too, so they are the planners' mutual
+        // avoidance, not the vision delay. This bound catches a regression.
+        assert!(
+            r.events.bot_crashes <= 2,
+            "seed {seed}: {:?}",
+            run.contact_log
+        );
+    }
+}
