@@ -14,7 +14,7 @@
 use crate::control::Target;
 use crate::live::Live;
 use crate::peer_sim::{frame_packet, geometry_packet, vel_command};
-use crate::runner::{RunConfig, Targets};
+use crate::runner::{Latency, RunConfig, Targets};
 use glam::DVec2;
 use prost::Message;
 use rand::SeedableRng;
@@ -27,7 +27,7 @@ use sslplan_sim::sim::{
     team_of, CallStats, Events, RunResult, SimConfig, REACH_DISTANCE, REACH_SPEED,
 };
 use sslplan_sim::vision::{CameraFrame, DelayLine, Vision};
-use sslplan_sim::world::{SimRobot, World};
+use sslplan_sim::world::{ContactEvent, SimRobot, World};
 use sslplan_trajectory::Composed2d;
 use sslplan_world::{Team, ROBOT_RADIUS};
 use std::collections::BTreeMap;
@@ -55,6 +55,8 @@ pub struct ClosedRun {
     pub commands: u64,
     /// Of those, lost on the way (the profile's `command_loss`).
     pub commands_lost: u64,
+    /// The contacts, in order (at most [`sslplan_sim::world::MAX_CONTACT_LOG`]).
+    pub contact_log: Vec<ContactEvent>,
 }
 
 /// A planned robot of the scenario.
@@ -75,7 +77,12 @@ struct Driven {
 }
 
 /// One team's loop as `sslplan run` would run it for the scenario's robots of `side`.
-fn team_loop(s: &Scenario, config: &SimConfig, realism: &Realism, side: Side) -> Option<Live> {
+fn team_loop(
+    s: &Scenario,
+    config: &SimConfig,
+    (realism, latency): (&Realism, Latency),
+    side: Side,
+) -> Option<Live> {
     let mut targets = BTreeMap::new();
     let mut limits = None;
     for r in s.robots.iter().filter(|r| r.side == side) {
@@ -100,6 +107,7 @@ fn team_loop(s: &Scenario, config: &SimConfig, realism: &Realism, side: Side) ->
     team.limits = limits?;
     cfg.control.team = team;
     cfg.control.parallel = false;
+    latency.apply(&mut cfg);
     Some(Live::new(&cfg))
 }
 
@@ -132,11 +140,13 @@ fn world_of(s: &Scenario, config: &SimConfig, realism: &Realism) -> World {
     w
 }
 
-/// Runs `scenario` in the closed loop under `realism`; noise and losses from `seed`.
+/// Runs `scenario` in the closed loop under `realism`, each team's loop calibrated for
+/// `latency` (as `run` is; the loop is not told the profile's delays); noise and losses from
+/// `seed`.
 pub fn run_closed(
     scenario: &Scenario,
     config: &SimConfig,
-    realism: Realism,
+    (realism, latency): (Realism, Latency),
     seed: u64,
 ) -> ClosedRun {
     let mut world = world_of(scenario, config, &realism);
@@ -144,7 +154,7 @@ pub fn run_closed(
     let mut loss = ChaCha8Rng::seed_from_u64(seed ^ 0x10_55);
     let mut lives: Vec<Live> = [Side::Own, Side::Opponent]
         .into_iter()
-        .filter_map(|side| team_loop(scenario, config, &realism, side))
+        .filter_map(|side| team_loop(scenario, config, (&realism, latency), side))
         .collect();
     let mut driven: Vec<Driven> = scenario
         .robots
@@ -191,6 +201,7 @@ pub fn run_closed(
         filter_m: Vec::new(),
         commands: 0,
         commands_lost: 0,
+        contact_log: Vec::new(),
     };
     let delay = realism.total_delay_s();
     let frame_period = 1.0 / realism.vision_rate_hz;
@@ -248,6 +259,7 @@ pub fn run_closed(
     r.time_inside = driven.iter().map(|d| d.inside_s).collect();
     r.intermediate_switches = driven.iter().map(|d| d.switches).collect();
     r.min_clearance = driven.iter().map(|d| d.min_gap).collect();
+    out.contact_log = world.contact_log.clone();
     out
 }
 
@@ -273,7 +285,9 @@ fn control_cycle(
         }
         world.command(team, c.id, vel_command(&m));
     }
-    let filtered = live.world();
+    let filtered = live.filtered();
+    // The plans start when the cycle's commands take effect.
+    let t_plan = live.world().time;
     let calls = &mut out.result.calls;
     for plan in live.controller().team_planner().last_plans() {
         let Some(d) = driven
@@ -285,7 +299,7 @@ fn control_cycle(
         let truth = world.robots[d.body].pos;
         if let Some((t0, traj)) = &d.plan {
             out.tracking_m
-                .push((traj.position(now - t0) - truth).length());
+                .push((traj.position((now - t0).max(0.0)) - truth).length());
         }
         if let Some(f) = filtered.robot(team, d.id) {
             out.filter_m.push((f.pos - truth).length());
@@ -308,7 +322,7 @@ fn control_cycle(
                     d.switches += 1;
                 }
                 d.intermediate = Some(r.intermediate_destination);
-                d.plan = Some((now, r.trajectory));
+                d.plan = Some((t_plan, r.trajectory));
             }
             Err(_) => {
                 calls.trajectories.push(0);
