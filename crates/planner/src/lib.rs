@@ -162,6 +162,7 @@ pub use obstacle::{
 pub use params::{
     PlannerParams, Sampling, MAX_CIRCLE_OBSTACLES, MAX_INTERMEDIATES, MAX_STEPS, MAX_SWITCH_TIMES,
 };
+pub use regenerate::{brake_along, slow_along};
 pub use request::{default_priority, PlanRequest};
 pub use result::{
     CandidateKind, CollisionInfo, DebugCandidate, Penalty, PlanCounters, PlanResult, Safety,

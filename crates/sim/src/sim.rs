@@ -775,8 +775,8 @@ pub fn executable(plan: &PlanResult, pos: DVec2, vel: DVec2, limits: Limits) -> 
 }
 
 /// What the robot executes for a plan: [`executable`], and with `apply_safety` the safety
-/// verdict on top: a reduced velocity limit regenerates the plan under that limit, an
-/// emergency brake stops along the current velocity at full deceleration.
+/// verdict on top, along the same path ([`PlanResult::with_verdict`]): a reduced velocity
+/// limit drives it slower, an emergency brake stops on it at full deceleration.
 pub fn command(
     plan: &PlanResult,
     pos: DVec2,
@@ -784,28 +784,10 @@ pub fn command(
     limits: Limits,
     apply_safety: bool,
 ) -> Composed2d {
-    if !apply_safety {
-        return executable(plan, pos, vel, limits);
-    }
-    match plan.safety {
-        Safety::Free => executable(plan, pos, vel, limits),
-        Safety::ReduceSpeed { vmax, .. } => {
-            let reduced = Limits {
-                vmax: vmax.clamp(1e-3, limits.vmax),
-                amax: limits.amax,
-            };
-            // Faster than the reduced limit now: the trajectory brakes down to it.
-            plan.regenerate(pos, vel, reduced)
-                .unwrap_or_else(|| executable(plan, pos, vel, limits))
-        }
-        Safety::EmergencyBrake { .. } => {
-            // The stopping point at full deceleration along the velocity: the time-optimal
-            // trajectory there brakes all the way.
-            let speed = vel.length();
-            let stop = pos + vel * (speed / (2.0 * limits.amax));
-            Traj2d::new(pos, vel, stop, limits)
-                .map(Composed2d::single)
-                .unwrap_or_else(|_| executable(plan, pos, vel, limits))
-        }
+    let traj = executable(plan, pos, vel, limits);
+    if apply_safety {
+        plan.with_verdict(traj, limits)
+    } else {
+        traj
     }
 }

@@ -31,6 +31,7 @@ mod error;
 mod one_d;
 mod orientation;
 mod two_d;
+mod warp;
 
 pub use batch::{Request2d, LANES};
 pub use compact::Compact;
@@ -40,6 +41,7 @@ pub use glam::DVec2;
 pub use one_d::{Part, State1d, Traj1d, MAX_PARTS};
 pub use orientation::{wrap_angle, TrajOrientation};
 pub use two_d::{State2d, Traj2d};
+pub use warp::TimeWarp;
 
 /// Initial speeds above `vmax` by less than this (m/s) are clamped to `vmax` instead of
 /// producing a braking phase: they come from numeric drift when replanning every frame.

@@ -126,11 +126,12 @@ pub struct TeamModel {
     /// priority. Default off (`rows` seeds 0-9 with it: 18 bot crashes, without: 0; a
     /// neglected robot does not get out of the way in time).
     pub priority_map: bool,
-    /// A slow-down verdict stands only when the plan regenerated under the reduced limit
-    /// meets an obstacle at rest no sooner than the plan itself; otherwise it is waived
-    /// ([`crate::team::RobotPlan::slow_down_waived`]). Regenerating changes the path, and
-    /// can lead into an obstacle the planner steered clear of (`random` seed 499: a graze
-    /// of a resting opponent at 3 m/s). Default true.
+    /// A slow-down verdict stands only when the plan slowed along its path
+    /// ([`crate::slow_along`]) meets an obstacle at rest no sooner than the plan itself;
+    /// otherwise it is waived ([`crate::team::RobotPlan::slow_down_waived`]). Since the
+    /// slow-down keeps the path, this only guards a plan that already ends in such an
+    /// obstacle (when slowing regenerated the path, `random` seed 499 grazed a resting
+    /// opponent at 3 m/s). Default true.
     pub check_slow_down: bool,
     /// Translational limits of a request that names none. Default 3 m/s, 3 m/s^2.
     pub limits: Limits,

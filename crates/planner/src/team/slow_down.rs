@@ -1,6 +1,7 @@
-//! Whether a slow-down verdict (section 2.6) is safe to act on: slowing down regenerates
-//! the plan under the lower limit, which changes its path, not only its speed, and the new
-//! path can lead into an obstacle at rest that the plan steered clear of.
+//! Whether a slow-down verdict (section 2.6) is safe to act on: the plan slowed along its
+//! own path ([`crate::slow_along`]) must meet an obstacle at rest no sooner than the plan.
+//! On the same path it reaches every point later, so this holds unless the plan already
+//! ends inside such an obstacle; the check stays as a guard.
 
 use crate::obstacle::{ObstacleEntry, ObstacleSet};
 use crate::{PlanResult, Safety};
@@ -39,27 +40,19 @@ pub fn first_contact_at_rest(obstacles: &ObstacleSet, id: RobotId, traj: &Compos
     f64::INFINITY
 }
 
-/// Whether the slow-down `plan` asks for is no less safe than the plan: the plan
-/// regenerated from its start state under the reduced limit meets an obstacle at rest no
-/// sooner than the plan itself. `false` when the verdict is not a slow-down.
+/// Whether the slow-down `plan` asks for is no less safe than the plan: the plan slowed
+/// along its path to the reduced limit ([`PlanResult::with_verdict`]) meets an obstacle at
+/// rest no sooner than the plan itself. `false` when the verdict is not a slow-down.
 pub fn slow_down_is_safe(
     obstacles: &ObstacleSet,
     id: RobotId,
     limits: Limits,
     plan: &PlanResult,
 ) -> bool {
-    let Safety::ReduceSpeed { vmax, .. } = plan.safety else {
+    if !matches!(plan.safety, Safety::ReduceSpeed { .. }) {
         return false;
-    };
-    let reduced = Limits {
-        vmax: vmax.clamp(1e-3, limits.vmax),
-        amax: limits.amax,
-    };
-    match plan.regenerate(plan.start_pos, plan.start_vel, reduced) {
-        Some(slow) => {
-            first_contact_at_rest(obstacles, id, &slow)
-                >= first_contact_at_rest(obstacles, id, &plan.trajectory)
-        }
-        None => false,
     }
+    let slow = plan.with_verdict(plan.trajectory, limits);
+    first_contact_at_rest(obstacles, id, &slow)
+        >= first_contact_at_rest(obstacles, id, &plan.trajectory)
 }
