@@ -18,7 +18,11 @@ impl TimeWarp {
     /// non-finite or <= 0 taken as an immediate change, 1e9). `None` for the identity
     /// (rate 1).
     pub fn new(rate: f64, fall: f64) -> Option<Self> {
-        let rate = if rate.is_nan() { 1.0 } else { rate.clamp(0.0, 1.0) };
+        let rate = if rate.is_nan() {
+            1.0
+        } else {
+            rate.clamp(0.0, 1.0)
+        };
         let fall = if fall.is_finite() && fall > 0.0 {
             fall
         } else {
