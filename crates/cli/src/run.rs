@@ -56,7 +56,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "ssl-sim")]
     protocol: ProtocolArg,
     /// Targets: a JSON file {"id": {"x": m, "y": m, "orientation": rad}, ...} or the demo
-    /// `rows` (every robot to a row on the other side of the center line).
+    /// `rows` (every robot to a row on the far side of the center line from the team's
+    /// centroid, so that two teams cross wherever they start).
     #[arg(long, default_value = "rows")]
     targets: String,
     /// Stop cleanly after this many seconds.
@@ -75,6 +76,11 @@ pub struct Args {
     /// usable vision frame arrives within the first 2 s.
     #[arg(long)]
     require_vision: bool,
+    /// Watch the filtered world and our plans (trajectories, destinations, obstacles) in
+    /// the browser (`sslplan view`'s page) on this address (default 127.0.0.1:8080). The
+    /// loop never waits for the page.
+    #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
+    view: Option<std::net::SocketAddr>,
 }
 
 /// The live status line.
@@ -92,8 +98,12 @@ fn status_line(s: &Status) -> String {
         (Some(code), n) if n > 0 => format!(" | sim errors {n} ({code})"),
         _ => String::new(),
     };
+    let rows = match s.rows {
+        Some(r) => format!(" | rows at x {:+.1} m (from {:+.1})", r.x, r.centroid_x),
+        None => String::new(),
+    };
     format!(
-        "{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target | loop {:.2} ms (max {:.2}) | {}{why}{lost}{errors}   ",
+        "{:5.0} vision pkt/s | {:2} robots seen | {:2}/{:2} at target{rows} | loop {:.2} ms (max {:.2}) | {}{why}{lost}{errors}   ",
         s.vision_rate, s.robots_seen, s.reached, s.controlled, s.loop_ms, s.loop_max_ms, s.referee
     )
 }
@@ -155,15 +165,37 @@ pub fn run(a: Args) -> Result<()> {
             team, cfg.vision, cfg.iface, cfg.sim, protocol
         );
     }
-    let quiet = a.quiet;
-    let summary = runner::run(&cfg, &stop, |r| match r {
-        Report::Status(s) if !quiet => {
-            eprint!("\r{}", status_line(s));
-            let _ = std::io::stderr().flush();
+    // The view: the loop's tap, a thread converting its frames, the server.
+    let mut view = None;
+    let tap = match a.view {
+        Some(addr) => {
+            let server = crate::view::start(addr, crate::view::live_hello("run"))?;
+            // Two frames in flight at most; at most twice the page's send rate.
+            let (tap, feed) = sslplan_ssl::live::tap::tap(2, 0.5 / sslplan_view::hub::SEND_RATE_HZ);
+            let forward = sslplan_view::live::spawn_forward(feed, server.sink.clone());
+            view = Some((server, forward));
+            Some(tap)
         }
-        Report::Status(_) => {}
-        Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
-    })?;
+        None => None,
+    };
+    let quiet = a.quiet;
+    let summary = runner::run_with_tap(
+        &cfg,
+        &stop,
+        |r| match r {
+            Report::Status(s) if !quiet => {
+                eprint!("\r{}", status_line(s));
+                let _ = std::io::stderr().flush();
+            }
+            Report::Status(_) => {}
+            Report::Warning(w) => eprintln!("\nrun: warning: {w}"),
+        },
+        tap,
+    )?;
+    if let Some((_server, forward)) = view {
+        // The loop's tap is gone with the loop: the converter ends.
+        let _ = forward.join();
+    }
     if !quiet {
         let t = &summary.timing;
         eprintln!();
@@ -184,6 +216,13 @@ pub fn run(a: Args) -> Result<()> {
             t.latency.p99_ms,
             summary.counters.deadline_misses
         );
+        if let Some(r) = summary.rows {
+            eprintln!(
+                "run: rows: {} robots sent to x = {:+.2} m, the far side of the center line from \
+                 the team's centroid at x = {:+.2} m",
+                r.robots, r.x, r.centroid_x
+            );
+        }
     }
     if let Some(out) = json_out {
         out.write(&serde_json::to_string_pretty(&summary)?)?;
