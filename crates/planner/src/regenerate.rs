@@ -55,24 +55,48 @@ fn peak_speed(traj: &Composed2d, horizon: f64) -> f64 {
     peak
 }
 
+/// How fast (1/s^2) the rate of a warp must fall so that the speed along `traj` falls at
+/// `limits.amax` from the start (`d|v|/dt = a_t sigma'^2 - |p'| fall`, with the path's own
+/// tangential acceleration `a_t` at the start counted when it speeds up), and at least
+/// `limits.amax / peak`. The robot re-plans every tick and each plan's warp starts at rate
+/// 1, so only this first-tick deceleration decides how fast it really slows down.
+fn start_fall(traj: &Composed2d, peak: f64, limits: Limits) -> f64 {
+    let s = traj.state(0.0);
+    let speed = s.vel.length();
+    let base = limits.amax / peak;
+    if !(speed > 1e-3) {
+        return base;
+    }
+    let a_t = (s.acc.dot(s.vel) / speed).max(0.0);
+    base.max((limits.amax + a_t) / speed)
+}
+
 /// `traj` driven slower along its path so that its speed stays at most `vmax` (m/s; the
-/// path's sampled peak speed counts): the rate falls from 1 to `vmax / peak` with an
-/// along-path deceleration of at most `limits.amax` (`|p'| sigma'' <= amax`). Unchanged
-/// when already slow enough or on bad input.
+/// path's sampled peak speed counts): the rate falls from 1 to `vmax / peak`; while the
+/// robot is faster than `vmax` its speed falls at `limits.amax` ([`start_fall`]), else
+/// with an along-path deceleration of at most `limits.amax` (`|p'| sigma'' <= amax`).
+/// Unchanged when already slow enough or on bad input.
 pub fn slow_along(traj: Composed2d, vmax: f64, limits: Limits) -> Composed2d {
     if !(vmax.is_finite() && limits.amax.is_finite() && limits.amax > 0.0) {
         return traj;
     }
     let peak = peak_speed(&traj, f64::INFINITY);
-    match TimeWarp::new(vmax.max(0.0) / peak, limits.amax / peak) {
+    let fall = if traj.velocity(0.0).length() > vmax {
+        start_fall(&traj, peak, limits)
+    } else {
+        limits.amax / peak
+    };
+    match TimeWarp::new(vmax.max(0.0) / peak, fall) {
         Some(w) => traj.slowed(w),
         None => traj,
     }
 }
 
-/// `traj` stopped on its path: the rate falls to 0 with an along-path deceleration of at
-/// most `limits.amax` (the fastest sampled speed until the stop counts), so the robot comes
-/// to rest within `peak / amax` s at a point of the path. Unchanged on bad limits.
+/// `traj` stopped on its path: the rate falls to 0 so that the speed falls at
+/// `limits.amax` from the start ([`start_fall`], at least `amax / peak` with the fastest
+/// sampled speed until the stop), so the robot comes to rest within `peak / amax` s at a
+/// point of the path, and a robot that brakes again at every tick slows down as with a
+/// straight brake. Unchanged on bad limits.
 pub fn brake_along(traj: Composed2d, limits: Limits) -> Composed2d {
     if !(limits.amax.is_finite() && limits.amax > 0.0) {
         return traj;
@@ -80,7 +104,7 @@ pub fn brake_along(traj: Composed2d, limits: Limits) -> Composed2d {
     // The stop covers at most sigma = peak / (2 amax) <= vmax / (2 amax) of the path.
     let horizon = 0.5 * limits.vmax.max(0.0) / limits.amax;
     let peak = peak_speed(&traj, horizon);
-    match TimeWarp::new(0.0, limits.amax / peak) {
+    match TimeWarp::new(0.0, start_fall(&traj, peak, limits)) {
         Some(w) => traj.slowed(w),
         None => traj,
     }

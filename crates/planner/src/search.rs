@@ -152,6 +152,7 @@ pub(crate) fn plan(
     state.previous = Some(PreviousPlan {
         trajectory,
         time: req.time,
+        slowed: !matches!(safety, crate::Safety::Free),
     });
     Ok(PlanResult {
         trajectory,

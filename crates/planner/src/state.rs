@@ -14,6 +14,9 @@ pub(crate) struct PreviousPlan {
     pub(crate) trajectory: Composed2d,
     /// Frame time of that call (s), if it had one.
     pub(crate) time: Option<f64>,
+    /// Its safety verdict was not [`crate::Safety::Free`]: the robot was told to drive it
+    /// slower or to brake, so it is no longer where the trajectory says.
+    pub(crate) slowed: bool,
 }
 
 /// What the planner carries from one call to the next, plus reusable buffers.
@@ -59,7 +62,11 @@ impl State {
 
     /// Section 2.6: the start state is the previous trajectory's state at the elapsed time,
     /// unless the measurement differs from it by more than the reset thresholds (or there is
-    /// no previous trajectory or frame time): then the measurement.
+    /// no previous trajectory or frame time): then the measurement. After a slow-down or
+    /// emergency brake verdict (ours) the measurement, without a reset of the hysteresis:
+    /// the robot drove that trajectory slower, and a plan from where it would have been
+    /// is not the path it then drives (a robot regenerating it from its true state passed
+    /// 0.17 m from a standing robot the plan cleared by 0.19 m, `random` seed 432).
     pub(crate) fn assumed_start(&self, params: &PlannerParams, req: &PlanRequest) -> StartState {
         let measured = StartState {
             pos: req.pos,
@@ -72,6 +79,12 @@ impl State {
         let Some(then) = prev.time else {
             return measured;
         };
+        if prev.slowed {
+            return StartState {
+                reset: false,
+                ..measured
+            };
+        }
         let dt = now - then;
         if !(dt >= 0.0 && dt.is_finite()) {
             return measured;
