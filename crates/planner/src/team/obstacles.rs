@@ -92,7 +92,10 @@ pub fn build_obstacles_with_roles(
                 let mut o = OwnRobotObstacle::new(r.id, p.trajectory, p.time_offset);
                 o.margin_base = model.own_planned_margin;
                 o.margin_per_speed = model.own_margin_per_speed;
-                if model.priority_map {
+                // Section 2.6's priority map, for robots on their way only: one that has
+                // arrived (its trajectory ended) is not neglected, as nobody can expect it
+                // to leave its destination for a robot passing by.
+                if model.priority_map && p.time_offset < p.trajectory.total_time() {
                     o = o.with_priority(p.priority);
                 }
                 set.push(o);
