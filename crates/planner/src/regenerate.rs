@@ -64,7 +64,7 @@ fn start_fall(traj: &Composed2d, peak: f64, limits: Limits) -> f64 {
     let s = traj.state(0.0);
     let speed = s.vel.length();
     let base = limits.amax / peak;
-    if !(speed > 1e-3) {
+    if speed.is_nan() || speed <= 1e-3 {
         return base;
     }
     let a_t = (s.acc.dot(s.vel) / speed).max(0.0);
