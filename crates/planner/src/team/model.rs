@@ -123,8 +123,10 @@ pub struct TeamModel {
     /// timeout, half time, the game's end); otherwise they stop as in HALT. Default false.
     pub stopped_free_movement: bool,
     /// Priority map (section 2.6): planners neglect our planner-controlled robots of lower
-    /// priority. Default off (`rows` seeds 0-9 with it: 18 bot crashes, without: 0; a
-    /// neglected robot does not get out of the way in time).
+    /// priority while those are on their way (not once they have arrived). Default off:
+    /// every robot avoids every other one, the priority map with all priorities equal
+    /// (`rows` seeds 0-99 with it: 41 bot crashes, without: 6; a neglected robot does not
+    /// get out of the way in time).
     pub priority_map: bool,
     /// A slow-down verdict stands only when the plan slowed along its path
     /// ([`crate::slow_along`]) meets an obstacle at rest no sooner than the plan itself;
