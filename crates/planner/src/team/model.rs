@@ -123,14 +123,17 @@ pub struct TeamModel {
     /// timeout, half time, the game's end); otherwise they stop as in HALT. Default false.
     pub stopped_free_movement: bool,
     /// Priority map (section 2.6): planners neglect our planner-controlled robots of lower
-    /// priority. Default off (`rows` seeds 0-9 with it: 18 bot crashes, without: 0; a
-    /// neglected robot does not get out of the way in time).
+    /// priority while those are on their way (not once they have arrived). Default off:
+    /// every robot avoids every other one, the priority map with all priorities equal
+    /// (`rows` seeds 0-99 with it: 41 bot crashes, without: 6; a neglected robot does not
+    /// get out of the way in time).
     pub priority_map: bool,
-    /// A slow-down verdict stands only when the plan regenerated under the reduced limit
-    /// meets an obstacle at rest no sooner than the plan itself; otherwise it is waived
-    /// ([`crate::team::RobotPlan::slow_down_waived`]). Regenerating changes the path, and
-    /// can lead into an obstacle the planner steered clear of (`random` seed 499: a graze
-    /// of a resting opponent at 3 m/s). Default true.
+    /// A slow-down verdict stands only when the plan slowed along its path
+    /// ([`crate::slow_along`]) meets an obstacle at rest no sooner than the plan itself;
+    /// otherwise it is waived ([`crate::team::RobotPlan::slow_down_waived`]). Since the
+    /// slow-down keeps the path, this only guards a plan that already ends in such an
+    /// obstacle (when slowing regenerated the path, `random` seed 499 grazed a resting
+    /// opponent at 3 m/s). Default true.
     pub check_slow_down: bool,
     /// Translational limits of a request that names none. Default 3 m/s, 3 m/s^2.
     pub limits: Limits,
