@@ -38,20 +38,34 @@ impl Target {
     }
 }
 
-/// The `rows` demo: the robots of `team` line up in a row across the field on the other
-/// side of the center line (blue at x = +1 m, yellow at x = -1 m), facing the opponent goal,
-/// so that both teams cross each other when both play it. `ids` are the robots to place.
-pub fn rows_targets(team: Team, field: &Field, ids: &[RobotId]) -> BTreeMap<RobotId, Target> {
+/// Where the `rows` demo sends a team: the row's x (m), on the far side of the center line
+/// from `centroid`, the team's current centroid (m), so that two teams cross whatever their
+/// start positions (grSim's kick-off formation, the ER-Force simulator's touch line). A
+/// centroid within 0.1 m of the center line, or none, sends blue to +x and yellow to -x.
+/// When `opponents` (their centroid) stand on the same half, yellow's row is 0.6 m
+/// further out so that the two rows do not coincide.
+pub fn rows_x(team: Team, centroid: Option<DVec2>, opponents: Option<DVec2>) -> f64 {
+    let side = |c: Option<DVec2>, default: f64| match c {
+        Some(c) if c.x.abs() > 0.1 && c.x.is_finite() => -c.x.signum(),
+        _ => default,
+    };
+    let default = |t: Team| if t == Team::Blue { 1.0 } else { -1.0 };
+    let ours = side(centroid, default(team));
+    let theirs = side(opponents, default(team.opponent()));
+    let depth = if ours == theirs && team == Team::Yellow {
+        1.6
+    } else {
+        1.0
+    };
+    ours * depth
+}
+
+/// The `rows` demo: the robots `ids` line up in a row across the field at `x` (m, from
+/// [`rows_x`]), facing away from where they came from.
+pub fn rows_targets(x: f64, field: &Field, ids: &[RobotId]) -> BTreeMap<RobotId, Target> {
     let n = ids.len().max(1) as f64;
     let spacing = ((field.width - 1.0) / n).min(0.6);
-    let x = match team {
-        Team::Blue => 1.0,
-        Team::Yellow => -1.0,
-    };
-    let orientation = match team {
-        Team::Blue => 0.0,
-        Team::Yellow => std::f64::consts::PI,
-    };
+    let orientation = if x >= 0.0 { 0.0 } else { std::f64::consts::PI };
     ids.iter()
         .enumerate()
         .map(|(k, &id)| {
@@ -104,6 +118,15 @@ pub struct ControlParams {
     pub arrive_speed: f64,
     /// Plan the robots in parallel (rayon); off: one after the other on the loop thread.
     pub parallel: bool,
+    /// A robot whose plan has run to its end at rest and that is measured within this (m)
+    /// of its destination settles there ([`settle`]); 0 turns settling off.
+    pub settle_distance: f64,
+    /// Deadband (m) of the position correction of a settled robot: the jitter of the
+    /// filtered position at rest, which it does not act on.
+    pub settle_deadband: f64,
+    /// A settled robot measured further than this (m) from its hold position is planned from
+    /// the measurement again.
+    pub settle_release: f64,
 }
 
 impl Default for ControlParams {
@@ -119,6 +142,9 @@ impl Default for ControlParams {
             arrive_distance: 0.05,
             arrive_speed: 0.25,
             parallel: true,
+            settle_distance: 0.03,
+            settle_deadband: 0.003,
+            settle_release: 0.1,
         }
     }
 }
@@ -172,6 +198,7 @@ pub struct Controller {
     requests: Vec<MoveRequest>,
     stats: ControlStats,
     referee: RefereeContext,
+    settling: settle::Settling,
 }
 
 impl Controller {
@@ -197,6 +224,7 @@ impl Controller {
             requests: Vec::with_capacity(16),
             stats: ControlStats::default(),
             referee: RefereeContext::default(),
+            settling: settle::Settling::default(),
         }
     }
 
@@ -240,6 +268,12 @@ impl Controller {
     /// Replaces the targets (robots without one are stopped).
     pub fn set_targets(&mut self, targets: BTreeMap<RobotId, Target>) {
         self.targets = targets;
+        self.settling.clear();
+    }
+
+    /// Where robot `id` is held after settling at its destination (m), if it is.
+    pub fn settled_at(&self, id: RobotId) -> Option<DVec2> {
+        self.settling.hold(id)
     }
 
     /// Whether robot `id` is at its target in `world`.
@@ -293,6 +327,7 @@ impl Controller {
         if stop_all != Override::None {
             // Every robot we drive, seen or not, gets a stop command.
             self.planner.reset();
+            self.settling.clear();
             out.extend(
                 self.targets
                     .keys()
@@ -300,7 +335,24 @@ impl Controller {
             );
             return;
         }
+        let previous_game = self.snapshot.game;
         self.fill_snapshot(world, now, referee);
+        if self.snapshot.game != previous_game {
+            // New rules, new zones: every robot is planned from its measurement again.
+            self.settling.clear();
+        }
+        // Settled robots are planned from where they are held, at rest.
+        for r in self
+            .snapshot
+            .robots
+            .iter_mut()
+            .filter(|r| r.team == self.team)
+        {
+            if let Some(h) = self.settling.hold(r.id) {
+                r.pos = h;
+                r.vel = DVec2::ZERO;
+            }
+        }
         self.requests.clear();
         for (&id, t) in &self.targets {
             if world.robot(self.team, id).is_some() {
@@ -313,7 +365,15 @@ impl Controller {
             let Some(r) = world.robot(self.team, req.id) else {
                 continue;
             };
-            let (cmd, verdict) = follow(&self.params, plan, r.pos, (r.orientation, r.angular_vel));
+            let deadband = match self.settling.hold(req.id) {
+                Some(_) => self.params.settle_deadband,
+                None => 0.0,
+            };
+            let heading = (r.orientation, r.angular_vel);
+            let (cmd, verdict) = follow(&self.params, plan, r.pos, heading, deadband);
+            if self.params.settle_distance > 0.0 {
+                self.settling.update(&self.params, plan, r.pos);
+            }
             match verdict {
                 Verdict::ReducedSpeed => self.stats.reduced_speed += 1,
                 Verdict::EmergencyBrake => self.stats.emergency_brakes += 1,
@@ -327,20 +387,22 @@ impl Controller {
 
 /// Turns one robot's plan into a velocity command as the robot's on-board trajectory
 /// follower would: feed-forward velocity at the look-ahead plus a position correction
-/// towards the plan's start, the safety verdict applied, orientation by its own
-/// trajectory. No plan (an error, HALT): the stop command.
+/// towards the plan's start (less `deadband`, m), the safety verdict applied, orientation
+/// by its own trajectory. No plan (an error, HALT): the stop command.
 fn follow(
     p: &ControlParams,
     plan: &RobotPlan,
     measured: DVec2,
     (orientation, angular_vel): (f64, f64),
+    deadband: f64,
 ) -> (RobotCmd, Verdict) {
     let stop = (RobotCmd::moving(plan.id, Motion::STOP), Verdict::Error);
     let Ok(res) = &plan.result else {
         return stop;
     };
     let la = p.lookahead;
-    let mut vel = res.trajectory.velocity(la) + p.position_gain * (res.start_pos - measured);
+    let gap = settle::deadband(res.start_pos - measured, deadband);
+    let mut vel = res.trajectory.velocity(la) + p.position_gain * gap;
     let mut verdict = Verdict::Free;
     match res.safety {
         Safety::ReduceSpeed { vmax, .. } => {
@@ -381,5 +443,8 @@ fn follow(
 mod game;
 #[cfg(test)]
 mod rules_tests;
+#[cfg(test)]
+mod seam_tests;
+pub mod settle;
 #[cfg(test)]
 mod tests;

@@ -25,7 +25,7 @@
 //! ```
 
 use crate::contacts::ContactWatch;
-use crate::control::{rows_targets, Controller, Override};
+use crate::control::{rows_targets, rows_x, Controller, Override};
 use crate::filter::{VisionFilter, WorldState};
 use crate::referee::{Reason, RefereeConfig, RefereeWatch};
 use crate::runner::{Protocol, RunConfig, Targets};
@@ -33,11 +33,13 @@ use crate::vclock::CameraClocks;
 use crate::wire::{
     decode_grsim_status, decode_robot_control_response, decode_vision, Motion, RefCommand, RobotCmd,
 };
+use glam::DVec2;
 use sslplan_world::{Field, RobotId, Team};
 use std::collections::{BTreeMap, VecDeque};
 
 mod report;
-pub use report::{Counters, RunSummary, Status, Timing};
+pub mod tap;
+pub use report::{Counters, RowsChoice, RunSummary, Status, Timing, ViewFrames};
 use report::{Hists, Interval};
 
 /// Frames whose local capture times are this close (s) belong to one capture time.
@@ -94,6 +96,7 @@ pub struct Live {
     controller: Controller,
     field: Field,
     rows_pending: bool,
+    rows: Option<report::RowsChoice>,
     world: WorldState,
     cmds: Vec<RobotCmd>,
     contacts: ContactWatch,
@@ -114,6 +117,20 @@ pub struct Live {
     lost: bool,
     checked_vision: bool,
     vision_missing: bool,
+    /// The viewer's tap, if one watches ([`Live::set_tap`]).
+    tap: Option<tap::FrameTap>,
+    /// The last cycle stopped every robot instead of planning.
+    stopped: bool,
+}
+
+/// The centroid of `team`'s robots in `world` (m), if any is seen.
+fn centroid(world: &WorldState, team: Team) -> Option<DVec2> {
+    let (sum, n) = world
+        .robots
+        .iter()
+        .filter(|r| r.team == team)
+        .fold((DVec2::ZERO, 0u32), |(s, n), r| (s + r.pos, n + 1));
+    (n > 0).then(|| sum / f64::from(n))
 }
 
 impl Live {
@@ -148,6 +165,7 @@ impl Live {
             controller: Controller::new(cfg.team, field, cfg.control, initial),
             field,
             rows_pending: cfg.targets == Targets::Rows,
+            rows: None,
             world: WorldState::default(),
             cmds: Vec::with_capacity(16),
             contacts: ContactWatch::default(),
@@ -168,7 +186,20 @@ impl Live {
             lost: true,
             checked_vision: false,
             vision_missing: false,
+            tap: None,
+            stopped: true,
         }
+    }
+
+    /// Hands every cycle's frame to a viewer through `tap`, after the cycle's commands are
+    /// sent ([`Live::after_send`]); the loop never waits for it.
+    pub fn set_tap(&mut self, tap: tap::FrameTap) {
+        self.tap = Some(tap);
+    }
+
+    /// The viewer's tap, if any (its counters).
+    pub fn tap(&self) -> Option<&tap::FrameTap> {
+        self.tap.as_ref()
     }
 
     /// Takes one vision datagram that arrived at `now` (s).
@@ -295,8 +326,16 @@ impl Live {
         self.check_vision(now);
         if self.rows_pending && now > 0.3 && !self.world.robots.is_empty() {
             let ids: Vec<RobotId> = self.our_seen().collect();
-            let targets = rows_targets(self.team, &self.field, &ids);
-            self.controller.set_targets(targets);
+            let ours = centroid(&self.world, self.team);
+            let theirs = centroid(&self.world, self.team.opponent());
+            let x = rows_x(self.team, ours, theirs);
+            self.controller
+                .set_targets(rows_targets(x, &self.field, &ids));
+            self.rows = Some(report::RowsChoice {
+                centroid_x: ours.map_or(0.0, |c| c.x),
+                x,
+                robots: ids.len(),
+            });
             self.rows_pending = false;
         }
         // Losing every track is losing vision.
@@ -315,6 +354,7 @@ impl Live {
         } else {
             Override::None
         };
+        self.stopped = why != Override::None;
         self.controller
             .cycle(&self.world, now, self.mode.0, why, &mut self.cmds);
         self.contacts.observe(&self.world);
@@ -418,6 +458,14 @@ impl Live {
         if sent - trigger.time() > self.period {
             self.counters.deadline_misses += 1;
         }
+        if let Some(tap) = self.tap.as_mut() {
+            let (world, planner) = (&self.world, self.controller.team_planner());
+            let head = (start, self.team, self.field);
+            let ball = world.ball.map(|b| b.pos);
+            tap.offer(start, |f| {
+                f.fill(head, &world.robots, ball, planner, self.stopped)
+            });
+        }
     }
 
     /// Stop commands for every robot we drive (for the shutdown).
@@ -432,6 +480,11 @@ impl Live {
     /// The commands of the last cycle.
     pub fn commands(&self) -> &[RobotCmd] {
         &self.cmds
+    }
+
+    /// The team's controller (its team planner holds the last cycle's plans).
+    pub fn controller(&self) -> &Controller {
+        &self.controller
     }
 
     /// The filtered world of the last cycle.
