@@ -87,6 +87,12 @@
 //!   robot brakes above 1 m/s and is held to at most 1 m/s below.
 //! * Destinations inside a defense area or outside a field border obstacle are moved to the
 //!   nearest allowed point ([`PlanResult::dest`]).
+//! * Traps (ours, beyond the paper): when no candidate is collision-free, or the chosen one
+//!   runs into a standing obstacle beyond the lookahead while backing away or while the way
+//!   round is long, candidates through the first waypoint of a coarse global path (A* on a
+//!   clearance grid of the standing obstacles) take over ([`CandidateKind::Global`]; their
+//!   trajectory ends at the next waypoint); with no way at all the robot holds at the
+//!   reachable point nearest to the destination.
 //!
 //! One addition, on by default: [`PlannerParams::swept_collision_check`] tests at each step
 //! the motion since the previous step (relative to each moving circle) instead of the point
@@ -124,6 +130,7 @@
 //! | assumed start state (2.6) | `state.rs` |
 //! | destination projection (2.6) | `destination.rs` |
 //! | safety verdict (2.6) | `safety.rs` |
+//! | traps (ours): global path on a clearance grid (A*), its waypoints as intermediate destinations | `global/` |
 //! | time-dependent obstacles (2.5) | `obstacle/` |
 //! | parameters, request, result, errors | `params.rs`, `request.rs`, `result.rs`, `error.rs` |
 
@@ -138,6 +145,7 @@ mod border;
 mod bound;
 mod destination;
 mod error;
+mod global;
 mod intermediate;
 pub mod obstacle;
 mod obstacle_samples;

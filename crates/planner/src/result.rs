@@ -124,13 +124,18 @@ pub enum CandidateKind {
     Sampled,
     /// Through the previous frame's intermediate destination (hysteresis).
     Previous,
+    /// Seeded by the global path when the sampled destinations leave no way (ours): its
+    /// trajectory ends at a waypoint of that path, short of the destination, or at the
+    /// reachable point nearest to it when there is no way.
+    Global,
 }
 
 /// What a planning call returns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct PlanResult {
-    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`).
+    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`; a
+    /// [`CandidateKind::Global`] one at a waypoint of the global path).
     pub trajectory: Composed2d,
     /// Which candidate it is.
     pub kind: CandidateKind,

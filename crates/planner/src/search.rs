@@ -21,6 +21,7 @@
 
 use crate::border::{allowed_area, point_excursion};
 use crate::destination::{destination_clear, project_destination};
+use crate::global;
 use crate::intermediate::{intermediate_destination, SwitchGrid, PRUNE_EPS};
 use crate::penalty::{continuation_penalty, grace_start};
 use crate::rating::{RatedCandidate, Rater};
@@ -94,6 +95,7 @@ pub(crate) fn plan(
 ) -> Result<PlanResult, PlanError> {
     check_request(req)?;
     state.calls += 1;
+    state.global.reserve();
     state.debug.clear();
     let start = state.assumed_start(params, req);
     let dest = project_destination(req, obstacles, params.destination_clearance);
@@ -124,19 +126,23 @@ pub(crate) fn plan(
         counters: Default::default(),
     };
     let direct = rate_direct(&mut rater, direct_traj, hysteresis.direct_continues);
-    let chosen = if direct.collision_free() {
-        direct
-    } else {
-        search_intermediates(&mut rater, direct, &hysteresis, calls)?
-    };
+    let (chosen, end) = choose(
+        &mut rater,
+        &mut state.global,
+        (req, obstacles),
+        direct,
+        &hysteresis,
+        calls,
+    )?;
     let counters = rater.counters;
 
     // The chosen trajectory, generated again from the same inputs (deterministic).
     let trajectory = match chosen.intermediate {
-        None => Composed2d::single(direct_traj),
+        None if end == dest => Composed2d::single(direct_traj),
+        None => Composed2d::single(Traj2d::new(start.pos, start_vel, end, req.limits)?),
         Some(p) => {
             let first = Traj2d::new(start.pos, start_vel, p, req.limits)?;
-            Composed2d::new(first, chosen.t_switch, dest, req.limits)?
+            Composed2d::new(first, chosen.t_switch, end, req.limits)?
         }
     };
     let safety = safety_verdict(
@@ -167,6 +173,32 @@ pub(crate) fn plan(
         safety,
         counters,
     })
+}
+
+/// The chosen candidate and where its trajectory ends (m): the direct trajectory when it
+/// is free, else the search of sections 2.3 and 2.4, then the global path (ours,
+/// [`crate::global`]) when they leave no way. While the robot follows the global path, its
+/// candidate is tried first and the search only runs when it is not collision-free.
+fn choose(
+    rater: &mut Rater,
+    global: &mut global::GlobalPlanner,
+    (req, obstacles): (&PlanRequest, &ObstacleSet),
+    direct: RatedCandidate,
+    hysteresis: &Hysteresis,
+    calls: u64,
+) -> Result<(RatedCandidate, DVec2), PlanError> {
+    if global.active {
+        let (c, end) = global::escape(rater, global, req, obstacles, direct)?;
+        if c.collision_free() && (c.kind == CandidateKind::Global || !global.active) {
+            return Ok((c, end));
+        }
+    }
+    let normal = if direct.collision_free() {
+        direct
+    } else {
+        search_intermediates(rater, direct, hysteresis, calls)?
+    };
+    global::escape(rater, global, req, obstacles, normal)
 }
 
 /// Rates the direct trajectory (section 2.3), compared with the hysteresis grace when it

@@ -2,6 +2,7 @@
 //! trajectory and intermediate destination, the assumed start state taken from the
 //! previous trajectory, and the reusable buffers of the search.
 
+use crate::global::GlobalPlanner;
 use crate::obstacle_samples::SampledObstacles;
 use crate::rating::Scratch;
 use crate::{DebugCandidate, PlanRequest, PlannerParams};
@@ -28,6 +29,8 @@ pub(crate) struct State {
     pub(crate) calls: u64,
     /// The previous call chose a continuation whose collision was graced (committed).
     pub(crate) previous_graced: bool,
+    /// The global path's buffers and mode ([`crate::global`]).
+    pub(crate) global: GlobalPlanner,
 }
 
 /// The state a call plans from (m, m/s), and whether it was reset from the measurement.
@@ -43,6 +46,8 @@ impl State {
         self.previous = None;
         self.previous_intermediate = None;
         self.previous_graced = false;
+        self.global.active = false;
+        self.global.previous_waypoint = None;
     }
 
     pub(crate) fn previous_intermediate(&self) -> Option<DVec2> {

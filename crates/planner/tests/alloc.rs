@@ -59,3 +59,88 @@ fn planning_allocates_nothing_in_steady_state() {
     assert!(sslplan_alloc_count::stop() >= 1);
     drop(v);
 }
+
+/// Robot 0 of `c` walled in by standing opponents: the wall of figure 5 and a destination
+/// boxed in by a 0.3 m lattice (no way at all).
+fn global_cases() -> Vec<(ObstacleSet, DVec2, DVec2)> {
+    let model = TeamModel::default();
+    let mut out = Vec::new();
+    let c = wall();
+    let mut set = ObstacleSet::with_capacity(64);
+    build_obstacles(
+        &model,
+        sslplan_world::Team::Blue,
+        &c.snapshot(),
+        &[],
+        &mut set,
+    );
+    out.push((set, c.start, c.dest));
+    let mut world = sslplan_world::WorldSnapshot::new(0.0, sslplan_world::Field::DIVISION_A);
+    world.robots.push(sslplan_world::RobotSnapshot::at_rest(
+        sslplan_world::Team::Blue,
+        0,
+        DVec2::new(2.0, 0.0),
+    ));
+    for i in 0..7 {
+        for j in 0..9 {
+            let p = DVec2::new(5.85 - 0.3 * i as f64, 4.35 - 0.3 * j as f64);
+            let id = (i * 9 + j) as u32;
+            world.robots.push(sslplan_world::RobotSnapshot::at_rest(
+                sslplan_world::Team::Yellow,
+                id,
+                p,
+            ));
+        }
+    }
+    let mut set = ObstacleSet::with_capacity(64);
+    build_obstacles(&model, sslplan_world::Team::Blue, &world, &[], &mut set);
+    out.push((set, DVec2::new(2.0, 0.0), DVec2::new(5.5, 4.0)));
+    out
+}
+
+#[test]
+fn the_global_path_allocates_nothing_in_steady_state() {
+    let limits = Limits::new(3.0, 3.0).unwrap();
+    for (set, start, dest) in global_cases() {
+        let mut planner = Planner::default();
+        // Warm up: one whole pass grows the buffers; the second, identical one is counted.
+        global_pass(&mut planner, &set, start, dest, limits, false);
+        planner.reset();
+        let (global_plans, n) = global_pass(&mut planner, &set, start, dest, limits, true);
+        assert!(
+            global_plans > 100,
+            "the global path ran: {global_plans} plans"
+        );
+        assert_eq!(n, 0, "allocations in 330 frames following the global path");
+    }
+}
+
+/// Drives robot 0 for 330 frames; returns the global plans among them and the allocations
+/// counted (when `count`).
+fn global_pass(
+    planner: &mut Planner,
+    set: &ObstacleSet,
+    start: DVec2,
+    dest: DVec2,
+    limits: Limits,
+    count: bool,
+) -> (usize, usize) {
+    {
+        let (mut pos, mut vel, mut t) = (start, DVec2::ZERO, 0.0);
+        let mut global_plans = 0;
+        if count {
+            sslplan_alloc_count::start_this_thread();
+        }
+        for _ in 0..330 {
+            let req = PlanRequest::new(0, pos, vel, dest, limits).at_time(t);
+            let r = planner.plan(&req, set).expect("plan");
+            if r.kind == sslplan_planner::CandidateKind::Global {
+                global_plans += 1;
+            }
+            let s = r.trajectory.state(0.01);
+            (pos, vel, t) = (s.pos, s.vel, t + 0.01);
+        }
+        let n = sslplan_alloc_count::stop();
+        (global_plans, if count { n } else { 0 })
+    }
+}

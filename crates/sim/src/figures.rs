@@ -9,7 +9,8 @@
 //! * `fig4_random_constellation.png`: a crowded random constellation with the selected
 //!   trajectory, its collision-checked part (lookahead) and unchecked part, and the detected
 //!   collision marked;
-//! * `fig5_wall.png`: the wall with the path robot 0 drove.
+//! * `fig5_wall.png`: the wall with the path robot 0 drove;
+//! * `path_<file>.png` for a scenario file: robot 0's executed path in its first run.
 //!
 //! Everything is to scale; each picture has a title and a legend.
 
@@ -23,9 +24,12 @@ use sslplan_trajectory::{Composed2d, Limits, Traj2d};
 use sslplan_world::{Rect, ROBOT_RADIUS};
 use std::path::{Path, PathBuf};
 
+mod path;
 #[cfg(test)]
 mod tests;
 mod wall;
+
+pub use path::path_figure_file;
 
 /// Pixels per metre of the field-half pictures.
 const PX_PER_M: f64 = 90.0;
@@ -520,5 +524,11 @@ pub fn write_figures(
     };
     wall::figure5(&out(FIGURE_FILES[3]), &wall_run, config)?;
     files.push(out(FIGURE_FILES[3]));
+    let built_in = matches!(name, "random" | "wall" | "rows");
+    if let (false, Some(run)) = (built_in, results.first()) {
+        let f = out(&path_figure_file(name));
+        path::figure_path(&f, name, &(ev.scenario)(ev.seed), run, config)?;
+        files.push(f);
+    }
     Ok(files)
 }

@@ -125,3 +125,130 @@ fn path_metrics_match_the_executed_motion() {
     assert!((ratio.max - 1.0).abs() < 1e-9, "{ratio:?}");
     assert_eq!(summary.intermediate_switches_per_s.unwrap().max, 0.0);
 }
+
+/// The smallest gap between robot 0's body and any other robot's over the run (m).
+fn min_gap_to_others(ticks: &[Tick]) -> f64 {
+    ticks
+        .iter()
+        .flat_map(|t| {
+            t.iter()
+                .skip(1)
+                .map(move |o| (t[0].0 - o.0).length() - 2.0 * ROBOT_RADIUS)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Length of robot 0's executed path (m), from the ticks.
+fn path_length(ticks: &[Tick]) -> f64 {
+    ticks
+        .windows(2)
+        .map(|w| (w[1][0].0 - w[0][0].0).length())
+        .sum()
+}
+
+/// A trap the global path gets out of: reached, no contact, no field exit, never closer
+/// than touching to any robot; returns the ticks.
+fn escapes(file: &str) -> Vec<Tick> {
+    let (r, ticks) = run(file);
+    assert!(r.reach_times[0].is_some(), "{file}: {:?}", r.final_distance);
+    assert_eq!(r.events.contacts, 0, "{file}");
+    assert_eq!(r.events.field_exits, 0, "{file}");
+    assert!(min_gap_to_others(&ticks) >= 0.0, "{file}");
+    ticks
+}
+
+#[test]
+fn the_papers_wall_is_passed_through_the_top_gap_on_a_near_shortest_path() {
+    let ticks = escapes("trap_wall.json");
+    // The wall's top robot stands at (-3, 3.09); robot 0 must pass above its body.
+    let top = DVec2::new(-3.0, -4.41 + 0.25 * 30.0);
+    let crossing = ticks
+        .windows(2)
+        .find(|w| w[0][0].0.x < -3.0 && w[1][0].0.x >= -3.0)
+        .map(|w| w[1][0].0.y)
+        .expect("crosses x = -3");
+    assert!(
+        crossing > top.y + 2.0 * ROBOT_RADIUS,
+        "crossed at y = {crossing}"
+    );
+    let allowed = Field::DIVISION_A.playing_area().grown(-ROBOT_RADIUS + 1e-3);
+    assert!(ticks.iter().all(|t| allowed.contains(t[0].0)));
+    // Shortest on-field path: round the top robot's body, at least the two straight legs
+    // via the point two radii above its center.
+    let (s, d) = (DVec2::new(-4.5, -2.0), DVec2::new(-1.5, -2.0));
+    let p = top + DVec2::new(0.0, 2.0 * ROBOT_RADIUS);
+    let shortest = s.distance(p) + p.distance(d);
+    let driven = path_length(&ticks);
+    assert!(driven <= 1.2 * shortest, "{driven} m vs {shortest} m");
+}
+
+#[test]
+fn a_wall_with_one_gap_elsewhere_is_passed_through_it() {
+    let ticks = escapes("trap_wall_gap.json");
+    let crossing = ticks
+        .windows(2)
+        .find(|w| w[0][0].0.x < 0.0 && w[1][0].0.x >= 0.0)
+        .map(|w| w[1][0].0.y)
+        .expect("crosses x = 0");
+    assert!((crossing + 2.0).abs() < 0.4, "crossed at y = {crossing}");
+}
+
+#[test]
+fn a_pocket_open_away_from_the_destination_is_left_through_its_mouth() {
+    let ticks = escapes("trap_u_pocket.json");
+    // The mouth is at x < -0.9: the robot has to go there before heading for x = 3.
+    assert!(ticks.iter().any(|t| t[0].0.x < -0.9));
+}
+
+#[test]
+fn a_narrow_corridor_is_driven_through() {
+    let ticks = escapes("trap_corridor.json");
+    // Inside the corridor (|x| < 2.5) the robot keeps between the rows.
+    assert!(ticks
+        .iter()
+        .filter(|t| t[0].0.x.abs() < 2.5)
+        .all(|t| t[0].0.y.abs() < 0.34 - 2.0 * ROBOT_RADIUS + 1e-9));
+}
+
+#[test]
+fn a_channel_entered_from_the_side_is_driven_through_at_every_width() {
+    for (file, half) in [
+        ("trap_channel_050.json", 0.34),
+        ("trap_channel_080.json", 0.49),
+        ("trap_channel_120.json", 0.69),
+    ] {
+        let ticks = escapes(file);
+        // Through the channel: between the rows at x = 0.
+        let y = ticks
+            .windows(2)
+            .find(|w| w[0][0].0.x < 0.0 && w[1][0].0.x >= 0.0)
+            .map(|w| w[1][0].0.y)
+            .expect("crosses x = 0");
+        assert!(
+            y.abs() < half - 2.0 * ROBOT_RADIUS + 1e-9,
+            "{file}: y = {y}"
+        );
+    }
+}
+
+#[test]
+fn without_any_way_the_robot_holds_at_rest_outside_the_lattice() {
+    let (r, ticks) = run("trap_lattice.json");
+    assert!(r.reach_times[0].is_none());
+    assert_eq!(r.events.contacts, 0);
+    assert!(min_gap_to_others(&ticks) >= 0.0);
+    let end = ticks.last().unwrap()[0];
+    assert!(end.1.length() < 0.01, "ends moving: {:?}", end.1);
+    // No oscillation: over the last 4 s (400 ticks) it stays within 2 cm.
+    let last = &ticks[ticks.len() - 400..];
+    assert!(last.iter().all(|t| (t[0].0 - end.0).length() < 0.02));
+    // Nearer to the destination than it started, just outside the lattice (x >= 4.05,
+    // y >= 1.95 holds its robots).
+    let dest = DVec2::new(5.5, 4.0);
+    assert!(end.0.distance(dest) < DVec2::new(-5.75, -4.25).distance(dest) - 5.0);
+    assert!(
+        end.0.x < 4.05 - 2.0 * ROBOT_RADIUS || end.0.y < 1.95 - 2.0 * ROBOT_RADIUS,
+        "ends at {:?}",
+        end.0
+    );
+}

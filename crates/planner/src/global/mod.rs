@@ -1,0 +1,175 @@
+//! The global path (ours, beyond the paper, whose planner "will never reach" the wall's
+//! destination): when the sampled intermediate destinations of section 2.4 leave the robot
+//! without a collision-free way, or only with one that heads away while the way round is
+//! much longer than the straight line, a coarse path over the standing obstacles seeds the
+//! intermediate destination and where the candidate ends.
+//!
+//! * `grid.rs`: the clearance grid of the standing obstacles;
+//! * `astar.rs`: A* on it (Hart, Nilsson, Raphael 1968), or the reachable cell nearest to
+//!   the destination when there is no way;
+//! * `smooth.rs`: the grid path shortened to waypoints by line of sight;
+//! * `escape.rs`: the candidates through the first waypoint, rated like every other.
+//!
+//! Every buffer lives in [`GlobalPlanner`], kept by the robot's planner: nothing is
+//! allocated per call once the buffers have grown.
+
+mod astar;
+mod escape;
+mod grid;
+mod smooth;
+
+pub(crate) use escape::escape;
+
+use crate::{ObstacleSet, PlanRequest};
+use glam::DVec2;
+
+/// The global path's buffers and its mode, carried from call to call.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GlobalPlanner {
+    grid: grid::Grid,
+    astar: astar::AStar,
+    /// The grid path's points, start to end (m).
+    points: Vec<DVec2>,
+    /// The shortened path's waypoints after the start (m).
+    pub(crate) waypoints: Vec<DVec2>,
+    /// The robot follows the global path (set when it was needed, cleared once the
+    /// destination is in sight).
+    pub(crate) active: bool,
+    /// Where the robot holds when the last call found no way (m).
+    hold: Option<DVec2>,
+    /// The first waypoint of the last global candidate chosen (m): kept while it still
+    /// leads on (hysteresis, [`GlobalPlanner::keep_waypoint`]).
+    pub(crate) previous_waypoint: Option<DVec2>,
+}
+
+/// A hold point is kept while the robot is this close to it (m).
+const HOLD_RADIUS: f64 = 0.3;
+/// The previous first waypoint is dropped once the robot is this close to it (m).
+const PASSED_RADIUS: f64 = 0.3;
+
+/// One call's global path.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Route {
+    /// Whether it ends at the destination (else at the reachable point nearest to it).
+    pub(crate) reaches: bool,
+    /// Its length (m), start to end along the waypoints.
+    pub(crate) length: f64,
+}
+
+impl GlobalPlanner {
+    /// Grows every buffer to the largest grid once (the first call), so that a robot that
+    /// needs the global path for the first time later allocates nothing.
+    pub(crate) fn reserve(&mut self) {
+        let n = grid::MAX_CELLS;
+        if self.points.capacity() >= n + 2 {
+            return;
+        }
+        self.grid.reserve(n);
+        self.astar.reserve(n);
+        self.points.reserve(n + 2);
+        self.waypoints.reserve(n + 2);
+    }
+
+    /// Builds the clearance grid of this call's standing obstacles (then [`GlobalPlanner::search`]).
+    pub(crate) fn build_grid(
+        &mut self,
+        req: &PlanRequest,
+        obstacles: &ObstacleSet,
+        start: DVec2,
+        dest: DVec2,
+    ) {
+        self.grid.build(req, obstacles, start, dest);
+        let n = self.grid.nx * self.grid.ny;
+        if self.points.capacity() < n + 2 {
+            self.points.reserve(n + 2);
+        }
+        if self.waypoints.capacity() < n + 2 {
+            self.waypoints.reserve(n + 2);
+        }
+    }
+
+    /// The global path from `start` to `dest` (m) on the grid built last; its waypoints
+    /// are in [`GlobalPlanner::waypoints`].
+    pub(crate) fn search(&mut self, start: DVec2, dest: DVec2) -> Route {
+        if let Some(h) = self.hold.filter(|h| h.distance(start) <= HOLD_RADIUS) {
+            // Still no way? Searching from the destination ends as soon as its (small)
+            // region is exhausted; then the robot keeps holding where it holds.
+            if !self.astar.search(&self.grid, dest, start).reached_goal {
+                self.waypoints.clear();
+                self.waypoints.push(h);
+                return Route {
+                    reaches: false,
+                    length: start.distance(h),
+                };
+            }
+        }
+        let found = self.astar.search(&self.grid, start, dest);
+        self.points.clear();
+        let mut i = found.end;
+        let s = self.grid.cell_of(start);
+        if found.reached_goal {
+            self.points.push(dest);
+        } else if i != s {
+            self.points.push(self.grid.center(i));
+        }
+        while i != s {
+            i = self.astar.parent(i);
+            if i != s {
+                self.points.push(self.grid.center(i));
+            }
+        }
+        self.points.push(start);
+        self.points.reverse();
+        smooth::shorten(&self.grid, &self.points, &mut self.waypoints);
+        let mut length = 0.0;
+        let mut from = start;
+        for w in &self.waypoints {
+            length += from.distance(*w);
+            from = *w;
+        }
+        self.hold = if found.reached_goal {
+            None
+        } else {
+            Some(self.waypoints.last().copied().unwrap_or(start))
+        };
+        Route {
+            reaches: found.reached_goal,
+            length,
+        }
+    }
+
+    /// The first waypoint to use from `start` (m) on the way to `next`: the previous one
+    /// while the robot has not come near it and both legs through it keep the clearance
+    /// of the new path's ends (hysteresis), else the new one `w1`.
+    pub(crate) fn keep_waypoint(&self, start: DVec2, w1: DVec2, next: DVec2) -> DVec2 {
+        let Some(p) = self.previous_waypoint else {
+            return w1;
+        };
+        if p.distance(start) <= PASSED_RADIUS || p == w1 {
+            return w1;
+        }
+        let g = &self.grid;
+        let threshold = grid::CLEARANCE_CAP
+            .min(g.clearance_at(start))
+            .min(g.clearance_at(w1))
+            .min(g.clearance_at(next))
+            - 1e-3;
+        if g.clearance_at(p) >= threshold
+            && smooth::visible(g, start, p, threshold)
+            && smooth::visible(g, p, next, threshold)
+        {
+            p
+        } else {
+            w1
+        }
+    }
+
+    /// Length of the path from waypoint `k` to its end (m).
+    pub(crate) fn remaining_from(&self, k: usize) -> f64 {
+        self.waypoints
+            .windows(2)
+            .skip(k)
+            .map(|w| w[0].distance(w[1]))
+            .sum()
+    }
+}

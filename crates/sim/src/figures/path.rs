@@ -1,0 +1,78 @@
+//! The executed path of a scenario file's run (`path_<file>.png`): the whole field, the
+//! robots where they started, robot 0's path coloured from start (green) to end (red), its
+//! destination, and a caption with the outcome, computed from the run.
+
+use super::{destination_marker, draw_world, team_legend, PX_PER_M};
+use crate::sim::{RunResult, Sim, SimConfig};
+use crate::Scenario;
+use glam::DVec2;
+use sslplan_draw::{color_scale, colors, Canvas, DrawError, Legend, Symbol};
+use sslplan_world::{Rect, ROBOT_RADIUS};
+use std::path::Path;
+
+/// The file name of the path figure of the scenario `name` (a file path or a name).
+pub fn path_figure_file(name: &str) -> String {
+    let stem = Path::new(name)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario");
+    format!("path_{stem}.png")
+}
+
+/// Draws robot 0's executed path of `run` on `s` into `file`.
+pub(super) fn figure_path(
+    file: &Path,
+    name: &str,
+    s: &Scenario,
+    run: &RunResult,
+    config: SimConfig,
+) -> Result<(), DrawError> {
+    let sim = Sim::new(s, config, 0);
+    let half = DVec2::new(s.field.length / 2.0 + 0.25, s.field.width / 2.0 + 0.25);
+    let mut c = Canvas::new(Rect::from_corners(-half, half), PX_PER_M * 0.75, 150)?;
+    draw_world(&mut c, &sim, None);
+    let pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
+    let n = pts.len();
+    let chunk = 25;
+    let mut i = 0;
+    while i + 1 < n {
+        let j = (i + chunk).min(n - 1);
+        c.polyline(
+            &pts[i..=j],
+            color_scale(i as f64 / (n.max(2) - 1) as f64),
+            2.0,
+        );
+        i = j;
+    }
+    if let Some(p) = pts.last() {
+        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
+    }
+    if let Some(d) = s.robots.first().and_then(|r| r.dest()) {
+        destination_marker(&mut c, d);
+    }
+    let length: f64 = pts.windows(2).map(|w| w[0].distance(w[1])).sum();
+    c.title(&format!("Executed path: {name}"));
+    let outcome = match run.reach_time() {
+        Some(t) => format!("reached the destination after {t:.2} s"),
+        None => format!(
+            "did not reach it within {:.0} s ({:.2} m short at the end)",
+            s.time_limit_s,
+            run.final_distance.first().copied().unwrap_or(f64::NAN)
+        ),
+    };
+    c.band_text(&format!(
+        "Robot 0 {outcome}; path {length:.2} m; contacts {}; field exits {}; smallest gap \
+         to another robot {:.3} m.",
+        run.events.contacts,
+        run.events.field_exits,
+        run.min_clearance.first().copied().unwrap_or(f64::NAN)
+    ));
+    let mut l = Legend::new();
+    l.add(Symbol::Line(colors::GREEN), "path, start")
+        .add(Symbol::Line(colors::RED), "path, end")
+        .add(Symbol::Ring(colors::WHITE), "final position")
+        .add(Symbol::Ring(colors::DESTINATION), "destination");
+    team_legend(&mut l);
+    c.legend(&l);
+    c.save_png(file)
+}
