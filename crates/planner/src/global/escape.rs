@@ -57,7 +57,11 @@ pub(crate) fn escape(
         .intermediate
         .is_some_and(|p| (p - rater.start_pos).dot(dest - rater.start_pos) < 0.0);
     // Only a real trap: without a free candidate in a crowd the search's choice stands.
-    let strong = !route.reaches || route.length > DETOUR_RATIO * straight || backs_away;
+    // No way and backing away count only when no candidate is free: in a crowd a free
+    // candidate is the search working, not a trap (`random`, where the coarse grid closes
+    // gaps the search passes).
+    let strong =
+        route.length > DETOUR_RATIO * straight || (!free && (!route.reaches || backs_away));
     if !global.active && !strong {
         return Ok((normal, dest));
     }
