@@ -90,9 +90,9 @@
 //! * Traps (ours, beyond the paper): when no candidate is collision-free, or the chosen one
 //!   runs into a standing obstacle beyond the lookahead while backing away or while the way
 //!   round is long, candidates through the first waypoint of a coarse global path (A* on a
-//!   clearance grid of the standing obstacles) take over ([`CandidateKind::Global`]; their
-//!   trajectory ends at the next waypoint); with no way at all the robot holds at the
-//!   reachable point nearest to the destination.
+//!   clearance grid of the standing obstacles) as intermediate destination take over
+//!   ([`CandidateKind::Global`]; they end at the destination); with no way at all the robot
+//!   holds at the reachable point nearest to the destination ([`PlanResult::dest`]).
 //!
 //! One addition, on by default: [`PlannerParams::swept_collision_check`] tests at each step
 //! the motion since the previous step (relative to each moving circle) instead of the point

@@ -124,9 +124,9 @@ pub enum CandidateKind {
     Sampled,
     /// Through the previous frame's intermediate destination (hysteresis).
     Previous,
-    /// Seeded by the global path when the sampled destinations leave no way (ours): its
-    /// trajectory ends at a waypoint of that path, short of the destination, or at the
-    /// reachable point nearest to it when there is no way.
+    /// Seeded by the global path when the sampled destinations leave no way (ours): a
+    /// two-part candidate through the path's first waypoint to the destination, or, when
+    /// there is no way, to the reachable point nearest to it (then [`PlanResult::dest`]).
     Global,
 }
 
@@ -134,8 +134,7 @@ pub enum CandidateKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct PlanResult {
-    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`; a
-    /// [`CandidateKind::Global`] one at a waypoint of the global path).
+    /// The chosen trajectory (starts at the assumed state, ends at rest at `dest`).
     pub trajectory: Composed2d,
     /// Which candidate it is.
     pub kind: CandidateKind,
@@ -144,7 +143,8 @@ pub struct PlanResult {
     /// Its switch time (s); the total time for the direct trajectory.
     pub t_switch: f64,
     /// The destination used (m): the requested one, projected out of defense areas and
-    /// into the field border obstacle.
+    /// into the field border obstacle; in a trap without any way, the reachable point
+    /// nearest to it where the robot holds ([`CandidateKind::Global`]).
     pub dest: DVec2,
     /// The state the plan starts from (m, m/s): on the previous trajectory, or measured.
     pub start_pos: DVec2,

@@ -164,7 +164,7 @@ pub(crate) fn plan(
         kind: chosen.kind,
         intermediate_destination: chosen.intermediate,
         t_switch: trajectory.t_switch(),
-        dest,
+        dest: end,
         start_pos: start.pos,
         start_vel,
         state_reset: start.reset,
@@ -177,8 +177,8 @@ pub(crate) fn plan(
 
 /// The chosen candidate and where its trajectory ends (m): the direct trajectory when it
 /// is free, else the search of sections 2.3 and 2.4, then the global path (ours,
-/// [`crate::global`]) when they leave no way. While the robot follows the global path, its
-/// candidate is tried first and the search only runs when it is not collision-free.
+/// [`crate::global`]) when they leave no way. A collision-free choice of the search whose
+/// whole trajectory stays clear of the standing obstacles ends the global path.
 fn choose(
     rater: &mut Rater,
     global: &mut global::GlobalPlanner,
@@ -187,17 +187,15 @@ fn choose(
     hysteresis: &Hysteresis,
     calls: u64,
 ) -> Result<(RatedCandidate, DVec2), PlanError> {
-    if global.active {
-        let (c, end) = global::escape(rater, global, req, obstacles, direct)?;
-        if c.collision_free() && (c.kind == CandidateKind::Global || !global.active) {
-            return Ok((c, end));
-        }
-    }
     let normal = if direct.collision_free() {
         direct
     } else {
         search_intermediates(rater, direct, hysteresis, calls)?
     };
+    if global.active && global::clear_way(rater, req, obstacles, &normal)? {
+        global.leave();
+        return Ok((normal, rater.dest));
+    }
     global::escape(rater, global, req, obstacles, normal)
 }
 

@@ -46,8 +46,7 @@ impl State {
         self.previous = None;
         self.previous_intermediate = None;
         self.previous_graced = false;
-        self.global.active = false;
-        self.global.previous_waypoint = None;
+        self.global.reset();
     }
 
     pub(crate) fn previous_intermediate(&self) -> Option<DVec2> {

@@ -66,6 +66,16 @@ fn in_grid(req: &PlanRequest, e: &ObstacleEntry) -> bool {
     }
 }
 
+/// Whether `p` (m) lies inside a standing obstacle that counts for the robot (exact, not
+/// on the grid's cells: a gap the coarse grid closes may still be passable).
+pub(crate) fn inside_standing(req: &PlanRequest, obstacles: &ObstacleSet, p: DVec2) -> bool {
+    obstacles
+        .entries()
+        .iter()
+        .filter(|e| in_grid(req, e))
+        .any(|e| e.shape_at(0.0).signed_distance(p) < 0.0)
+}
+
 impl Grid {
     /// Room for `n` cells.
     pub(crate) fn reserve(&mut self, n: usize) {

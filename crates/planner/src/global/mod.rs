@@ -18,7 +18,7 @@ mod escape;
 mod grid;
 mod smooth;
 
-pub(crate) use escape::escape;
+pub(crate) use escape::{clear_way, escape};
 
 use crate::{ObstacleSet, PlanRequest};
 use glam::DVec2;
@@ -35,6 +35,8 @@ pub(crate) struct GlobalPlanner {
     /// The robot follows the global path (set when it was needed, cleared once the
     /// destination is in sight).
     pub(crate) active: bool,
+    /// Consecutive calls whose search backed away without a free candidate (hovering).
+    pub(crate) backing_calls: u32,
     /// Where the robot holds when the last call found no way (m).
     hold: Option<DVec2>,
     /// The first waypoint of the last global candidate chosen (m): kept while it still
@@ -57,6 +59,19 @@ pub(crate) struct Route {
 }
 
 impl GlobalPlanner {
+    /// Leaves the global path (the way is clear).
+    pub(crate) fn leave(&mut self) {
+        self.active = false;
+        self.previous_waypoint = None;
+    }
+
+    /// Forgets the mode (a state reset): not following the path, no hold, no backing.
+    pub(crate) fn reset(&mut self) {
+        self.leave();
+        self.hold = None;
+        self.backing_calls = 0;
+    }
+
     /// Grows every buffer to the largest grid once (the first call), so that a robot that
     /// needs the global path for the first time later allocates nothing.
     pub(crate) fn reserve(&mut self) {
@@ -162,14 +177,5 @@ impl GlobalPlanner {
         } else {
             w1
         }
-    }
-
-    /// Length of the path from waypoint `k` to its end (m).
-    pub(crate) fn remaining_from(&self, k: usize) -> f64 {
-        self.waypoints
-            .windows(2)
-            .skip(k)
-            .map(|w| w[0].distance(w[1]))
-            .sum()
     }
 }
