@@ -26,12 +26,17 @@ static ALL_THREADS: AtomicBool = AtomicBool::new(false);
 
 thread_local! {
     static THIS_THREAD: Cell<bool> = const { Cell::new(false) };
+    // This thread's own count, so that tests counting on other threads of the same binary
+    // (the test harness runs them in parallel) never add to it.
+    static THIS_COUNT: Cell<usize> = const { Cell::new(0) };
 }
 
 fn note() {
     // `try_with`: a thread being torn down has no thread-locals left.
     let here = THIS_THREAD.try_with(|c| c.get()).unwrap_or(false);
-    if here || ALL_THREADS.load(Ordering::Relaxed) {
+    if here {
+        let _ = THIS_COUNT.try_with(|c| c.set(c.get() + 1));
+    } else if ALL_THREADS.load(Ordering::Relaxed) {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
     }
 }
@@ -58,7 +63,7 @@ unsafe impl GlobalAlloc for Counting {
 /// Resets the count and counts the calling thread's allocations (other tests of the same
 /// binary may run on other threads meanwhile).
 pub fn start_this_thread() {
-    ALLOCATIONS.store(0, Ordering::Relaxed);
+    THIS_COUNT.with(|c| c.set(0));
     THIS_THREAD.with(|c| c.set(true));
 }
 
@@ -71,7 +76,9 @@ pub fn start_all_threads() {
 
 /// Stops counting and returns the allocations counted since the last start.
 pub fn stop() -> usize {
-    THIS_THREAD.with(|c| c.set(false));
+    if THIS_THREAD.with(|c| c.replace(false)) {
+        return THIS_COUNT.with(|c| c.get());
+    }
     ALL_THREADS.store(false, Ordering::Relaxed);
     ALLOCATIONS.load(Ordering::Relaxed)
 }

@@ -43,6 +43,13 @@ fn octile(grid: &Grid, a: usize, b: usize) -> f32 {
     hi + (std::f32::consts::SQRT_2 - 1.0) * lo
 }
 
+/// Most heap entries one search can push on `n` cells: every cell is closed at most once
+/// and then relaxes at most its 8 neighbours, plus the start (lazy deletion keeps stale
+/// entries, so this, not `n`, bounds the heap).
+fn heap_bound(n: usize) -> usize {
+    8 * n + 1
+}
+
 /// Orders non-negative floats by their bits.
 fn key(f: f32) -> u32 {
     f.max(0.0).to_bits()
@@ -55,7 +62,8 @@ impl AStar {
         for v in [&mut self.parent, &mut self.stamp, &mut self.closed] {
             v.reserve(n.saturating_sub(v.len()));
         }
-        self.heap.reserve((4 * n).saturating_sub(self.heap.len()));
+        self.heap
+            .reserve(heap_bound(n).saturating_sub(self.heap.len()));
     }
 
     fn prepare(&mut self, n: usize) {
@@ -69,7 +77,7 @@ impl AStar {
             self.closed.clear();
             self.closed.resize(n, 0);
             self.current = 0;
-            let want = 4 * n;
+            let want = heap_bound(n);
             if self.heap.capacity() < want {
                 self.heap.reserve(want - self.heap.len());
             }
