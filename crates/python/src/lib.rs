@@ -20,6 +20,15 @@ mod world;
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // How the extension was compiled: "release" (what `pip install` builds) or "debug"
+    // (unoptimized workspace crates with debug assertions: scripts/test-python.sh's
+    // `--profile dev`, slower and not to be benchmarked).
+    let build = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        "release"
+    };
+    m.add("__build__", build)?;
     traj::register(m)?;
     rate::register(m)?;
     evaluate::register(m)?;

@@ -51,3 +51,9 @@ def test_every_team_model_field_has_a_stub():
     for group in ("opponent", "ball", "planner"):
         for key in getattr(sslplan.TeamModel(), group):
             assert f"``{key}``" in text, f"{group}.{key} is not documented"
+
+
+def test_the_build_is_named():
+    # The benchmark warns when it measures an unoptimized build (scripts/test-python.sh's).
+    assert sslplan.__build__ in ("release", "debug")
+    assert sslplan._native.__build__ == sslplan.__build__

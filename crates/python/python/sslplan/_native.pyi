@@ -12,6 +12,10 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__build__: str
+"""How the extension was compiled: ``"release"`` (what ``pip install`` builds) or ``"debug"``
+(``scripts/test-python.sh``'s quick ``--profile dev`` build for the tests: unoptimized, with
+debug assertions; ``python -m sslplan.bench`` warns that its figures are not the release's)."""
 
 Vec2 = Tuple[float, float]
 """A point or vector ``(x, y)`` (m, m/s or m/s^2)."""

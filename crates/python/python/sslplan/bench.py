@@ -164,7 +164,14 @@ def main(argv: List[str]) -> int:
     which.add_argument("--no-evaluate", action="store_true", help="every figure but evaluate's")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     a = p.parse_args(argv)
-    out = {}
+    out = {"build": {"extension": sslplan.__build__}}
+    if sslplan.__build__ != "release":
+        print(
+            f"warning: sslplan's extension is a {sslplan.__build__} build (unoptimized, debug "
+            "assertions: scripts/test-python.sh's --profile dev); these figures are not those "
+            "of the release wheel that `pip install ./crates/python` builds",
+            file=sys.stderr,
+        )
     if not a.evaluate_only:
         small_figures(out, a.cli)
     if not a.no_evaluate:
@@ -173,7 +180,8 @@ def main(argv: List[str]) -> int:
         print(json.dumps(out))
     else:
         for name, figures in out.items():
-            print(f"{name:<24} " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
+            shown = (f"{k} {v:.4g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in figures.items())
+            print(f"{name:<24} " + ", ".join(shown))
     return 0
 
 
