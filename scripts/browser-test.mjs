@@ -61,7 +61,7 @@ const robots = trace[0].robots.length;
 
 // 1. Draw rate and stream size over 10 s of replay from the start, one trace line per frame
 //    at 60 Hz (100 Hz trace at speed 0.6), with the obstacles layer on.
-await evaluate(`document.getElementById("l-obst").checked = true; sslplanView.send({cmd:"speed",x:0.6}); sslplanView.send({cmd:"seek",index:0}); sslplanView.send({cmd:"play"}); true`);
+await evaluate(`document.getElementById("l-obst").checked = true; document.getElementById("l-obst").dispatchEvent(new Event("change", { bubbles: true })); sslplanView.send({cmd:"speed",x:0.6}); sslplanView.send({cmd:"seek",index:0}); sslplanView.send({cmd:"play"}); true`);
 await sleep(300);
 const m = await evaluate(`(async () => {
   const s = sslplanView.state, b0 = s.bytes, t0 = s.textBytes, f0 = s.frames, start = performance.now();
@@ -155,7 +155,9 @@ const usable = candidates.filter((p) => {
 if (usable.length < 3) fail(`only ${usable.length} obstacle points could be checked`);
 const pixels = async (layer) => {
   await evaluate(`(() => { const $ = (i) => document.getElementById(i);
-    $("l-traj").checked = false; $("l-events").checked = false; $("l-obst").checked = ${layer}; return true; })()`);
+    $("l-traj").checked = false; $("l-events").checked = false; $("l-obst").checked = ${layer};
+    // As a click would: the page draws again only when something changed.
+    $("l-obst").dispatchEvent(new Event("change", { bubbles: true })); return true; })()`);
   await sleep(200);
   const pts = usable.map((p) => [Math.round(shown.w / 2 + (p[0] - v.cx) * v.scale), Math.round(shown.h / 2 - (p[1] - v.cy) * v.scale)]);
   return await evaluate(`(() => { const g = document.getElementById("field").getContext("2d");
@@ -171,7 +173,8 @@ for (const [i, p] of usable.entries()) {
   }
 }
 const obstacles_checked = usable.length;
-await evaluate(`document.getElementById("l-traj").checked = true; document.getElementById("l-events").checked = true; true`);
+await evaluate(`document.getElementById("l-traj").checked = true; document.getElementById("l-events").checked = true;
+  document.getElementById("l-traj").dispatchEvent(new Event("change", { bubbles: true })); true`);
 await sleep(200);
 
 // 4. The screenshot for the README (obstacles layer on).
@@ -179,7 +182,7 @@ const shot = await call("Page.captureScreenshot", { format: "png" });
 writeFileSync(shotPath, Buffer.from(shot.result.data, "base64"));
 
 console.log(JSON.stringify({ robots, pixels_checked: checked, obstacles_checked, draw_fps: +m.fps.toFixed(1),
-  draw_median_interval_ms: +m.median_ms.toFixed(2), draw_seconds: +m.seconds.toFixed(1),
+  draw_median_interval_ms: +m.median_ms.toFixed(2), draw_seconds: +m.seconds.toFixed(1), drawn_per_s: +(m.drawn / m.seconds).toFixed(1),
   draw_js_ms_median: +m.draw_ms_median.toFixed(2), draw_js_ms_p99: +m.draw_ms_p99.toFixed(2),
   stream_fps: +m.stream_fps.toFixed(1), stream_bytes_per_s: Math.round(m.bytes_per_s),
   stream_json_bytes_per_s: Math.round(m.json_bytes_per_s) }));

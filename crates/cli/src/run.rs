@@ -81,7 +81,19 @@ pub struct Args {
     /// loop never waits for the page.
     #[arg(long, num_args = 0..=1, default_missing_value = sslplan_view::DEFAULT_LISTEN)]
     view: Option<std::net::SocketAddr>,
+    /// Frames a second sent to the view's pages at most (1 to 60): fewer frames, less work
+    /// for the browser. The view's threads run at nice 10, below the loop.
+    #[arg(long, default_value_t = sslplan_view::hub::SEND_RATE_HZ)]
+    view_rate: f64,
+    /// Run the control loop's thread at real-time priority (SCHED_FIFO, 1 to 99; default
+    /// 10) so that other programs on the machine (a browser showing the view, a build) do
+    /// not delay it. Needs root or CAP_SYS_NICE; without it a warning, normal priority.
+    #[arg(long, num_args = 0..=1, default_missing_value = "10")]
+    realtime: Option<i32>,
 }
+
+/// Nice value of the view's threads under `run --view`: below the control loop.
+const VIEW_NICE: i32 = 10;
 
 /// The live status line.
 fn status_line(s: &Status) -> String {
@@ -132,6 +144,12 @@ pub fn run(a: Args) -> Result<()> {
     cfg.require_vision = a.require_vision;
     cfg.sim = net::resolve(&a.sim, default_port(team, protocol))?;
     cfg.period = a.period;
+    cfg.realtime = a.realtime;
+    anyhow::ensure!(
+        a.view_rate.is_finite() && (1.0..=sslplan_view::hub::SEND_RATE_HZ).contains(&a.view_rate),
+        "--view-rate must be in 1..=60 frames a second, got {}",
+        a.view_rate
+    );
     if let Some(d) = a.duration {
         anyhow::ensure!(
             d.is_finite() && d >= 0.0,
@@ -169,10 +187,15 @@ pub fn run(a: Args) -> Result<()> {
     let mut view = None;
     let tap = match a.view {
         Some(addr) => {
-            let server = crate::view::start(addr, crate::view::live_hello("run"))?;
+            let options = sslplan_view::server::ServeOptions {
+                nice: Some(VIEW_NICE),
+                rate_hz: a.view_rate,
+            };
+            let server = crate::view::start_with(addr, crate::view::live_hello("run"), options)?;
             // Two frames in flight at most; at most twice the page's send rate.
-            let (tap, feed) = sslplan_ssl::live::tap::tap(2, 0.5 / sslplan_view::hub::SEND_RATE_HZ);
-            let forward = sslplan_view::live::spawn_forward(feed, server.sink.clone());
+            let (tap, feed) = sslplan_ssl::live::tap::tap(2, 0.5 / a.view_rate);
+            let forward =
+                sslplan_view::live::spawn_forward(feed, server.sink.clone(), Some(VIEW_NICE));
             view = Some((server, forward));
             Some(tap)
         }

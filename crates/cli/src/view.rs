@@ -4,6 +4,7 @@
 use anyhow::{bail, Context, Result};
 use sslplan_sim::trace::read_trace;
 use sslplan_view::frame::{Hello, Message, FORMAT_VERSION};
+use sslplan_view::server::ServeOptions;
 use sslplan_view::{replay, server, ViewServer};
 use sslplan_world::{Division, Field};
 use std::net::SocketAddr;
@@ -27,13 +28,18 @@ pub struct Args {
 
 /// Starts the view server on `listen` for `hello`, printing where to open it.
 pub fn start(listen: SocketAddr, hello: Message) -> Result<ViewServer> {
+    start_with(listen, hello, ServeOptions::default())
+}
+
+/// [`start`] with `options` (the pages' frame rate, the server threads' nice value).
+pub fn start_with(listen: SocketAddr, hello: Message, options: ServeOptions) -> Result<ViewServer> {
     if server::is_public(&listen) {
         eprintln!(
             "sslplan: warning: the view on {listen} is reachable from other machines \
              (it has no authentication); use 127.0.0.1 to keep it local"
         );
     }
-    let view = ViewServer::start(listen, hello)?;
+    let view = ViewServer::start_with(listen, hello, options)?;
     eprintln!("sslplan: field view at http://{}/", view.addr);
     Ok(view)
 }

@@ -3,7 +3,7 @@
 //! defaults ([`net`]), the vision filter ([`filter`]), the control cycle on the path planner
 //! ([`control`]), the AI's loop ([`live`]: its logic on an injected clock, with [`vclock`],
 //! [`referee`], [`stats`] and [`contacts`]; [`runner`]: on the network), and the built-in simulator as a network
-//! peer ([`peer_sim`], [`serve`]).
+//! peer ([`peer_sim`], [`serve`]); thread priorities for a busy machine ([`sched`]).
 //!
 //! ```
 //! use sslplan_ssl::peer_sim::{PeerSim, PeerSimConfig};
@@ -40,6 +40,7 @@ pub mod peer_sim;
 pub mod proto;
 pub mod referee;
 pub mod runner;
+pub mod sched;
 pub mod serve;
 pub mod stats;
 pub mod vclock;

@@ -375,8 +375,9 @@ impl Live {
             self.hists.loop_period.record(now - prev);
         }
         match trigger {
-            Trigger::Frame { t, .. } => {
+            Trigger::Frame { t, arrival } => {
                 self.counters.vision_cycles += 1;
+                self.hists.frame_wait.record((now - arrival).max(0.0));
                 if let Some((s, pt)) = self.prev_frame_cycle {
                     self.hists.loop_jitter.record(((now - s) - (t - pt)).abs());
                 }
@@ -490,6 +491,11 @@ impl Live {
     /// The filtered world of the last cycle.
     pub fn world(&self) -> &WorldState {
         &self.world
+    }
+
+    /// Adds a warning (reported like the loop's own, kept in the summary).
+    pub fn warn(&mut self, warning: String) {
+        self.warnings.push(warning);
     }
 
     /// Warnings so far (newest last).

@@ -83,6 +83,10 @@ pub struct RunConfig {
     pub control: ControlParams,
     /// Filter parameters.
     pub filter: FilterParams,
+    /// Run the loop's thread under `SCHED_FIFO` at this priority (1..=99), so that other
+    /// programs on the machine (a browser showing the view) cannot delay it; where the
+    /// system refuses, a warning and normal priority ([`crate::sched::realtime`]).
+    pub realtime: Option<i32>,
 }
 
 impl RunConfig {
@@ -106,6 +110,7 @@ impl RunConfig {
             require_vision: false,
             control: ControlParams::default(),
             filter: FilterParams::default(),
+            realtime: None,
         }
     }
 }
@@ -368,6 +373,12 @@ pub fn run_with_tap(
     if let Some(tap) = tap {
         live.set_tap(tap);
     }
+    if let Some(priority) = cfg.realtime {
+        if let Err(e) = crate::sched::realtime(priority) {
+            live.warn(format!("--realtime: {e}"));
+        }
+    }
+    let scheduling = crate::sched::describe();
     let (mut next_status, mut warned) = (0.5, 0);
     loop {
         let done = cfg.duration.is_some_and(|d| now() >= d);
@@ -402,5 +413,7 @@ pub fn run_with_tap(
         std::thread::sleep(Duration::from_millis(5));
         inbox.drain(&mut live, &clock);
     }
-    Ok(live.summary(now()))
+    let mut summary = live.summary(now());
+    summary.scheduling = scheduling;
+    Ok(summary)
 }

@@ -185,16 +185,29 @@ impl Hub {
     }
 }
 
-/// The hub task: merges frames to at most [`SEND_RATE_HZ`], sends field changes and, when
-/// the layer is on, heatmaps at [`HEATMAP_RATE_HZ`]. Ends when every sink is gone.
+/// The pages' frame rate for a requested `rate_hz`: within 1..=[`SEND_RATE_HZ`] (a bad
+/// value is the default, [`SEND_RATE_HZ`]).
+pub fn send_rate(rate_hz: f64) -> f64 {
+    if rate_hz.is_finite() && rate_hz > 0.0 {
+        rate_hz.clamp(1.0, SEND_RATE_HZ)
+    } else {
+        SEND_RATE_HZ
+    }
+}
+
+/// The hub task: merges frames to at most [`send_rate`]`(rate_hz)` a second, sends field
+/// changes and, when the layer is on, heatmaps at [`HEATMAP_RATE_HZ`]. Ends when every
+/// sink is gone.
 pub(crate) async fn run_hub(
     hub: Arc<Hub>,
     mut frames: mpsc::Receiver<Frame>,
     mut field: watch::Receiver<Option<Field>>,
+    rate_hz: f64,
 ) {
-    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / SEND_RATE_HZ));
+    let rate = send_rate(rate_hz);
+    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / rate));
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
-    let heat_every = (SEND_RATE_HZ / HEATMAP_RATE_HZ).round().max(1.0) as u64;
+    let heat_every = (rate / HEATMAP_RATE_HZ).round().max(1.0) as u64;
     let mut pending: Option<Frame> = None;
     let mut current_field: Option<Field> = None;
     let mut last_heat: Option<(usize, Option<Score>)> = None;
@@ -310,7 +323,7 @@ mod tests {
             .build()
             .unwrap();
         let got = rt.block_on(async move {
-            let hub = tokio::spawn(run_hub(w.hub, w.frames, w.field));
+            let hub = tokio::spawn(run_hub(w.hub, w.frames, w.field, SEND_RATE_HZ));
             let p = pages.recv().await.unwrap();
             drop(sink);
             hub.await.unwrap();
@@ -323,6 +336,17 @@ mod tests {
         let xs: Vec<f64> = f.events.iter().map(|e| e.pos[0]).collect();
         assert_eq!(xs, vec![0.0, 1.0, 2.0]);
         assert!(f.events[1].crash && !f.events[0].crash);
+    }
+
+    /// The pages' rate is capped at the default and at least 1 Hz; nonsense is the default.
+    #[test]
+    fn the_send_rate_is_capped() {
+        assert_eq!(send_rate(30.0), 30.0);
+        assert_eq!(send_rate(500.0), SEND_RATE_HZ);
+        assert_eq!(send_rate(0.2), 1.0);
+        for bad in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(send_rate(bad), SEND_RATE_HZ, "{bad}");
+        }
     }
 
     #[test]

@@ -71,9 +71,19 @@ pub fn forward(feed: &FrameFeed, sink: &FrameSink) {
     }
 }
 
-/// [`forward`] on a thread of its own.
-pub fn spawn_forward(feed: FrameFeed, sink: FrameSink) -> std::thread::JoinHandle<()> {
-    std::thread::spawn(move || forward(&feed, &sink))
+/// [`forward`] on a thread of its own, at nice value `nice` when given (a refused one
+/// leaves the thread as it was).
+pub fn spawn_forward(
+    feed: FrameFeed,
+    sink: FrameSink,
+    nice: Option<i32>,
+) -> std::thread::JoinHandle<()> {
+    std::thread::spawn(move || {
+        if let Some(n) = nice {
+            let _ = sslplan_ssl::sched::lower_priority(n);
+        }
+        forward(&feed, &sink)
+    })
 }
 
 #[cfg(test)]

@@ -63,6 +63,24 @@ struct App {
     controls: SyncSender<Control>,
 }
 
+/// How a [`ViewServer`] runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServeOptions {
+    /// Nice value of the server's threads (`None`: as the caller's).
+    pub nice: Option<i32>,
+    /// Frames a second sent to the pages at most ([`crate::hub::send_rate`]).
+    pub rate_hz: f64,
+}
+
+impl Default for ServeOptions {
+    fn default() -> Self {
+        ServeOptions {
+            nice: None,
+            rate_hz: crate::hub::SEND_RATE_HZ,
+        }
+    }
+}
+
 /// A running view server (on its own threads).
 #[derive(Debug)]
 pub struct ViewServer {
@@ -78,6 +96,24 @@ pub struct ViewServer {
 impl ViewServer {
     /// Binds `addr` and serves on two background threads; the stream starts with `hello`.
     pub fn start(addr: SocketAddr, hello: ViewMessage) -> Result<ViewServer, ViewError> {
+        Self::start_with(addr, hello, ServeOptions::default())
+    }
+
+    /// [`ViewServer::start`] with `options`: the pages' frame rate, and every thread of
+    /// the server at a nice value (`sslplan_ssl::sched::lower_priority`), so that a live
+    /// control loop's view does not compete with the loop. A refused nice value leaves
+    /// the thread as it was.
+    pub fn start_with(
+        addr: SocketAddr,
+        hello: ViewMessage,
+        options: ServeOptions,
+    ) -> Result<ViewServer, ViewError> {
+        let ServeOptions { nice, rate_hz } = options;
+        let lower = move || {
+            if let Some(n) = nice {
+                let _ = sslplan_ssl::sched::lower_priority(n);
+            }
+        };
         let listener =
             std::net::TcpListener::bind(addr).map_err(|source| ViewError::Bind { addr, source })?;
         let bound = listener
@@ -87,6 +123,7 @@ impl ViewServer {
         let rt = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(2)
             .thread_name("sslplan-view")
+            .on_thread_start(lower)
             .enable_all()
             .build()
             .map_err(ViewError::Runtime)?;
@@ -104,8 +141,9 @@ impl ViewServer {
         let thread = std::thread::Builder::new()
             .name("sslplan-view".into())
             .spawn(move || {
+                lower();
                 rt.block_on(async move {
-                    tokio::spawn(run_hub(hub, frames, field));
+                    tokio::spawn(run_hub(hub, frames, field, rate_hz));
                     // Serving ends only with an I/O error of the listener; the view is
                     // then gone and the source keeps running without it.
                     if let Err(e) = axum::serve(listener, router(app)).await {

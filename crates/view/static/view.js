@@ -54,6 +54,7 @@ function send(cmd) {
 }
 
 function receive(msg) {
+  dirty = true;
   switch (msg.type) {
     case "hello": state.hello = msg; setupTimeline(msg.timeline); break;
     case "field": state.field = msg; state.fieldCache = null; if (!state.view.fitted) fit(); break;
@@ -241,11 +242,24 @@ function drawEvents() {
   }
 }
 
+// The canvas is drawn again only when something changed: a message arrived, or the user
+// did something (pan, zoom, click, a layer switched, a resize). A browser on the same
+// machine as a control loop then takes no more of the cores than the frames need.
+let dirty = true, drawCount = 0;
+const markDirty = () => { dirty = true; };
+for (const e of ["pointerdown", "pointermove", "pointerup", "wheel", "input", "change", "keydown", "click"])
+  window.addEventListener(e, markDirty, { capture: true, passive: true });
+window.addEventListener("resize", markDirty);
+
 function draw(now) {
-  const t0 = performance.now();
-  drawOnce(now);
-  state.drawMs.push(performance.now() - t0);
-  if (state.drawMs.length > 600) state.drawMs.shift();
+  if (dirty) {
+    dirty = false;
+    drawCount += 1;
+    const t0 = performance.now();
+    drawOnce(now);
+    state.drawMs.push(performance.now() - t0);
+    if (state.drawMs.length > 600) state.drawMs.shift();
+  }
   requestAnimationFrame(draw);
 }
 
@@ -374,7 +388,7 @@ window.sslplanView = {
   // Draw rate over `seconds`: frames drawn and the median interval (ms).
   measure(seconds) {
     return new Promise((done) => {
-      const times = [];
+      const times = [], count0 = drawCount;
       const step = (t) => {
         times.push(t);
         if (t - times[0] < seconds * 1000) requestAnimationFrame(step);
@@ -382,7 +396,7 @@ window.sslplanView = {
           const d = times.slice(1).map((v, i) => v - times[i]).sort((a, b) => a - b);
           const ms = [...state.drawMs].sort((a, b) => a - b);
           done({ draw_ms_median: ms[Math.floor(ms.length / 2)], draw_ms_p99: ms[Math.floor(ms.length * 0.99)],
-            frames: times.length - 1, seconds: (t - times[0]) / 1000,
+            frames: times.length - 1, seconds: (t - times[0]) / 1000, drawn: drawCount - count0,
             fps: (times.length - 1) / ((t - times[0]) / 1000), median_ms: d[Math.floor(d.length / 2)] });
         }
       };

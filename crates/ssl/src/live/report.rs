@@ -57,6 +57,9 @@ pub struct Timing {
     pub loop_jitter: Quantiles,
     /// From the arrival of a frame's first packet to its cycle's commands sent.
     pub latency: Quantiles,
+    /// From the arrival of a frame's first packet to the start of its cycle: the wait for
+    /// the frame's other cameras (at most the merge wait) plus any delay in being scheduled.
+    pub frame_wait: Quantiles,
     /// Cycle start to all commands sent (filter prediction, obstacles, planning of every
     /// robot, encoding, sending).
     pub cycle_time: Quantiles,
@@ -123,6 +126,9 @@ pub struct RunSummary {
     /// Frames handed to a viewer (`run --view`) and dropped because it was behind.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub view_frames: Option<ViewFrames>,
+    /// How the loop's thread was scheduled (`"SCHED_FIFO 10"` with `run --realtime 10`
+    /// where permitted, else `"normal, nice 0"`); set by the runner.
+    pub scheduling: String,
 }
 
 /// What the viewer's tap did over a run.
@@ -171,6 +177,7 @@ pub(super) struct Hists {
     pub frame_period: Histogram,
     pub loop_jitter: Histogram,
     pub latency: Histogram,
+    pub frame_wait: Histogram,
     pub cycle_time: Histogram,
     pub timer_lateness: Histogram,
 }
@@ -261,6 +268,7 @@ impl Live {
                 frame_period: self.hists.frame_period.quantiles(),
                 loop_jitter: self.hists.loop_jitter.quantiles(),
                 latency: self.hists.latency.quantiles(),
+                frame_wait: self.hists.frame_wait.quantiles(),
                 cycle_time: self.hists.cycle_time.quantiles(),
                 timer_lateness: self.hists.timer_lateness.quantiles(),
             },
@@ -277,6 +285,7 @@ impl Live {
                 sent: t.sent(),
                 dropped: t.dropped(),
             }),
+            scheduling: String::new(),
         }
     }
 }

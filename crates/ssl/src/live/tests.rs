@@ -514,3 +514,55 @@ fn a_tap_sees_the_cycles_and_changes_no_command() {
     assert_eq!(v.sent as usize, frames.len());
     assert_eq!(v.sent + v.dropped, cycles as u64);
 }
+
+/// The latency is the wait for the frame's cameras plus the cycle: with every camera's
+/// packet arriving together there is no wait, and the latency is the cycle's busy time.
+/// A frame one of whose two cameras stays away waits the merge wait, then cycles.
+#[test]
+fn the_latency_splits_into_the_wait_for_cameras_and_the_cycle() {
+    let mut b = Bench::free_play();
+    b.busy = 0.0007;
+    b.run_until(1.0);
+    let t = b.live.summary(b.now).timing;
+    assert!(t.frame_wait.median_ms < 0.01, "{:?}", t.frame_wait);
+    assert!(
+        (t.cycle_time.median_ms - 0.7).abs() < 0.02,
+        "{:?}",
+        t.cycle_time
+    );
+    let sum = t.frame_wait.median_ms + t.cycle_time.median_ms;
+    assert!((t.latency.median_ms - sum).abs() < 0.02, "{t:?}");
+
+    // Only the first camera's packet of each frame from now on: both cameras are active,
+    // so each frame waits the merge wait (1 ms) for the second.
+    let mut cfg = RunConfig::new(Team::Blue);
+    cfg.referee = None;
+    let mut live = Live::new(&cfg);
+    let mut cams = PeerSim::new(PeerSimConfig::new(Division::DivisionB));
+    let mut now = 0.0;
+    for k in 0..100 {
+        let t_capture = 1000.0 + f64::from(k) * 0.01;
+        let mut packets = cams.detection_packets();
+        let all = k < 50;
+        for p in packets.iter_mut().take(if all { 2 } else { 1 }) {
+            if let Some(d) = p.detection.as_mut() {
+                d.t_capture = t_capture;
+                d.t_sent = t_capture;
+            }
+            live.on_vision(&p.encode_to_vec(), now);
+        }
+        let wake = if live.due(now) { now } else { live.wake_at() };
+        live.cycle(wake);
+        live.after_send(wake + 0.0007, true);
+        cams.step(0.01);
+        now += 0.01;
+    }
+    let t = live.summary(now).timing;
+    // The frames of the second half waited the merge wait, then cycled for 0.7 ms.
+    assert!(
+        (t.frame_wait.max_ms - 1.0).abs() < 0.02,
+        "{:?}",
+        t.frame_wait
+    );
+    assert!((t.latency.max_ms - 1.7).abs() < 0.03, "{:?}", t.latency);
+}
