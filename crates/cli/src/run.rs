@@ -144,6 +144,13 @@ pub fn run(a: Args) -> Result<()> {
     cfg.require_vision = a.require_vision;
     cfg.sim = net::resolve(&a.sim, default_port(team, protocol))?;
     cfg.period = a.period;
+    if let Some(p) = a.realtime {
+        let (lo, hi) = sslplan_ssl::sched::RT_PRIORITY_RANGE;
+        anyhow::ensure!(
+            (lo..=hi).contains(&p),
+            "--realtime priority must be in {lo}..={hi}, got {p}"
+        );
+    }
     cfg.realtime = a.realtime;
     anyhow::ensure!(
         a.view_rate.is_finite() && (1.0..=sslplan_view::hub::SEND_RATE_HZ).contains(&a.view_rate),

@@ -134,6 +134,24 @@ fn absurd_flags_are_rejected_before_any_run() {
 }
 
 #[test]
+fn run_rejects_absurd_priorities_and_view_rates_before_binding() {
+    let base = ["run", "--team", "blue", "--referee", "none", "--duration", "1"];
+    for (flag, value, says) in [
+        ("--realtime", "0", "1..=99"),
+        ("--realtime", "100", "1..=99"),
+        ("--realtime", "-5", "1..=99"),
+        ("--view-rate", "0", "1..=60"),
+        ("--view-rate", "1e300", "1..=60"),
+        ("--view-rate", "NaN", "1..=60"),
+    ] {
+        let mut args = base.to_vec();
+        let arg = format!("{flag}={value}");
+        args.push(&arg);
+        rejects(&args, &[flag, says]);
+    }
+}
+
+#[test]
 fn sim_serve_rejects_absurd_noise_before_binding() {
     rejects(&["sim", "serve", "--noise", "1e308"], &["--noise", "1e308"]);
     rejects(&["sim", "serve", "--noise", "2"], &["--noise", "0.1"]);
