@@ -152,10 +152,16 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     cfg.realtime = a.realtime;
+    let rate = a.view_rate;
     anyhow::ensure!(
-        a.view_rate.is_finite() && (1.0..=sslplan_view::hub::SEND_RATE_HZ).contains(&a.view_rate),
+        rate.is_finite() && (1.0..=sslplan_view::hub::SEND_RATE_HZ).contains(&rate),
         "--view-rate must be in 1..=60 frames a second, got {}",
-        a.view_rate
+        // Huge values in exponent form, not hundreds of digits.
+        if rate.abs() < 1e6 {
+            rate.to_string()
+        } else {
+            format!("{rate:e}")
+        }
     );
     if let Some(d) = a.duration {
         anyhow::ensure!(

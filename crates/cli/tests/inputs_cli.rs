@@ -135,7 +135,15 @@ fn absurd_flags_are_rejected_before_any_run() {
 
 #[test]
 fn run_rejects_absurd_priorities_and_view_rates_before_binding() {
-    let base = ["run", "--team", "blue", "--referee", "none", "--duration", "1"];
+    let base = [
+        "run",
+        "--team",
+        "blue",
+        "--referee",
+        "none",
+        "--duration",
+        "1",
+    ];
     for (flag, value, says) in [
         ("--realtime", "0", "1..=99"),
         ("--realtime", "100", "1..=99"),
