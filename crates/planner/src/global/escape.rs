@@ -20,8 +20,9 @@ use sslplan_trajectory::{Composed2d, Traj2d};
 /// The global path takes over from a collision-free choice when it is longer than this
 /// times the straight distance (a wall, a pocket).
 const DETOUR_RATIO: f64 = 1.5;
-/// Consecutive calls of backing away without a free candidate that make a trap (at
-/// 100 Hz, 0.2 s): in `random` a crowd makes the search back away for a few frames only.
+/// Consecutive calls of backing away from a standing obstacle without a free candidate
+/// that make a trap (at 100 Hz, 0.2 s): in `random` a crowd makes the search back away for
+/// a few frames only.
 const BACKING_CALLS: u32 = 20;
 
 /// Step of the test of a whole trajectory against the grid (s).
@@ -41,8 +42,11 @@ pub(crate) fn escape(
     let dest = rater.dest;
     let free = normal.collision_free();
     // Backing away (the intermediate destination lies behind the robot) without a free
-    // candidate, counted over consecutive calls: hovering, not a crowd's first frames.
+    // candidate, from a standing obstacle, counted over consecutive calls: hovering, not a
+    // crowd's first frames, nor robots crossing, which the grid of standing obstacles
+    // cannot show a way round.
     let backs_away = !free
+        && !normal.collision.first_collision_moving
         && normal
             .intermediate
             .is_some_and(|p| (p - rater.start_pos).dot(dest - rater.start_pos) < 0.0);
