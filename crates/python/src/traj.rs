@@ -1,7 +1,7 @@
 //! `Trajectory2d`, `Trajectory1d`, `TrajectoryOrientation`: the trajectory crate's
 //! time-optimal bang-bang trajectories, sampled one time at a time or on numpy arrays.
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLike1, PyArrayMethods};
+use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
 use sslplan_trajectory::{
@@ -78,17 +78,29 @@ pub(crate) fn sample_many<'py, S: Sample>(
         check_time(t)?;
     }
     let (n, d) = (ts.len(), S::DIM);
-    let (mut p, mut v, mut a) = (vec![0.0; d * n], vec![0.0; d * n], vec![0.0; d * n]);
-    let rows = p
-        .chunks_exact_mut(d)
-        .zip(v.chunks_exact_mut(d))
-        .zip(a.chunks_exact_mut(d));
-    for (&t, ((p, v), a)) in ts.iter().zip(rows) {
-        state(t).write(p, v, a);
-    }
     let shape: &[usize] = if d == 1 { &[n] } else { &[n, d] };
-    let shaped = |data: Vec<f64>| PyArray1::from_vec(py, data).reshape(shape);
-    Ok((shaped(p)?, shaped(v)?, shaped(a)?))
+    // numpy allocates (large arrays get huge pages: far fewer page faults than a fresh
+    // Rust buffer) and every element is written below before Python sees the arrays.
+    // SAFETY: `new` leaves the elements uninitialized; each is written in the loop.
+    let new = || unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
+    let (p, v, a) = (new(), new(), new());
+    {
+        // SAFETY: the arrays are fresh and C-contiguous; no other reference exists yet.
+        let slices = unsafe { (p.as_slice_mut(), v.as_slice_mut(), a.as_slice_mut()) };
+        let (Ok(ps), Ok(vs), Ok(acs)) = slices else {
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                "numpy gave a non-contiguous array",
+            ));
+        };
+        let rows = ps
+            .chunks_exact_mut(d)
+            .zip(vs.chunks_exact_mut(d))
+            .zip(acs.chunks_exact_mut(d));
+        for (&t, ((p, v), a)) in ts.iter().zip(rows) {
+            state(t).write(p, v, a);
+        }
+    }
+    Ok((p, v, a))
 }
 
 /// The methods every trajectory class has: `total_time`, `sample` and `sample_many` on the
