@@ -171,6 +171,26 @@ fn destination_marker(c: &mut Canvas, p: DVec2) {
 /// candidates and the obstacles.
 type Call = (Sim, PlanResult, Vec<DebugCandidate>, ObstacleSet);
 
+/// Robot 0's executed path `pts` (m), coloured by time from green at the start to red at
+/// the end, with a white ring where it ended.
+fn time_coloured_path(c: &mut Canvas, pts: &[DVec2]) {
+    let n = pts.len();
+    let chunk = 25;
+    let mut i = 0;
+    while i + 1 < n {
+        let j = (i + chunk).min(n - 1);
+        c.polyline(
+            &pts[i..=j],
+            color_scale(i as f64 / (n.max(2) - 1) as f64),
+            2.0,
+        );
+        i = j;
+    }
+    if let Some(p) = pts.last() {
+        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
+    }
+}
+
 /// Steps a simulation of `scenario` until robot 0's plan searches intermediate destinations
 /// and `wanted` holds for the simulation and the plan; returns the simulation at that tick
 /// and the debug plan. Falls back to the first searching call (or the last call) when none

@@ -54,13 +54,7 @@ pub fn realtime(priority: i32) -> Result<(), SchedError> {
         };
         // SAFETY: `param` is a valid sched_param; pid 0 is the calling thread.
         let r = unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) };
-        if r != 0 {
-            return Err(SchedError::Refused {
-                what,
-                source: std::io::Error::last_os_error(),
-            });
-        }
-        Ok(())
+        refused_unless_zero(r, &what)
     }
     #[cfg(not(target_os = "linux"))]
     Err(SchedError::Unsupported(what))
@@ -75,13 +69,10 @@ pub fn lower_priority(nice: i32) -> Result<(), SchedError> {
     {
         let param = libc::sched_param { sched_priority: 0 };
         // SAFETY: `param` is a valid sched_param; pid 0 is the calling thread.
-        if unsafe { libc::sched_getscheduler(0) } != libc::SCHED_OTHER
-            && unsafe { libc::sched_setscheduler(0, libc::SCHED_OTHER, &param) } != 0
-        {
-            return Err(SchedError::Refused {
-                what,
-                source: std::io::Error::last_os_error(),
-            });
+        if unsafe { libc::sched_getscheduler(0) } != libc::SCHED_OTHER {
+            // SAFETY: as above.
+            let r = unsafe { libc::sched_setscheduler(0, libc::SCHED_OTHER, &param) };
+            refused_unless_zero(r, &what)?;
         }
         // SAFETY: gettid has no preconditions; setpriority on a thread id sets that
         // thread's nice value (Linux).
@@ -89,16 +80,24 @@ pub fn lower_priority(nice: i32) -> Result<(), SchedError> {
             let tid = libc::gettid();
             libc::setpriority(libc::PRIO_PROCESS, tid as libc::id_t, nice)
         };
-        if r != 0 {
-            return Err(SchedError::Refused {
-                what,
-                source: std::io::Error::last_os_error(),
-            });
-        }
-        Ok(())
+        refused_unless_zero(r, &what)
     }
     #[cfg(not(target_os = "linux"))]
     Err(SchedError::Unsupported(what))
+}
+
+/// A system call's result `r` (0 on success) as a result, with the OS error when refused.
+#[cfg(target_os = "linux")]
+fn refused_unless_zero(r: libc::c_int, what: &str) -> Result<(), SchedError> {
+    if r == 0 {
+        return Ok(());
+    }
+    // errno first, before anything else can touch it.
+    let source = std::io::Error::last_os_error();
+    Err(SchedError::Refused {
+        what: what.to_owned(),
+        source,
+    })
 }
 
 /// The calling thread's scheduling, for reports: `"SCHED_FIFO 10"` or `"normal, nice 0"`.

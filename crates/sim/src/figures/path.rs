@@ -2,12 +2,12 @@
 //! robots where they started, robot 0's path coloured from start (green) to end (red), its
 //! destination, and a caption with the outcome, computed from the run.
 
-use super::{destination_marker, draw_world, team_legend, PX_PER_M};
+use super::{destination_marker, draw_world, team_legend, time_coloured_path, PX_PER_M};
 use crate::sim::{RunResult, Sim, SimConfig};
 use crate::Scenario;
 use glam::DVec2;
-use sslplan_draw::{color_scale, colors, Canvas, DrawError, Legend, Symbol};
-use sslplan_world::{Rect, ROBOT_RADIUS};
+use sslplan_draw::{colors, Canvas, DrawError, Legend, Symbol};
+use sslplan_world::Rect;
 use std::path::Path;
 
 /// The file name of the path figure of the scenario `name` (a file path or a name).
@@ -32,21 +32,7 @@ pub(super) fn figure_path(
     let mut c = Canvas::new(Rect::from_corners(-half, half), PX_PER_M * 0.75, 150)?;
     draw_world(&mut c, &sim, None);
     let pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
-    let n = pts.len();
-    let chunk = 25;
-    let mut i = 0;
-    while i + 1 < n {
-        let j = (i + chunk).min(n - 1);
-        c.polyline(
-            &pts[i..=j],
-            color_scale(i as f64 / (n.max(2) - 1) as f64),
-            2.0,
-        );
-        i = j;
-    }
-    if let Some(p) = pts.last() {
-        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
-    }
+    time_coloured_path(&mut c, pts);
     if let Some(d) = s.robots.first().and_then(|r| r.dest()) {
         destination_marker(&mut c, d);
     }

@@ -1,11 +1,11 @@
 //! Figure 5: the wall scenario and the path robot 0 drove past it, with a caption computed
 //! from the drawn path (which end of the wall it went round).
 
-use super::{destination_marker, draw_world, team_legend, PX_PER_M};
+use super::{destination_marker, draw_world, team_legend, time_coloured_path, PX_PER_M};
 use crate::scenario;
 use crate::sim::{RunResult, Sim, SimConfig};
 use glam::DVec2;
-use sslplan_draw::{color_scale, colors, Canvas, DrawError, Legend, Symbol};
+use sslplan_draw::{colors, Canvas, DrawError, Legend, Symbol};
 use sslplan_world::ROBOT_RADIUS;
 use std::path::Path;
 
@@ -64,22 +64,7 @@ pub(super) fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result
     let mut c = Canvas::new(super::half_view(), PX_PER_M, 190)?;
     draw_world(&mut c, &sim, None);
     let path_pts = run.paths.first().map(|p| p.as_slice()).unwrap_or(&[]);
-    // Colour the path by time: green at the start to red at the end.
-    let n = path_pts.len();
-    let chunk = 25;
-    let mut i = 0;
-    while i + 1 < n {
-        let j = (i + chunk).min(n - 1);
-        c.polyline(
-            &path_pts[i..=j],
-            color_scale(i as f64 / (n.max(2) - 1) as f64),
-            2.0,
-        );
-        i = j;
-    }
-    if let Some(p) = path_pts.last() {
-        c.ring(*p, ROBOT_RADIUS + 0.04, colors::WHITE, 2.0);
-    }
+    time_coloured_path(&mut c, path_pts);
     if let Some(d) = s.robots[0].dest() {
         destination_marker(&mut c, d);
     }
