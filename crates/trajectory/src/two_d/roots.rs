@@ -238,15 +238,8 @@ pub(super) fn find_tan(
 ) -> f64 {
     let x = Axis::new(s0.x, v0.x, s1.x);
     let y = Axis::new(s0.y, v0.y, s1.y);
-    if x.at_rest_on_target() {
-        return if y.at_rest_on_target() {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-    }
-    if y.at_rest_on_target() {
-        return 0.0;
+    if let Some(tan) = super::search::at_rest_tan(&x, &y) {
+        return tan;
     }
     let sync = Synchronization {
         x,

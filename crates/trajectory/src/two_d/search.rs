@@ -371,19 +371,23 @@ pub(crate) fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
     .clamp(TAN_MIN, TAN_MAX)
 }
 
+/// The split when an axis already rests on its target, without a search: everything to
+/// the other axis (tan 0 when y rests, infinite when only x rests, 0 when both rest).
+#[inline(always)]
+pub(super) fn at_rest_tan(x: &Axis, y: &Axis) -> Option<f64> {
+    match (x.at_rest_on_target(), y.at_rest_on_target()) {
+        (true, false) => Some(f64::INFINITY),
+        (_, true) => Some(0.0),
+        (false, false) => None,
+    }
+}
+
 /// The fast search: one safeguarded Newton run over the whole range, the last step
 /// unverified. Its result is checked by [`super::roots::only_root`] once the axes are built.
 #[inline]
 pub(super) fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
-    if x.at_rest_on_target() {
-        return if y.at_rest_on_target() {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-    }
-    if y.at_rest_on_target() {
-        return 0.0;
+    if let Some(tan) = at_rest_tan(x, y) {
+        return tan;
     }
     let sync = Synchronization {
         x: *x,
