@@ -209,14 +209,7 @@ impl SimView {
                 .robots
                 .iter()
                 .filter(|r| r.present)
-                .map(|r| RobotFrame {
-                    team: r.team,
-                    id: r.id,
-                    pos: point(r.pos, 3),
-                    o: round_to(r.orientation, 2),
-                    vel: point(r.vel, 2),
-                    plan: None,
-                })
+                .map(|r| RobotFrame::rounded((r.team, r.id), r.pos, r.orientation, r.vel, None))
                 .collect(),
             ball: Some(point(sim.ball_pos, 3)),
             events,

@@ -191,6 +191,19 @@ fn time_coloured_path(c: &mut Canvas, pts: &[DVec2]) {
     }
 }
 
+/// Robot 0's outcome of `run` on `s` for a caption: its reach time, or how far short it
+/// ended when it did not reach within the time limit.
+fn reach_outcome(s: &scenario::Scenario, run: &RunResult) -> String {
+    match run.reach_time() {
+        Some(t) => format!("reached the destination after {t:.2} s"),
+        None => format!(
+            "did not reach it within {:.0} s ({:.2} m short at the end)",
+            s.time_limit_s,
+            run.final_distance.first().copied().unwrap_or(f64::NAN)
+        ),
+    }
+}
+
 /// Steps a simulation of `scenario` until robot 0's plan searches intermediate destinations
 /// and `wanted` holds for the simulation and the plan; returns the simulation at that tick
 /// and the debug plan. Falls back to the first searching call (or the last call) when none

@@ -26,14 +26,10 @@ pub fn frame_of(line: &TraceLine, index: usize) -> Frame {
         robots: line
             .robots
             .iter()
-            .map(|r| RobotFrame {
-                team: team_of(r.team),
-                id: r.id,
-                pos: point(r.pos, 3),
+            .map(|r| {
+                let plan = plan_of(r.team, r.id);
                 // The built-in simulator moves robots without turning them.
-                o: 0.0,
-                vel: point(r.vel, 2),
-                plan: plan_of(r.team, r.id),
+                RobotFrame::rounded((team_of(r.team), r.id), r.pos, 0.0, r.vel, plan)
             })
             .collect(),
         ball: line.ball.map(|b| point(b.pos, 3)),

@@ -91,6 +91,27 @@ pub struct RobotFrame {
     pub plan: Option<PlanFrame>,
 }
 
+impl RobotFrame {
+    /// A robot at `pos` (m) with `orientation` (rad) and `vel` (m/s), rounded to the frame
+    /// format's precision (1 mm, 0.01 rad, 0.01 m/s), the one rule every source follows.
+    pub fn rounded(
+        (team, id): (Team, u32),
+        pos: glam::DVec2,
+        orientation: f64,
+        vel: glam::DVec2,
+        plan: Option<PlanFrame>,
+    ) -> RobotFrame {
+        RobotFrame {
+            team,
+            id,
+            pos: point(pos, 3),
+            o: round_to(orientation, 2),
+            vel: point(vel, 2),
+            plan,
+        }
+    }
+}
+
 /// A robot's plan in a frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanFrame {

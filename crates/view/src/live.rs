@@ -25,13 +25,9 @@ pub fn frame_of_cycle(c: &CycleFrame, index: usize) -> Frame {
         robots: c
             .robots
             .iter()
-            .map(|r| RobotFrame {
-                team: r.team,
-                id: r.id,
-                pos: point(r.pos, 3),
-                o: round_to(r.orientation, 2),
-                vel: point(r.vel, 2),
-                plan: plan_of(r.team, r.id),
+            .map(|r| {
+                let plan = plan_of(r.team, r.id);
+                RobotFrame::rounded((r.team, r.id), r.pos, r.orientation, r.vel, plan)
             })
             .collect(),
         ball: c.ball.map(|b| point(b, 3)),

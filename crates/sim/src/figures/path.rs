@@ -2,7 +2,9 @@
 //! robots where they started, robot 0's path coloured from start (green) to end (red), its
 //! destination, and a caption with the outcome, computed from the run.
 
-use super::{destination_marker, draw_world, team_legend, time_coloured_path, PX_PER_M};
+use super::{
+    destination_marker, draw_world, reach_outcome, team_legend, time_coloured_path, PX_PER_M,
+};
 use crate::sim::{RunResult, Sim, SimConfig};
 use crate::Scenario;
 use glam::DVec2;
@@ -38,14 +40,7 @@ pub(super) fn figure_path(
     }
     let length: f64 = pts.windows(2).map(|w| w[0].distance(w[1])).sum();
     c.title(&format!("Executed path: {name}"));
-    let outcome = match run.reach_time() {
-        Some(t) => format!("reached the destination after {t:.2} s"),
-        None => format!(
-            "did not reach it within {:.0} s ({:.2} m short at the end)",
-            s.time_limit_s,
-            run.final_distance.first().copied().unwrap_or(f64::NAN)
-        ),
-    };
+    let outcome = reach_outcome(s, run);
     c.band_text(&format!(
         "Robot 0 {outcome}; path {length:.2} m; contacts {}; field exits {}; smallest gap \
          to another robot {:.3} m.",

@@ -1,7 +1,9 @@
 //! Figure 5: the wall scenario and the path robot 0 drove past it, with a caption computed
 //! from the drawn path (which end of the wall it went round).
 
-use super::{destination_marker, draw_world, team_legend, time_coloured_path, PX_PER_M};
+use super::{
+    destination_marker, draw_world, reach_outcome, team_legend, time_coloured_path, PX_PER_M,
+};
 use crate::scenario;
 use crate::sim::{RunResult, Sim, SimConfig};
 use glam::DVec2;
@@ -69,14 +71,7 @@ pub(super) fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result
         destination_marker(&mut c, d);
     }
     c.title("Fig. 5: a wall of robots");
-    let outcome = match run.reach_time() {
-        Some(t) => format!("reached the destination after {t:.2} s"),
-        None => format!(
-            "did not reach within {:.0} s ({:.2} m short at the end)",
-            s.time_limit_s,
-            run.final_distance.first().copied().unwrap_or(f64::NAN)
-        ),
-    };
+    let outcome = reach_outcome(&s, run);
     c.band_text(&format!(
         "Robot 0 from (-4.5, -2.0) to (-1.5, -2.0): {outcome}."
     ));
