@@ -44,6 +44,7 @@ use sslplan_world::{Field, RobotId, Team};
 use std::collections::{BTreeMap, VecDeque};
 
 mod report;
+pub mod settle;
 pub mod tap;
 pub use report::{Counters, RowsChoice, RunSummary, Status, Timing, ViewFrames};
 use report::{Hists, Interval};
@@ -129,6 +130,8 @@ pub struct Live {
     tap: Option<tap::FrameTap>,
     /// The last cycle stopped every robot instead of planning.
     stopped: bool,
+    /// Our robots' positions over the end of the run (the summary's `per_robot`).
+    settle: settle::SettleWatch,
 }
 
 /// The centroid of `team`'s robots in `world` (m), if any is seen.
@@ -202,6 +205,7 @@ impl Live {
             vision_missing: false,
             tap: None,
             stopped: true,
+            settle: settle::SettleWatch::default(),
         }
     }
 
@@ -238,6 +242,12 @@ impl Live {
         };
         // Capture time on the local clock: the mapped time less the latency it hides.
         d.t_capture = t - self.vision_delay;
+        let targets = self.controller.targets();
+        for r in d.robots.iter().filter(|r| r.team == self.team) {
+            if targets.contains_key(&r.id) {
+                self.settle.detection(r.id, d.camera_id, now, r.pos);
+            }
+        }
         self.filter.add_frame(&d);
         self.last_frame = Some(now);
         if self.newest_t.is_none_or(|n| t > n + SAME_FRAME) {
@@ -376,6 +386,11 @@ impl Live {
         self.controller
             .cycle(&self.world, now, self.mode.0, why, &mut self.cmds);
         self.contacts.observe(&self.filtered);
+        for &id in self.controller.targets().keys() {
+            if let Some(r) = self.filtered.robot(self.team, id) {
+                self.settle.filtered(id, now, r.pos);
+            }
+        }
         self.record_arrivals(now);
         &self.cmds
     }

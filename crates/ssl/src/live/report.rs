@@ -95,6 +95,9 @@ pub struct RunSummary {
     pub targets_reached: usize,
     /// Ids not at their target in that sense.
     pub not_reached: Vec<RobotId>,
+    /// How each robot ended: final position, distance to its target, position spread over
+    /// the last 5 s from the filter and from the raw detections ([`super::settle`]).
+    pub per_robot: Vec<super::settle::RobotEnd>,
     /// With `--targets rows`: where the team was sent.
     pub rows: Option<RowsChoice>,
     /// Robot-robot contacts seen in the filtered world (pairs closer than two radii).
@@ -253,6 +256,7 @@ impl Live {
             robots_controlled: self.controller.targets().len(),
             targets_reached: reached,
             not_reached,
+            per_robot: self.settle.ends(self.controller.targets(), now),
             rows: self.rows,
             contacts: self.contacts.contacts,
             bot_crashes: self.contacts.crashes,
