@@ -299,6 +299,27 @@ pub fn run(a: Args) -> Result<()> {
             );
         }
     }
+    if !quiet {
+        let worst = |f: fn(&sslplan_ssl::live::settle::RobotEnd) -> Option<f64>| {
+            summary
+                .per_robot
+                .iter()
+                .filter_map(f)
+                .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+        };
+        if let (Some(spread), Some(error)) = (worst(|r| r.spread_filtered_m), worst(|r| r.error_m))
+        {
+            eprintln!(
+                "run: over the last {:.0} s, largest position spread {:.1} mm (filter), {:.1} mm \
+                 (detections, per camera); largest final distance to target {:.1} mm \
+                 (per robot: `per_robot` in --json)",
+                sslplan_ssl::live::settle::SETTLE_WINDOW,
+                1e3 * spread,
+                1e3 * worst(|r| r.spread_detections_m).unwrap_or(f64::NAN),
+                1e3 * error
+            );
+        }
+    }
     if let Some(out) = json_out {
         out.write(&serde_json::to_string_pretty(&summary)?)?;
     }

@@ -69,18 +69,19 @@ pub struct Args {
     #[arg(long, default_value_t = net::GRSIM_COMMAND_PORT)]
     grsim_port: u16,
     /// Realism profile: `ideal`, `realistic`, `realistic-seam` (see the README's table) or
-    /// a JSON file of custom values. Without it: 2 mm noise, 4 cameras on A (2 on B), 100 Hz,
-    /// no delay, no loss.
-    #[arg(long)]
-    realism: Option<String>,
-    /// Vision frames per second (default 100, or the realism profile's).
+    /// a JSON file of custom values. The default, `realistic`, has a real field's delays
+    /// (40 ms of vision), which `run` compensates by default; against `ideal` (no delay) run
+    /// `run --vision-delay 0 --command-delay 0`.
+    #[arg(long, default_value = DEFAULT_REALISM)]
+    realism: String,
+    /// Vision frames per second (default the realism profile's).
     #[arg(long)]
     rate: Option<f64>,
-    /// Number of cameras (1, 2 or 4; default the profile's, or 4 on A, 2 on B).
+    /// Number of cameras (1, 2 or 4; default the realism profile's).
     #[arg(long)]
     cameras: Option<u32>,
-    /// Position noise of detections, standard deviation in metres (default the profile's,
-    /// or 0.002).
+    /// Position noise of detections, standard deviation in metres (default the realism
+    /// profile's).
     #[arg(long)]
     noise: Option<f64>,
     /// Seed of the noise.
@@ -95,6 +96,10 @@ pub struct Args {
     view: Option<std::net::SocketAddr>,
 }
 
+/// `sim serve`'s profile without `--realism`: a real field's delays, the latency `run`
+/// compensates by default, so that the demo works out of the box.
+pub const DEFAULT_REALISM: &str = "realistic";
+
 /// Runs `sim ...`.
 pub fn run(a: SimArgs) -> Result<()> {
     match a.command {
@@ -108,9 +113,7 @@ fn serve(a: Args) -> Result<()> {
         Div::B => Division::DivisionB,
     };
     let mut sim = PeerSimConfig::new(division);
-    if let Some(r) = &a.realism {
-        sim.realism = Realism::load(r)?;
-    }
+    sim.realism = Realism::load(&a.realism)?;
     if let Some(n) = a.robots {
         anyhow::ensure!(n <= 16, "--robots must be at most 16 per team, got {n}");
         sim.robots_per_team = n;
@@ -164,6 +167,17 @@ fn serve(a: Args) -> Result<()> {
         let stop = stop.clone();
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
+    let r = &sim.realism;
+    eprintln!(
+        "sim serve: realism {}: vision delay {:.0} ms, {} cameras, noise {:.1} mm, {:.0}% of \
+         commands lost (run compensates {:.0} ms of vision delay by default)",
+        a.realism,
+        1e3 * r.total_delay_s(),
+        r.cameras,
+        1e3 * noise,
+        100.0 * r.command_loss,
+        1e3 * sslplan_ssl::runner::Latency::default().vision
+    );
     eprintln!(
         "sim serve: {} robots per team, vision to {} via {} at {} Hz, control {}:{}, blue {}, yellow {}{}",
         sim.robots_per_team,

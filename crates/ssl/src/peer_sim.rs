@@ -41,7 +41,8 @@ pub struct PeerSimConfig {
 impl PeerSimConfig {
     /// Defaults for a division: 11 robots (A) or 6 (B), 4 cameras (A) or 2 (B) overlapping
     /// by 0.2 m, 2 mm position and 0.01 rad orientation noise, 100 Hz, nothing lost or
-    /// delayed (`sim serve` without `--realism`; see [`Realism`] for the named profiles).
+    /// delayed: the tests' world (`sim serve` sets its `--realism` profile, default
+    /// `realistic`; see [`Realism`] for the named profiles).
     pub fn new(division: Division) -> Self {
         PeerSimConfig {
             division,

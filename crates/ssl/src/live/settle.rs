@@ -175,7 +175,10 @@ mod tests {
         assert_eq!(e.detection_samples, 600);
         assert!(e.spread_detections_m.unwrap() < 1e-12, "{e:?}");
         // Never seen by the filter.
-        assert_eq!((e.final_pos, e.error_m, e.spread_filtered_m), (None, None, None));
+        assert_eq!(
+            (e.final_pos, e.error_m, e.spread_filtered_m),
+            (None, None, None)
+        );
     }
 
     #[test]
