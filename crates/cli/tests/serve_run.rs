@@ -120,4 +120,10 @@ fn sim_serve_defaults_to_the_delays_run_compensates() {
         "{err}"
     );
     assert!(err.contains("run compensates 40 ms"), "{err}");
+    // Nobody drove: the kick-off formation's closest blue-yellow pair, front rows facing
+    // each other across the center line, on B (9 m long) x = -+(0.8 + (4.5 - 2.2) / 3).
+    let sim = json(&String::from_utf8_lossy(&out.stdout));
+    let want = 2.0 * (0.8 + 2.3 / 3.0);
+    let closest = sim["closest_teams_m"].as_f64().unwrap();
+    assert!((closest - want).abs() < 1e-9, "{closest} {want}");
 }

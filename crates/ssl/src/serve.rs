@@ -90,6 +90,18 @@ pub struct ServeSummary {
     pub contact_log: Vec<crate::peer_sim::ContactEvent>,
     /// Time between the starts of consecutive vision frames (wall clock).
     pub frame_interval: crate::stats::Quantiles,
+    /// Closest approach of a blue and a yellow robot, centre to centre, true positions at
+    /// every vision frame (m); `null` without robots of both teams. Under 0.5 m the teams
+    /// crossed (issue 17).
+    pub closest_teams_m: Option<f64>,
+}
+
+/// The smallest centre distance between a blue and a yellow robot of `sim` (m).
+fn closest_teams(sim: &PeerSim) -> Option<f64> {
+    let of = |team| sim.robots.iter().filter(move |r| r.team == team);
+    of(Team::Blue)
+        .flat_map(|b| of(Team::Yellow).map(move |y| (b.pos - y.pos).length()))
+        .reduce(f64::min)
 }
 
 /// The bound sockets of a server (bind first, so a caller can start clients right after).
@@ -256,6 +268,9 @@ impl Server {
                 self.sim.step(dt);
             }
             observe(&self.sim);
+            if let Some(d) = closest_teams(&self.sim) {
+                out.closest_teams_m = Some(out.closest_teams_m.map_or(d, |c| c.min(d)));
+            }
             let wall = start.elapsed().as_secs_f64();
             if last_geometry.is_none_or(|t| wall - t >= self.cfg.geometry_period) {
                 last_geometry = Some(wall);
