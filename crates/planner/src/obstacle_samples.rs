@@ -156,30 +156,32 @@ impl SampledObstacles {
         };
         let n_all = obstacles.len();
         let dt = params.collision_step;
+        for v in [&mut self.cx, &mut self.cy, &mut self.r2] {
+            v.clear();
+            v.resize(n_steps * self.n_circles, 0.0);
+        }
         let (mut circle, mut other) = (0usize, 0usize);
         let counted = obstacles.entries().iter().enumerate();
         for (idx, e) in counted.filter(|(_, e)| counts_for(req, e)) {
-            let shape_at = |k: usize| match shared {
-                Some(sh) => sh[k * n_all + idx],
-                None => e.shape_at(k as f64 * dt),
-            };
-            if is_circle(e) {
-                self.sample_circle(shape_at, circle);
+            let (j, no, circ) = (other, self.n_others, is_circle(e));
+            if circ {
                 circle += 1;
             } else {
-                for k in 0..n_steps {
-                    self.others[k * self.n_others + other] = shape_at(k);
-                }
                 other += 1;
             }
-        }
-        self.cx.clear();
-        self.cy.clear();
-        self.r2.clear();
-        for c in &self.circles {
-            self.cx.push(c.center.x);
-            self.cy.push(c.center.y);
-            self.r2.push(c.radius_sq);
+            let mut put = |k: usize, shape: Shape| {
+                if circ {
+                    self.put_circle(k, circle - 1, shape);
+                } else {
+                    self.others[k * no + j] = shape;
+                }
+            };
+            match shared {
+                Some(sh) => (0..n_steps).for_each(|k| put(k, sh[k * n_all + idx])),
+                // The same shapes, evaluated only until the obstacle rests (the fast path).
+                None if params.batched_stepping => e.shapes_at_steps(dt, n_steps, put),
+                None => (0..n_steps).for_each(|k| put(k, e.shape_at(k as f64 * dt))),
+            }
         }
         self.box_min_x.clear();
         self.box_min_y.clear();
@@ -194,24 +196,26 @@ impl SampledObstacles {
         Ok(())
     }
 
-    /// Circle obstacle number `j` at every step (`shape_at(k)`: its shape at step k), and
+    /// Circle obstacle number `j` at step `k` is `shape` (a circle), in both layouts and in
     /// its box per window.
-    fn sample_circle(&mut self, shape_at: impl Fn(usize) -> Shape, j: usize) {
+    #[inline]
+    fn put_circle(&mut self, k: usize, j: usize, shape: Shape) {
         let nc = self.n_circles;
-        for k in 0..self.n_steps {
-            let (center, radius) = match shape_at(k) {
-                Shape::Circle { center, radius } => (center, radius),
-                _ => (DVec2::ZERO, 0.0),
-            };
-            self.circles[k * nc + j] = Circle {
-                center,
-                radius_sq: radius * radius,
-            };
-            self.circle_box[(k / WINDOW) * nc + j].add_circle(center, radius);
-            // The swept check of a window's first step reaches back one step.
-            if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < self.n_windows {
-                self.circle_box[((k + 1) / WINDOW) * nc + j].add_circle(center, radius);
-            }
+        let (center, radius) = match shape {
+            Shape::Circle { center, radius } => (center, radius),
+            _ => (DVec2::ZERO, 0.0),
+        };
+        let c = Circle {
+            center,
+            radius_sq: radius * radius,
+        };
+        self.circles[k * nc + j] = c;
+        (self.cx[k * nc + j], self.cy[k * nc + j]) = (center.x, center.y);
+        self.r2[k * nc + j] = c.radius_sq;
+        self.circle_box[(k / WINDOW) * nc + j].add_circle(center, radius);
+        // The swept check of a window's first step reaches back one step.
+        if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < self.n_windows {
+            self.circle_box[((k + 1) / WINDOW) * nc + j].add_circle(center, radius);
         }
     }
 

@@ -201,9 +201,20 @@ fn first_circle_hit(
         }
         base += LANES;
     }
+    // The last few one at a time, with the early rejection of the scalar test (the same
+    // verdict as the lane test: `lane_test_is_the_scalar_test`).
     let rest = chunks.remainder();
     rest.iter()
-        .position(|&j| lane(j as usize))
+        .position(|&j| {
+            let j = j as usize;
+            let b = DVec2::new(p.x - cx[j], p.y - cy[j]);
+            if swept {
+                let a = DVec2::new(prev.x - px[j], prev.y - py[j]);
+                segment_meets_circle(a, b - a, r2[j])
+            } else {
+                b.length_squared() < r2[j]
+            }
+        })
         .map(|l| base + l)
 }
 

@@ -124,6 +124,18 @@ impl Composed2d {
         }
     }
 
+    /// A time (s) from which [`Composed2d::state`] gives the same state, bit for bit, at
+    /// every later time; `None` for a warped path. Unwarped, every part clamps its time
+    /// to its end, and the 1 us beyond the path's end covers the rounding of the time
+    /// after the switch (about 1e-16 s per second of path).
+    #[inline]
+    pub fn constant_from(&self) -> Option<f64> {
+        match self.warp {
+            Some(_) => None,
+            None => Some(self.path_time() + 1e-6),
+        }
+    }
+
     /// Total duration (s): until it rests at [`Composed2d::target`].
     #[inline]
     pub fn total_time(&self) -> f64 {

@@ -162,6 +162,26 @@ impl BallObstacle {
     }
 }
 
+impl OwnRobotObstacle {
+    /// A time (s from the planning call) from which [`Obstacle::shape_at`] gives the same
+    /// shape, bit for bit, at every later time (the robot rests at its target); `None`
+    /// while its trajectory is slowed (warped). The 1 us more covers the rounding of
+    /// `time_offset + t`.
+    pub fn at_rest_from(&self) -> Option<f64> {
+        let offset = finite_or(self.time_offset, 0.0).max(0.0);
+        let r = self.trajectory.constant_from()? - offset + 1e-6;
+        r.is_finite().then_some(r.max(0.0))
+    }
+}
+
+impl OpponentObstacle {
+    /// A time (s from the planning call) from which [`Obstacle::shape_at`] gives the same
+    /// shape, bit for bit: the model's horizon (its time is clamped there).
+    pub fn at_rest_from(&self) -> Option<f64> {
+        Some(finite_or(self.horizon, 0.0).max(0.0))
+    }
+}
+
 impl Obstacle for OwnRobotObstacle {
     #[inline]
     fn shape_at(&self, t: f64) -> Shape {

@@ -69,6 +69,38 @@ impl ObstacleEntry {
         }
     }
 
+    /// A time (s from the planning call) from which [`Self::shape_at`] gives the same
+    /// shape, bit for bit, at every later time: 0 for the static ones, `None` when not
+    /// known (the shape may change at any time).
+    #[inline]
+    pub fn at_rest_from(&self) -> Option<f64> {
+        match self {
+            ObstacleEntry::OwnRobot(o) => o.at_rest_from(),
+            ObstacleEntry::Opponent(o) => o.at_rest_from(),
+            e if e.is_static() => Some(0.0),
+            _ => None,
+        }
+    }
+
+    /// Shapes at the collision steps `t = k dt`, `k < n_steps`, passed to `put(k, shape)`:
+    /// [`Self::shape_at`] at every step until [`Self::at_rest_from`], then the shape of the
+    /// first step at rest again (the same shapes, with fewer evaluations).
+    #[inline]
+    pub fn shapes_at_steps(&self, dt: f64, n_steps: usize, mut put: impl FnMut(usize, Shape)) {
+        let rest = self.at_rest_from().unwrap_or(f64::INFINITY);
+        let mut k = 0;
+        while k < n_steps && (k as f64 * dt) < rest {
+            put(k, self.shape_at(k as f64 * dt));
+            k += 1;
+        }
+        if k < n_steps {
+            let shape = self.shape_at(k as f64 * dt);
+            for k in k..n_steps {
+                put(k, shape);
+            }
+        }
+    }
+
     /// Whether the obstacle never moves (its shape is the same at every time).
     #[inline]
     pub fn is_static(&self) -> bool {
@@ -169,11 +201,11 @@ impl ObstacleSet {
         let n = self.items.len();
         self.steps.shapes.clear();
         self.steps.shapes.resize(n_steps * n, Shape::Empty);
-        for k in 0..n_steps {
-            let t = k as f64 * params.collision_step;
-            for (e, item) in self.items.iter().enumerate() {
-                self.steps.shapes[k * n + e] = item.shape_at(t);
-            }
+        let shapes = &mut self.steps.shapes;
+        for (e, item) in self.items.iter().enumerate() {
+            item.shapes_at_steps(params.collision_step, n_steps, |k, s| {
+                shapes[k * n + e] = s
+            });
         }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
