@@ -237,12 +237,16 @@ impl SampledObstacles {
             &self.box_max_x[base..base + nc],
             &self.box_max_y[base..base + nc],
         );
+        // Branch-free compaction: every index is written, the count moves on the near ones
+        // (`out[n]` exists: `n <= j < nc`).
         let mut n = 0usize;
         for j in 0..nc {
-            if ax[j] <= bb.max.x && bb.min.x <= bx[j] && ay[j] <= bb.max.y && bb.min.y <= by[j] {
-                out[n] = j as u16;
-                n += 1;
-            }
+            let near = (ax[j] <= bb.max.x)
+                & (bb.min.x <= bx[j])
+                & (ay[j] <= bb.max.y)
+                & (bb.min.y <= by[j]);
+            out[n] = j as u16;
+            n += near as usize;
         }
         n
     }

@@ -100,8 +100,9 @@ pub(crate) fn collision_at_step(
     let swept = params.swept_collision_check && k > 0;
     let prev = if swept { track.positions[k - 1] } else { p };
     let no = s.n_others;
+    let fast = params.batched_stepping;
     for (j, shape) in s.others[k * no..(k + 1) * no].iter().enumerate() {
-        if shape_hit(shape, prev, p, swept) {
+        if shape_hit(shape, prev, p, swept, fast) {
             counters.collision_checks += j as u32 + 1;
             return Some(s.other_kind[j]);
         }
@@ -251,9 +252,16 @@ fn segment_meets_circle(a: DVec2, d: DVec2, radius_sq: f64) -> bool {
 
 /// Whether a non-circle shape (the shape at step `k`) is hit at a step: the point `p`, and
 /// with `swept` the whole segment from `prev` to `p`, exactly (the shape is taken as it is
-/// at step `k`, which is exact for the built-in ones: they do not move).
+/// at step `k`, which is exact for the built-in ones: they do not move). With `fast`, a
+/// swept step past a rectangle's box is rejected before the point test (that box reject
+/// implies the point misses too: it lies in the segment's box).
 #[inline(always)]
-fn shape_hit(shape: &Shape, prev: DVec2, p: DVec2, swept: bool) -> bool {
+fn shape_hit(shape: &Shape, prev: DVec2, p: DVec2, swept: bool, fast: bool) -> bool {
+    if let (true, true, Shape::Rect { rect, margin }) = (fast, swept, shape) {
+        if box_rejects(prev, p, *rect, *margin) {
+            return false;
+        }
+    }
     if shape.contains(p) {
         return true;
     }
@@ -304,11 +312,16 @@ const BOX_REJECT_SLACK: f64 = 1e-9;
 /// are far from most robots).
 #[inline]
 fn segment_meets_rounded_rect(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
+    !box_rejects(a, b, rect, margin) && segment_meets_rounded_rect_exact(a, b, rect, margin)
+}
+
+/// Whether the bounding box of the segment from `a` to `b` lies apart from the rectangle
+/// grown by `margin` plus [`BOX_REJECT_SLACK`] (then neither the segment nor its ends meet
+/// the rounded rectangle).
+#[inline(always)]
+fn box_rejects(a: DVec2, b: DVec2, rect: Rect, margin: f64) -> bool {
     let grow = DVec2::splat(margin + BOX_REJECT_SLACK);
-    if a.max(b).cmplt(rect.min - grow).any() || a.min(b).cmpgt(rect.max + grow).any() {
-        return false;
-    }
-    segment_meets_rounded_rect_exact(a, b, rect, margin)
+    a.max(b).cmplt(rect.min - grow).any() || a.min(b).cmpgt(rect.max + grow).any()
 }
 
 /// The exact test of [`segment_meets_rounded_rect`], without the bounding-box reject.
@@ -447,6 +460,16 @@ mod tests {
             }
             let fast = segment_meets_rounded_rect(a, b, rect, margin);
             prop_assert_eq!(fast, segment_meets_rounded_rect_exact(a, b, rect, margin));
+            // The fast swept step's verdict is the point test's or the segment test's.
+            let shape = Shape::Rect { rect, margin };
+            prop_assert_eq!(
+                shape_hit(&shape, a, b, true, true),
+                shape_hit(&shape, a, b, true, false)
+            );
+            prop_assert_eq!(
+                shape_hit(&shape, a, b, true, false),
+                shape.contains(b) || fast
+            );
             let dist = (0..=4000)
                 .map(|i| {
                     let p = a + (b - a) * (i as f64 / 4000.0);

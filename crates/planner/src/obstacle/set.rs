@@ -203,9 +203,7 @@ impl ObstacleSet {
         self.steps.shapes.resize(n_steps * n, Shape::Empty);
         let shapes = &mut self.steps.shapes;
         for (e, item) in self.items.iter().enumerate() {
-            item.shapes_at_steps(params.collision_step, n_steps, |k, s| {
-                shapes[k * n + e] = s
-            });
+            item.shapes_at_steps(params.collision_step, n_steps, |k, s| shapes[k * n + e] = s);
         }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
