@@ -231,6 +231,52 @@ mod tests {
         Rect::from_corners(DVec2::new(-1.0, -0.5), DVec2::new(2.0, 1.5))
     }
 
+    use proptest::prelude::*;
+    use sslplan_trajectory::{Composed2d, Limits, TimeWarp, Traj2d};
+
+    proptest! {
+        /// The shapes sampled only until the obstacle rests are `shape_at` at every step,
+        /// computed here one by one: our robots on one- and two-part trajectories (some
+        /// slowed, some ending within the steps or before them), opponents, a rectangle.
+        #[test]
+        fn shapes_at_steps_are_shape_at_every_step(
+            p0 in (-4.0f64..4.0, -3.0f64..3.0), v0 in (-2.0f64..2.0, -2.0f64..2.0),
+            p1 in (-4.0f64..4.0, -3.0f64..3.0), p2 in (-4.0f64..4.0, -3.0f64..3.0),
+            t_s in 0.0f64..2.0, two in proptest::bool::ANY, warp in 0usize..3,
+            offset in -1.0f64..6.0, dt in 0.02f64..0.3, n_steps in 1usize..80,
+            horizon in -0.1f64..1.0,
+        ) {
+            let lim = Limits { vmax: 2.5, amax: 3.0 };
+            let (p0, v0) = (DVec2::new(p0.0, p0.1), DVec2::new(v0.0, v0.1));
+            let (p1, p2) = (DVec2::new(p1.0, p1.1), DVec2::new(p2.0, p2.1));
+            let first = Traj2d::new(p0, v0, p1, lim).unwrap();
+            let mut traj = if two {
+                Composed2d::new(first, t_s, p2, lim).unwrap()
+            } else {
+                Composed2d::single(first)
+            };
+            if let (1, Some(w)) = (warp, TimeWarp::new(0.4, 3.0)) {
+                traj = traj.slowed(w);
+            }
+            let mut set = ObstacleSet::new();
+            set.push(OwnRobotObstacle::new(1, traj, offset));
+            set.push(OwnRobotObstacle::standing(2, p1));
+            let mut opponent = OpponentObstacle::new(p2, v0);
+            opponent.horizon = horizon;
+            set.push(opponent);
+            set.push(RectObstacle::new(rect()));
+            for e in set.entries() {
+                let mut got = vec![Shape::Empty; n_steps];
+                e.shapes_at_steps(dt, n_steps, |k, s| got[k] = s);
+                for (k, g) in got.iter().enumerate() {
+                    prop_assert_eq!(*g, e.shape_at(k as f64 * dt), "step {}", k);
+                }
+            }
+            // The standing robot rests from the start.
+            prop_assert!(set.entries()[1].at_rest_from().unwrap() < 1e-5);
+        }
+    }
+
     #[test]
     fn the_set_is_sync_and_rebuilds_without_losing_capacity() {
         fn assert_sync<T: Sync + Send>() {}
