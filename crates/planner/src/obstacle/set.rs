@@ -69,6 +69,38 @@ impl ObstacleEntry {
         }
     }
 
+    /// A time (s from the planning call) from which [`Self::shape_at`] gives the same
+    /// shape, bit for bit, at every later time: 0 for the static ones, `None` when not
+    /// known (the shape may change at any time).
+    #[inline]
+    pub fn at_rest_from(&self) -> Option<f64> {
+        match self {
+            ObstacleEntry::OwnRobot(o) => o.at_rest_from(),
+            ObstacleEntry::Opponent(o) => o.at_rest_from(),
+            e if e.is_static() => Some(0.0),
+            _ => None,
+        }
+    }
+
+    /// Shapes at the collision steps `t = k dt`, `k < n_steps`, passed to `put(k, shape)`:
+    /// [`Self::shape_at`] at every step until [`Self::at_rest_from`], then the shape of the
+    /// first step at rest again (the same shapes, with fewer evaluations).
+    #[inline]
+    pub fn shapes_at_steps(&self, dt: f64, n_steps: usize, mut put: impl FnMut(usize, Shape)) {
+        let rest = self.at_rest_from().unwrap_or(f64::INFINITY);
+        let mut k = 0;
+        while k < n_steps && (k as f64 * dt) < rest {
+            put(k, self.shape_at(k as f64 * dt));
+            k += 1;
+        }
+        if k < n_steps {
+            let shape = self.shape_at(k as f64 * dt);
+            for k in k..n_steps {
+                put(k, shape);
+            }
+        }
+    }
+
     /// Whether the obstacle never moves (its shape is the same at every time).
     #[inline]
     pub fn is_static(&self) -> bool {
@@ -169,11 +201,9 @@ impl ObstacleSet {
         let n = self.items.len();
         self.steps.shapes.clear();
         self.steps.shapes.resize(n_steps * n, Shape::Empty);
-        for k in 0..n_steps {
-            let t = k as f64 * params.collision_step;
-            for (e, item) in self.items.iter().enumerate() {
-                self.steps.shapes[k * n + e] = item.shape_at(t);
-            }
+        let shapes = &mut self.steps.shapes;
+        for (e, item) in self.items.iter().enumerate() {
+            item.shapes_at_steps(params.collision_step, n_steps, |k, s| shapes[k * n + e] = s);
         }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
@@ -199,6 +229,52 @@ mod tests {
 
     fn rect() -> Rect {
         Rect::from_corners(DVec2::new(-1.0, -0.5), DVec2::new(2.0, 1.5))
+    }
+
+    use proptest::prelude::*;
+    use sslplan_trajectory::{Composed2d, Limits, TimeWarp, Traj2d};
+
+    proptest! {
+        /// The shapes sampled only until the obstacle rests are `shape_at` at every step,
+        /// computed here one by one: our robots on one- and two-part trajectories (some
+        /// slowed, some ending within the steps or before them), opponents, a rectangle.
+        #[test]
+        fn shapes_at_steps_are_shape_at_every_step(
+            p0 in (-4.0f64..4.0, -3.0f64..3.0), v0 in (-2.0f64..2.0, -2.0f64..2.0),
+            p1 in (-4.0f64..4.0, -3.0f64..3.0), p2 in (-4.0f64..4.0, -3.0f64..3.0),
+            t_s in 0.0f64..2.0, two in proptest::bool::ANY, warp in 0usize..3,
+            offset in -1.0f64..6.0, dt in 0.02f64..0.3, n_steps in 1usize..80,
+            horizon in -0.1f64..1.0,
+        ) {
+            let lim = Limits { vmax: 2.5, amax: 3.0 };
+            let (p0, v0) = (DVec2::new(p0.0, p0.1), DVec2::new(v0.0, v0.1));
+            let (p1, p2) = (DVec2::new(p1.0, p1.1), DVec2::new(p2.0, p2.1));
+            let first = Traj2d::new(p0, v0, p1, lim).unwrap();
+            let mut traj = if two {
+                Composed2d::new(first, t_s, p2, lim).unwrap()
+            } else {
+                Composed2d::single(first)
+            };
+            if let (1, Some(w)) = (warp, TimeWarp::new(0.4, 3.0)) {
+                traj = traj.slowed(w);
+            }
+            let mut set = ObstacleSet::new();
+            set.push(OwnRobotObstacle::new(1, traj, offset));
+            set.push(OwnRobotObstacle::standing(2, p1));
+            let mut opponent = OpponentObstacle::new(p2, v0);
+            opponent.horizon = horizon;
+            set.push(opponent);
+            set.push(RectObstacle::new(rect()));
+            for e in set.entries() {
+                let mut got = vec![Shape::Empty; n_steps];
+                e.shapes_at_steps(dt, n_steps, |k, s| got[k] = s);
+                for (k, g) in got.iter().enumerate() {
+                    prop_assert_eq!(*g, e.shape_at(k as f64 * dt), "step {}", k);
+                }
+            }
+            // The standing robot rests from the start.
+            prop_assert!(set.entries()[1].at_rest_from().unwrap() < 1e-5);
+        }
     }
 
     #[test]
