@@ -193,7 +193,8 @@ fn choose(
     } else {
         search_intermediates(rater, direct, hysteresis, calls)?
     };
-    if global.active && global::clear_way(rater, req, obstacles, &normal)? {
+    global.begin_call();
+    if global.active && global::clear_way(rater, global, req, obstacles, &normal)? {
         global.leave();
         return Ok((normal, rater.dest));
     }

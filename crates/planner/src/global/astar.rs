@@ -4,6 +4,10 @@
 //! `1 + CLEARANCE_WEIGHT * (cap - clearance) / cap` (ours), so the path keeps away from
 //! obstacles where there is room and still takes a narrow channel when that is the way.
 //! When the goal cannot be reached, the expanded cell nearest to it is the end instead.
+//!
+//! A search depends only on the grid, the start and goal cells and which cells near the
+//! start and the goal the endpoint rule opens; when all of them are those of the last
+//! search, its result and search tree are reused as they are (ours).
 
 use super::grid::{Grid, BLOCKED_CLEARANCE, CLEARANCE_CAP};
 use glam::DVec2;
@@ -26,10 +30,22 @@ pub(crate) struct AStar {
     closed: Vec<u32>,
     current: u32,
     heap: BinaryHeap<Reverse<(u32, u32)>>,
+    /// The last search's grid generation, start and goal cells, and its result.
+    memo: Option<(u64, usize, usize, Found)>,
+    /// The cells the endpoint rule opened for the last search, and for this one.
+    memo_open: Vec<u32>,
+    open: Vec<u32>,
+}
+
+/// Most cells the endpoint rule can open around one point (a disc of
+/// [`ENDPOINT_RADIUS`] on cells of at least the grid's smallest side).
+fn open_bound() -> usize {
+    let side = (2.0 * ENDPOINT_RADIUS / super::grid::CELL).ceil() as usize + 2;
+    side * side
 }
 
 /// What a search found: the end cell (the goal, or the reachable cell nearest to it).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Found {
     pub(crate) end: usize,
     pub(crate) reached_goal: bool,
@@ -64,6 +80,31 @@ impl AStar {
         }
         self.heap
             .reserve(heap_bound(n).saturating_sub(self.heap.len()));
+        for v in [&mut self.open, &mut self.memo_open] {
+            v.reserve((2 * open_bound()).saturating_sub(v.len()));
+        }
+    }
+
+    /// Writes into `open` the cells near `start` and `goal` (m) that are blocked but not
+    /// inside an obstacle, which the endpoint rule opens, in index order per point.
+    fn collect_open(&mut self, grid: &Grid, start: DVec2, goal: DVec2) {
+        self.open.clear();
+        for p in [start, goal] {
+            let lo = grid.cell_of(p - DVec2::splat(ENDPOINT_RADIUS));
+            let hi = grid.cell_of(p + DVec2::splat(ENDPOINT_RADIUS));
+            for iy in lo / grid.nx..=hi / grid.nx {
+                for ix in lo % grid.nx..=hi % grid.nx {
+                    let i = iy * grid.nx + ix;
+                    let c = grid.clearance[i];
+                    if c > 0.0
+                        && c < BLOCKED_CLEARANCE
+                        && grid.center(i).distance(p) <= ENDPOINT_RADIUS
+                    {
+                        self.open.push(i as u32);
+                    }
+                }
+            }
+        }
     }
 
     fn prepare(&mut self, n: usize) {
@@ -98,9 +139,30 @@ impl AStar {
 
     /// Searches from `start` to `goal` (m).
     pub(crate) fn search(&mut self, grid: &Grid, start: DVec2, goal: DVec2) -> Found {
+        let (s, t) = (grid.cell_of(start), grid.cell_of(goal));
+        self.collect_open(grid, start, goal);
+        if let Some((generation, ms, mt, found)) = self.memo {
+            if (generation, ms, mt) == (grid.generation, s, t) && self.open == self.memo_open {
+                return found;
+            }
+        }
+        let found = self.search_fresh(grid, start, goal, s, t);
+        self.memo = Some((grid.generation, s, t, found));
+        std::mem::swap(&mut self.open, &mut self.memo_open);
+        found
+    }
+
+    /// The search itself, from cell `s` (at `start`) to cell `t` (at `goal`).
+    fn search_fresh(
+        &mut self,
+        grid: &Grid,
+        start: DVec2,
+        goal: DVec2,
+        s: usize,
+        t: usize,
+    ) -> Found {
         let n = grid.nx * grid.ny;
         self.prepare(n);
-        let (s, t) = (grid.cell_of(start), grid.cell_of(goal));
         let passable = |i: usize| {
             let c = grid.clearance[i];
             c >= BLOCKED_CLEARANCE
@@ -184,5 +246,46 @@ impl AStar {
                     .push(Reverse((key(g + octile(grid, j, t)), j as u32)));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wall at column 8 with one cell the endpoint rule may open (blocked, not inside),
+    /// at (0.85, 0.75) m; cells of 0.1 m.
+    fn wall_with_door() -> Grid {
+        let (nx, ny) = (20, 11);
+        let mut c = vec![CLEARANCE_CAP; nx * ny];
+        for iy in 0..ny {
+            c[iy * nx + 8] = 0.0;
+        }
+        c[7 * nx + 8] = 0.01;
+        Grid::from_cells(0.1, nx, c)
+    }
+
+    #[test]
+    fn a_remembered_search_is_reused_only_when_the_same_cells_are_open() {
+        let grid = wall_with_door();
+        let goal = DVec2::new(1.5, 0.55);
+        // Two starts in the same cell: the door is within reach of the first only.
+        let (near, far) = (DVec2::new(0.69, 0.59), DVec2::new(0.61, 0.51));
+        assert_eq!(grid.cell_of(near), grid.cell_of(far));
+        let fresh = |p| AStar::default().search(&grid, p, goal);
+        assert!(fresh(near).reached_goal && !fresh(far).reached_goal);
+        let mut a = AStar::default();
+        assert_eq!(a.search(&grid, near, goal), fresh(near));
+        assert_eq!(a.search(&grid, far, goal), fresh(far));
+        assert_eq!(a.search(&grid, near, goal), fresh(near));
+        // Same cells open: the remembered result, and the tree it leaves is intact.
+        let end = a.search(&grid, near + DVec2::splat(0.001), goal).end;
+        assert_eq!(end, grid.cell_of(goal));
+        let (mut i, mut hops) = (end, 0);
+        while i != grid.cell_of(near) && hops < 1000 {
+            i = a.parent(i);
+            hops += 1;
+        }
+        assert!(hops < 1000, "the tree leads back to the start");
     }
 }

@@ -12,6 +12,7 @@ use super::grid::inside_standing;
 use super::GlobalPlanner;
 use crate::destination::destination_clear;
 use crate::intermediate::SwitchGrid;
+use crate::obstacle::Shape;
 use crate::rating::{RatedCandidate, Rater};
 use crate::{CandidateKind, ObstacleSet, PlanError, PlanRequest};
 use glam::DVec2;
@@ -63,7 +64,10 @@ pub(crate) fn escape(
     }
     // A collision-free choice whose whole trajectory stays out of the standing obstacles
     // (exactly, not on the grid, which closes gaps the search passes) is kept as is.
-    if !global.active && free && !runs_into_standing(rater, req, obstacles, &normal)? {
+    if !global.active
+        && free
+        && !runs_into_standing(rater, global.standing(req, obstacles), &normal)?
+    {
         return Ok((normal, dest));
     }
     global.build_grid(req, obstacles, rater.start_pos, dest);
@@ -106,11 +110,12 @@ pub(crate) fn escape(
 /// obstacles: the robot following the global path leaves it for such a choice.
 pub(crate) fn clear_way(
     rater: &Rater,
+    global: &mut GlobalPlanner,
     req: &PlanRequest,
     obstacles: &ObstacleSet,
     c: &RatedCandidate,
 ) -> Result<bool, PlanError> {
-    Ok(c.collision_free() && !runs_into_standing(rater, req, obstacles, c)?)
+    Ok(c.collision_free() && !runs_into_standing(rater, global.standing(req, obstacles), c)?)
 }
 
 /// Whether a global candidate collides only after its switch time: the part the robot
@@ -127,8 +132,7 @@ fn leads_on(c: &RatedCandidate) -> bool {
 /// obstacle.
 fn runs_into_standing(
     rater: &Rater,
-    req: &PlanRequest,
-    obstacles: &ObstacleSet,
+    standing: &[Shape],
     c: &RatedCandidate,
 ) -> Result<bool, PlanError> {
     let first_to = c.intermediate.unwrap_or(rater.dest);
@@ -138,7 +142,7 @@ fn runs_into_standing(
         Some(_) => Composed2d::new(first, c.t_switch, rater.dest, rater.limits)?,
     };
     let n = (traj.total_time() / TRAJECTORY_STEP).ceil().min(2000.0) as usize;
-    Ok((0..=n).any(|k| inside_standing(req, obstacles, traj.position(k as f64 * TRAJECTORY_STEP))))
+    Ok((0..=n).any(|k| inside_standing(standing, traj.position(k as f64 * TRAJECTORY_STEP))))
 }
 
 /// The best global candidate with its end (m): through the first waypoint to the

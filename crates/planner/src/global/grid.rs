@@ -2,8 +2,11 @@
 //! allows, each cell holds the distance from its center to the nearest standing obstacle
 //! that counts for the robot (m, capped at [`CLEARANCE_CAP`]); a cell closer than
 //! [`BLOCKED_CLEARANCE`] is blocked. Moving obstacles are left to the local search.
+//!
+//! The grid is a function of the area and of the standing obstacles' shapes only, so it is
+//! kept while both are the same bit for bit ([`Grid::build`]): a rebuild would give the
+//! same cells. Its [`Grid::generation`] changes whenever the cells do.
 
-use crate::border::allowed_area;
 use crate::obstacle::{ObstacleEntry, ObstacleSet, Shape};
 use crate::obstacle_samples::counts_for;
 use crate::PlanRequest;
@@ -36,6 +39,15 @@ pub(crate) struct Grid {
     pub(crate) ny: usize,
     /// Clearance per cell (m).
     pub(crate) clearance: Vec<f32>,
+    /// Counts the builds that changed the cells (0: never built).
+    pub(crate) generation: u64,
+    /// The border and area the cells were built for (`None`: never built).
+    built_area: Option<(Option<Rect>, Rect)>,
+    /// The standing shapes the cells were built from.
+    built_from: Vec<Shape>,
+    /// Clearance of the border alone per cell, for `base_area`.
+    base: Vec<f32>,
+    base_area: Option<(Rect, Rect)>,
 }
 
 /// The center of a shape that has one (circles, rectangles, capsules' midpoints).
@@ -66,21 +78,46 @@ fn in_grid(req: &PlanRequest, e: &ObstacleEntry) -> bool {
     }
 }
 
-/// Whether `p` (m) lies inside a standing obstacle that counts for the robot (exact, not
-/// on the grid's cells: a gap the coarse grid closes may still be passable).
-pub(crate) fn inside_standing(req: &PlanRequest, obstacles: &ObstacleSet, p: DVec2) -> bool {
-    obstacles
-        .entries()
-        .iter()
-        .filter(|e| in_grid(req, e))
-        .any(|e| e.shape_at(0.0).signed_distance(p) < 0.0)
+/// Writes into `out` the shapes (now) of the standing obstacles that count for the robot,
+/// in the obstacle set's order. Allocates only when there are more than ever before.
+pub(crate) fn collect_standing(req: &PlanRequest, obstacles: &ObstacleSet, out: &mut Vec<Shape>) {
+    out.clear();
+    out.extend(
+        obstacles
+            .entries()
+            .iter()
+            .filter(|e| in_grid(req, e))
+            .map(|e| e.shape_at(0.0)),
+    );
+}
+
+/// Whether `p` (m) lies inside one of the `standing` shapes ([`collect_standing`]; exact,
+/// not on the grid's cells: a gap the coarse grid closes may still be passable).
+pub(crate) fn inside_standing(standing: &[Shape], p: DVec2) -> bool {
+    standing.iter().any(|s| s.signed_distance(p) < 0.0)
 }
 
 impl Grid {
+    /// A grid of the given cells (generation 1), for tests of the search.
+    #[cfg(test)]
+    pub(crate) fn from_cells(cell: f64, nx: usize, clearance: Vec<f32>) -> Grid {
+        Grid {
+            cell,
+            nx,
+            ny: clearance.len() / nx,
+            clearance,
+            generation: 1,
+            ..Grid::default()
+        }
+    }
+
     /// Room for `n` cells.
-    pub(crate) fn reserve(&mut self, n: usize) {
-        self.clearance
-            .reserve(n.saturating_sub(self.clearance.len()));
+    pub(crate) fn reserve(&mut self, n: usize, shapes: usize) {
+        for v in [&mut self.clearance, &mut self.base] {
+            v.reserve(n.saturating_sub(v.len()));
+        }
+        self.built_from
+            .reserve(shapes.saturating_sub(self.built_from.len()));
     }
 
     /// The cell containing `p`, clamped into the grid.
@@ -102,20 +139,37 @@ impl Grid {
         self.clearance[self.cell_of(p)]
     }
 
-    /// Builds the grid for this call's obstacles. Allocates only when the grid grows.
+    /// Builds the grid of the `standing` shapes over the allowed area `border` (or, without
+    /// one, around `start` and `dest`). Keeps the cells when the area and the shapes are
+    /// those of the last build, bit for bit. Allocates only when the grid grows.
     pub(crate) fn build(
         &mut self,
-        req: &PlanRequest,
-        obstacles: &ObstacleSet,
+        standing: &[Shape],
+        border: Option<Rect>,
         start: DVec2,
         dest: DVec2,
     ) {
-        let border = allowed_area(obstacles);
         let area = border.unwrap_or_else(|| {
             let lo = start.min(dest) - DVec2::splat(UNBOUNDED_MARGIN);
             let hi = start.max(dest) + DVec2::splat(UNBOUNDED_MARGIN);
             Rect { min: lo, max: hi }
         });
+        if self.built_area == Some((border, area)) && self.built_from == standing {
+            return;
+        }
+        self.layout(area);
+        self.fill_border(border, area);
+        for s in standing {
+            self.add(*s);
+        }
+        self.built_area = Some((border, area));
+        self.built_from.clear();
+        self.built_from.extend_from_slice(standing);
+        self.generation += 1;
+    }
+
+    /// Sets the cell size, origin and counts for `area`.
+    fn layout(&mut self, area: Rect) {
         let size = (area.max - area.min).max(DVec2::splat(CELL));
         let mut cell = CELL;
         while (size.x / cell).ceil() * (size.y / cell).ceil() > MAX_CELLS as f64 {
@@ -125,18 +179,26 @@ impl Grid {
         self.origin = area.min;
         self.nx = ((size.x / cell).ceil() as usize).max(1);
         self.ny = ((size.y / cell).ceil() as usize).max(1);
+    }
+
+    /// Sets every cell to its clearance from the border alone (the cap without one), from
+    /// the copy kept for the same border and area.
+    fn fill_border(&mut self, border: Option<Rect>, area: Rect) {
         let n = self.nx * self.ny;
         self.clearance.clear();
-        self.clearance.resize(n, CLEARANCE_CAP);
-        if let Some(b) = border {
+        let Some(b) = border else {
+            self.clearance.resize(n, CLEARANCE_CAP);
+            return;
+        };
+        if self.base_area != Some((b, area)) || self.base.len() != n {
+            self.base.clear();
             for i in 0..n {
                 let d = (-b.signed_distance(self.center(i))) as f32;
-                self.clearance[i] = d.min(CLEARANCE_CAP);
+                self.base.push(d.min(CLEARANCE_CAP));
             }
+            self.base_area = Some((b, area));
         }
-        for e in obstacles.entries().iter().filter(|e| in_grid(req, e)) {
-            self.add(e.shape_at(0.0));
-        }
+        self.clearance.extend_from_slice(&self.base);
     }
 
     /// Lowers the clearance of the cells near `shape` to their distance from it.

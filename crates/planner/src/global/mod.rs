@@ -17,9 +17,13 @@ mod astar;
 mod escape;
 mod grid;
 mod smooth;
+#[cfg(test)]
+mod tests;
 
 pub(crate) use escape::{clear_way, escape};
 
+use crate::border::allowed_area;
+use crate::obstacle::Shape;
 use crate::{ObstacleSet, PlanRequest};
 use glam::DVec2;
 
@@ -28,6 +32,10 @@ use glam::DVec2;
 pub(crate) struct GlobalPlanner {
     grid: grid::Grid,
     astar: astar::AStar,
+    /// This call's standing obstacles ([`GlobalPlanner::standing`]).
+    standing: Vec<Shape>,
+    /// Whether `standing` is this call's.
+    standing_ready: bool,
     /// The grid path's points, start to end (m).
     points: Vec<DVec2>,
     /// The shortened path's waypoints after the start (m).
@@ -44,6 +52,8 @@ pub(crate) struct GlobalPlanner {
     pub(crate) previous_waypoint: Option<DVec2>,
 }
 
+/// Standing obstacles the buffers have room for from the first call (more grow them once).
+const STANDING_CAPACITY: usize = 128;
 /// A hold point is kept while the robot is this close to it (m).
 const HOLD_RADIUS: f64 = 0.3;
 /// The previous first waypoint is dropped once the robot is this close to it (m).
@@ -79,13 +89,30 @@ impl GlobalPlanner {
         if self.points.capacity() >= n + 2 {
             return;
         }
-        self.grid.reserve(n);
+        self.grid.reserve(n, STANDING_CAPACITY);
+        self.standing
+            .reserve(STANDING_CAPACITY.saturating_sub(self.standing.len()));
         self.astar.reserve(n);
         self.points.reserve(n + 2);
         self.waypoints.reserve(n + 2);
     }
 
-    /// Builds the clearance grid of this call's standing obstacles (then [`GlobalPlanner::search`]).
+    /// Starts a planning call: the standing obstacles are collected again when needed.
+    pub(crate) fn begin_call(&mut self) {
+        self.standing_ready = false;
+    }
+
+    /// This call's standing obstacles that count for the robot (collected once per call).
+    pub(crate) fn standing(&mut self, req: &PlanRequest, obstacles: &ObstacleSet) -> &[Shape] {
+        if !self.standing_ready {
+            grid::collect_standing(req, obstacles, &mut self.standing);
+            self.standing_ready = true;
+        }
+        &self.standing
+    }
+
+    /// Builds the clearance grid of this call's standing obstacles, or keeps it when they
+    /// and the area are those it was built from (then [`GlobalPlanner::search`]).
     pub(crate) fn build_grid(
         &mut self,
         req: &PlanRequest,
@@ -93,7 +120,9 @@ impl GlobalPlanner {
         start: DVec2,
         dest: DVec2,
     ) {
-        self.grid.build(req, obstacles, start, dest);
+        self.standing(req, obstacles);
+        self.grid
+            .build(&self.standing, allowed_area(obstacles), start, dest);
         let n = self.grid.nx * self.grid.ny;
         if self.points.capacity() < n + 2 {
             self.points.reserve(n + 2);
