@@ -2,47 +2,155 @@
 //! requested robot's plan out), bound as it is.
 
 use pyo3::exceptions::PyValueError;
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use sslplan_planner::team::{MoveRequest, TeamPlanner};
-use sslplan_planner::Safety;
-use sslplan_world::{Limits, Team};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyString, PyTuple};
+use sslplan_planner::team::{MoveRequest, RobotPlan, TeamPlanner};
+use sslplan_planner::{PlanCounters, Safety};
+use sslplan_trajectory::Composed2d;
+use sslplan_world::cputime::thread_cpu_time;
+use sslplan_world::{DVec2, Limits, Team};
 
 use crate::convert::value_error;
 use crate::model::PyTeamModel;
 use crate::traj::PlannedTrajectory;
 use crate::world::PyWorld;
 
-/// One robot's plan; `ok` False means: stop this robot (`error` says why).
+/// One robot's plan; `ok` False means: stop this robot (`error` says why). The Python
+/// objects of its parts (trajectory, counters) are made on first access and then kept.
 #[pyclass(frozen, module = "sslplan", name = "Plan")]
 pub struct PyPlan {
-    /// Whether there is a plan.
-    #[pyo3(get)]
-    ok: bool,
-    /// Why there is none, else `None`.
-    #[pyo3(get)]
-    error: Option<String>,
-    /// The trajectory to drive (`None` without a plan).
-    #[pyo3(get)]
-    trajectory: Option<Py<PlannedTrajectory>>,
-    /// The intermediate destination (m), `None` for the direct trajectory.
-    #[pyo3(get)]
-    intermediate_destination: Option<(f64, f64)>,
-    /// `"free"`, `"reduce_speed"` or `"emergency_brake"`.
-    #[pyo3(get)]
-    safety: Option<&'static str>,
-    /// Time to the collision of the verdict (s), `None` when free.
-    #[pyo3(get)]
-    time_to_collision: Option<f64>,
-    /// The penalty of the chosen trajectory (its total).
-    #[pyo3(get)]
-    penalty: Option<f64>,
-    /// Counters: `trajectories_generated`, `candidates`, `collision_checks`, `steps`.
-    #[pyo3(get)]
-    counters: Option<Py<PyDict>>,
+    /// The plan, or why there is none.
+    result: Result<Planned, String>,
     /// Planning time of the call (ms, wall clock).
     #[pyo3(get)]
     clock_ms: f64,
+    trajectory: PyOnceLock<Py<PlannedTrajectory>>,
+    counters: PyOnceLock<Py<PyDict>>,
+}
+
+/// What `Plan` reads of a plan.
+struct Planned {
+    trajectory: Composed2d,
+    intermediate_destination: Option<DVec2>,
+    safety: Safety,
+    penalty: f64,
+    counters: PlanCounters,
+}
+
+impl PyPlan {
+    fn new(p: &RobotPlan) -> Self {
+        PyPlan {
+            result: match &p.result {
+                Ok(r) => Ok(Planned {
+                    trajectory: r.trajectory,
+                    intermediate_destination: r.intermediate_destination,
+                    safety: r.safety,
+                    penalty: r.penalty.total,
+                    counters: r.counters,
+                }),
+                Err(e) => Err(e.to_string()),
+            },
+            clock_ms: p.clock_ms,
+            trajectory: PyOnceLock::new(),
+            counters: PyOnceLock::new(),
+        }
+    }
+
+    fn planned(&self) -> Option<&Planned> {
+        self.result.as_ref().ok()
+    }
+}
+
+#[pymethods]
+impl PyPlan {
+    /// Whether there is a plan.
+    #[getter]
+    fn ok(&self) -> bool {
+        self.result.is_ok()
+    }
+
+    /// Why there is none, else `None`.
+    #[getter]
+    fn error(&self) -> Option<&str> {
+        self.result.as_ref().err().map(String::as_str)
+    }
+
+    /// The trajectory to drive (`None` without a plan).
+    #[getter]
+    fn trajectory(&self, py: Python<'_>) -> PyResult<Option<Py<PlannedTrajectory>>> {
+        let Some(p) = self.planned() else {
+            return Ok(None);
+        };
+        let t = self.trajectory.get_or_try_init(py, || {
+            Py::new(
+                py,
+                PlannedTrajectory {
+                    inner: p.trajectory,
+                },
+            )
+        })?;
+        Ok(Some(t.clone_ref(py)))
+    }
+
+    /// The intermediate destination (m), `None` for the direct trajectory.
+    #[getter]
+    fn intermediate_destination(&self) -> Option<(f64, f64)> {
+        let d = self.planned()?.intermediate_destination?;
+        Some((d.x, d.y))
+    }
+
+    /// `"free"`, `"reduce_speed"` or `"emergency_brake"`.
+    #[getter]
+    fn safety<'py>(&self, py: Python<'py>) -> Option<&Bound<'py, PyString>> {
+        Some(match self.planned()?.safety {
+            Safety::Free => intern!(py, "free"),
+            Safety::ReduceSpeed { .. } => intern!(py, "reduce_speed"),
+            Safety::EmergencyBrake { .. } => intern!(py, "emergency_brake"),
+        })
+    }
+
+    /// Time to the collision of the verdict (s), `None` when free.
+    #[getter]
+    fn time_to_collision(&self) -> Option<f64> {
+        match self.planned()?.safety {
+            Safety::Free => None,
+            Safety::ReduceSpeed {
+                time_to_collision, ..
+            }
+            | Safety::EmergencyBrake {
+                time_to_collision, ..
+            } => Some(time_to_collision),
+        }
+    }
+
+    /// The penalty of the chosen trajectory (its total).
+    #[getter]
+    fn penalty(&self) -> Option<f64> {
+        Some(self.planned()?.penalty)
+    }
+
+    /// Counters: `trajectories_generated`, `candidates`, `collision_checks`, `steps`.
+    #[getter]
+    fn counters(&self, py: Python<'_>) -> PyResult<Option<Py<PyDict>>> {
+        let Some(p) = self.planned() else {
+            return Ok(None);
+        };
+        let d = self.counters.get_or_try_init(py, || {
+            let c = &p.counters;
+            let d = PyDict::new(py);
+            d.set_item(
+                intern!(py, "trajectories_generated"),
+                c.trajectories_generated,
+            )?;
+            d.set_item(intern!(py, "candidates"), c.candidates)?;
+            d.set_item(intern!(py, "collision_checks"), c.collision_checks)?;
+            d.set_item(intern!(py, "steps"), c.steps)?;
+            PyResult::Ok(d.unbind())
+        })?;
+        Ok(Some(d.clone_ref(py)))
+    }
 }
 
 /// Plans every requested robot of one team; see the stubs.
@@ -50,6 +158,7 @@ pub struct PyPlan {
 pub struct PyTeamPlanner {
     inner: TeamPlanner,
     last_call_ms: f64,
+    last_call_cpu_ms: f64,
 }
 
 #[pymethods]
@@ -64,6 +173,7 @@ impl PyTeamPlanner {
         Ok(PyTeamPlanner {
             inner,
             last_call_ms: 0.0,
+            last_call_cpu_ms: 0.0,
         })
     }
 
@@ -72,6 +182,15 @@ impl PyTeamPlanner {
     #[getter]
     fn last_call_ms(&self) -> f64 {
         self.last_call_ms
+    }
+
+    /// CPU time of the calling thread inside the Rust planning call of the last `plan` (ms;
+    /// the robots themselves are planned on worker threads): the Python call's thread CPU
+    /// time minus this is the binding's overhead, whatever the machine's load. 0 without a
+    /// thread CPU clock.
+    #[getter]
+    fn last_call_cpu_ms(&self) -> f64 {
+        self.last_call_cpu_ms
     }
 
     /// Plans: `requests` maps robot id to a destination `(x, y)` (m) or a dict
@@ -88,21 +207,31 @@ impl PyTeamPlanner {
         }
         let snapshot = &world.get().inner;
         let planner = &mut self.inner;
-        let (plans, ms) = py.detach(|| {
-            let start = std::time::Instant::now();
-            let plans = planner.plan(snapshot, &reqs).to_vec();
-            (plans, start.elapsed().as_secs_f64() * 1e3)
+        (self.last_call_ms, self.last_call_cpu_ms) = py.detach(|| {
+            let (start, cpu) = (std::time::Instant::now(), thread_cpu_time());
+            planner.plan(snapshot, &reqs);
+            let cpu_ms = match (cpu, thread_cpu_time()) {
+                (Some(a), Some(b)) => (b - a) * 1e3,
+                _ => 0.0,
+            };
+            (start.elapsed().as_secs_f64() * 1e3, cpu_ms)
         });
-        self.last_call_ms = ms;
         let out = PyDict::new(py);
-        for p in plans {
-            out.set_item(p.id, Py::new(py, plan(py, &p)?)?)?;
+        for p in self.inner.plans() {
+            out.set_item(p.id, Py::new(py, PyPlan::new(p))?)?;
         }
         Ok(out)
     }
 }
 
 fn request(id: u32, v: &Bound<'_, PyAny>) -> PyResult<MoveRequest> {
+    // The common request, an `(x, y)` tuple of floats, read without the sequence protocol.
+    if let Ok(t) = v.cast::<PyTuple>() {
+        if t.len() == 2 {
+            let (x, y) = (t.get_borrowed_item(0)?, t.get_borrowed_item(1)?);
+            return Ok(MoveRequest::new(id, DVec2::new(x.extract()?, y.extract()?)));
+        }
+    }
     let dict = v.cast::<PyDict>().ok();
     let dest: [f64; 2] = match dict {
         Some(d) => d
@@ -111,7 +240,7 @@ fn request(id: u32, v: &Bound<'_, PyAny>) -> PyResult<MoveRequest> {
             .extract()?,
         None => v.extract()?,
     };
-    let mut r = MoveRequest::new(id, sslplan_world::DVec2::new(dest[0], dest[1]));
+    let mut r = MoveRequest::new(id, DVec2::new(dest[0], dest[1]));
     if let Some(d) = dict {
         for (k, val) in d.iter() {
             let key: String = k.extract()?;
@@ -134,54 +263,6 @@ fn request(id: u32, v: &Bound<'_, PyAny>) -> PyResult<MoveRequest> {
         }
     }
     Ok(r)
-}
-
-fn plan(py: Python<'_>, p: &sslplan_planner::team::RobotPlan) -> PyResult<PyPlan> {
-    Ok(match &p.result {
-        Ok(r) => {
-            let (safety, ttc) = match r.safety {
-                Safety::Free => ("free", None),
-                Safety::ReduceSpeed {
-                    time_to_collision, ..
-                } => ("reduce_speed", Some(time_to_collision)),
-                Safety::EmergencyBrake {
-                    time_to_collision, ..
-                } => ("emergency_brake", Some(time_to_collision)),
-            };
-            let c = PyDict::new(py);
-            c.set_item("trajectories_generated", r.counters.trajectories_generated)?;
-            c.set_item("candidates", r.counters.candidates)?;
-            c.set_item("collision_checks", r.counters.collision_checks)?;
-            c.set_item("steps", r.counters.steps)?;
-            PyPlan {
-                ok: true,
-                error: None,
-                trajectory: Some(Py::new(
-                    py,
-                    PlannedTrajectory {
-                        inner: r.trajectory,
-                    },
-                )?),
-                intermediate_destination: r.intermediate_destination.map(|d| (d.x, d.y)),
-                safety: Some(safety),
-                time_to_collision: ttc,
-                penalty: Some(r.penalty.total),
-                counters: Some(c.unbind()),
-                clock_ms: p.clock_ms,
-            }
-        }
-        Err(e) => PyPlan {
-            ok: false,
-            error: Some(e.to_string()),
-            trajectory: None,
-            intermediate_destination: None,
-            safety: None,
-            time_to_collision: None,
-            penalty: None,
-            counters: None,
-            clock_ms: p.clock_ms,
-        },
-    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -5,8 +5,10 @@ use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
 use sslplan_trajectory::{
-    Composed2d, DVec2, Limits, State1d, State2d, Traj1d, Traj2d, TrajError, TrajOrientation,
+    Composed2d, DVec2, Limits, Sampler1d, Sampler2d, State1d, State2d, Traj1d, Traj2d, TrajError,
+    TrajOrientation,
 };
+use std::borrow::Cow;
 
 use crate::convert::value_error;
 
@@ -22,40 +24,25 @@ fn check_time(t: f64) -> PyResult<f64> {
     }
 }
 
-/// A sampled state as Python gets it: a tuple for `sample`, rows of arrays for
-/// `sample_many`.
+/// A sampled state as Python gets it from `sample`: a tuple.
 pub(crate) trait Sample: Copy {
     /// `(pos, vel, acc)`: floats in 1D, `(x, y)` tuples in 2D.
     type Tuple: for<'py> IntoPyObject<'py>;
-    /// Numbers per position (1 or 2): the arrays have shape `(N,)` or `(N, DIM)`.
-    const DIM: usize;
     fn tuple(self) -> Self::Tuple;
-    /// Writes position, velocity and acceleration into rows of `DIM` numbers.
-    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]);
 }
 
 impl Sample for State1d {
     type Tuple = (f64, f64, f64);
-    const DIM: usize = 1;
     fn tuple(self) -> Self::Tuple {
         (self.pos, self.vel, self.acc)
-    }
-    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
-        (pos[0], vel[0], acc[0]) = (self.pos, self.vel, self.acc);
     }
 }
 
 impl Sample for State2d {
     type Tuple = ((f64, f64), (f64, f64), (f64, f64));
-    const DIM: usize = 2;
     fn tuple(self) -> Self::Tuple {
         let xy = |v: DVec2| (v.x, v.y);
         (xy(self.pos), xy(self.vel), xy(self.acc))
-    }
-    fn write(self, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
-        pos.copy_from_slice(&[self.pos.x, self.pos.y]);
-        vel.copy_from_slice(&[self.vel.x, self.vel.y]);
-        acc.copy_from_slice(&[self.acc.x, self.acc.y]);
     }
 }
 
@@ -66,22 +53,72 @@ type Arrays<'py> = (
     Bound<'py, PyArrayDyn<f64>>,
 );
 
+/// A trajectory sampled at many times into flat rows of `DIM` numbers.
+pub(crate) trait SampleMany {
+    /// Numbers per position (1 or 2): the arrays have shape `(N,)` or `(N, DIM)`.
+    const DIM: usize;
+    /// The state at every time of `ts` (s) into `DIM` numbers per sample of `pos`, `vel`,
+    /// `acc` (each `DIM * ts.len()` long).
+    fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]);
+}
+
+impl SampleMany for Traj2d {
+    const DIM: usize = 2;
+    fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        Sampler2d::new(self).sample_into(ts, pos, vel, acc);
+    }
+}
+
+impl SampleMany for Traj1d {
+    const DIM: usize = 1;
+    fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        Sampler1d::new(self).sample_into(ts, pos, vel, acc);
+    }
+}
+
+impl SampleMany for TrajOrientation {
+    const DIM: usize = 1;
+    fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        Sampler1d::orientation(self).sample_into(ts, pos, vel, acc);
+    }
+}
+
+impl SampleMany for Composed2d {
+    const DIM: usize = 2;
+    fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        let rows = pos
+            .chunks_exact_mut(2)
+            .zip(vel.chunks_exact_mut(2))
+            .zip(acc.chunks_exact_mut(2));
+        for (&t, ((p, v), a)) in ts.iter().zip(rows) {
+            let s = self.state(t);
+            p.copy_from_slice(&s.pos.to_array());
+            v.copy_from_slice(&s.vel.to_array());
+            a.copy_from_slice(&s.acc.to_array());
+        }
+    }
+}
+
 /// The state at every time of `ts` (s), all times checked finite first (one pass, then no
 /// check per sample).
-pub(crate) fn sample_many<'py, S: Sample>(
+pub(crate) fn sample_many<'py, T: SampleMany>(
     py: Python<'py>,
     ts: &PyArrayLike1<'py, f64, AllowTypeChange>,
-    state: impl Fn(f64) -> S,
+    traj: &T,
 ) -> PyResult<Arrays<'py>> {
-    let ts = ts.as_array();
+    // A strided view (`ts[::2]`) is copied once; a contiguous one is read in place.
+    let ts: Cow<'_, [f64]> = match ts.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(ts.as_array().to_vec()),
+    };
     if let Some(&t) = ts.iter().find(|t| !t.is_finite()) {
         check_time(t)?;
     }
-    let (n, d) = (ts.len(), S::DIM);
+    let (n, d) = (ts.len(), T::DIM);
     let shape: &[usize] = if d == 1 { &[n] } else { &[n, d] };
     // numpy allocates (large arrays get huge pages: far fewer page faults than a fresh
     // Rust buffer) and every element is written below before Python sees the arrays.
-    // SAFETY: `new` leaves the elements uninitialized; each is written in the loop.
+    // SAFETY: `new` leaves the elements uninitialized; `fill` writes each of them.
     let new = || unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
     let (p, v, a) = (new(), new(), new());
     {
@@ -92,13 +129,7 @@ pub(crate) fn sample_many<'py, S: Sample>(
                 "numpy gave a non-contiguous array",
             ));
         };
-        let rows = ps
-            .chunks_exact_mut(d)
-            .zip(vs.chunks_exact_mut(d))
-            .zip(acs.chunks_exact_mut(d));
-        for (&t, ((p, v), a)) in ts.iter().zip(rows) {
-            state(t).write(p, v, a);
-        }
+        traj.fill(&ts, ps, vs, acs);
     }
     Ok((p, v, a))
 }
@@ -127,7 +158,7 @@ macro_rules! trajectory_methods {
                 py: Python<'py>,
                 ts: PyArrayLike1<'py, f64, AllowTypeChange>,
             ) -> PyResult<Arrays<'py>> {
-                sample_many(py, &ts, |t| self.inner.state(t))
+                sample_many(py, &ts, &self.inner)
             }
 
             $($extra)*

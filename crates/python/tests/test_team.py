@@ -20,6 +20,17 @@ def test_a_free_robot_gets_the_direct_trajectory():
         t = direct.total_time * k / 10
         assert plan.trajectory.sample(t)[0] == pytest.approx(direct.sample(t)[0], abs=1e-9)
     assert plan.counters["trajectories_generated"] >= 1
+    # Made on first access, then the same object.
+    assert plan.trajectory is plan.trajectory and plan.counters is plan.counters
+    assert set(plan.counters) == {"trajectories_generated", "candidates", "collision_checks", "steps"}
+    assert plan.time_to_collision is None and plan.penalty > 0
+
+
+def test_the_call_times_are_reported():
+    world = sslplan.World(robots=[{"team": "blue", "id": i, "pos": (-1.0, i * 0.5)} for i in range(3)])
+    planner = sslplan.TeamPlanner("blue")
+    planner.plan(world, {i: (2.0, i * 0.5) for i in range(3)})
+    assert planner.last_call_ms >= 0 and planner.last_call_cpu_ms >= 0
 
 
 def test_errors_mean_stop():

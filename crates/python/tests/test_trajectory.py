@@ -86,13 +86,16 @@ def test_sample_many_equals_sample(case):
         sslplan.TrajectoryOrientation(s0, v0, s1, vmax, amax),
         sslplan.Trajectory2d((s0, s1), (v0, 0.0), (s1, s0), vmax, amax),
     ]
+    rng = np.random.default_rng(len(str(case)))
     for traj in trajs:
-        ts = ts_for(traj.total_time)
-        many = traj.sample_many(ts)
-        for k, t in enumerate(ts):
-            one = traj.sample(float(t))
-            for i in range(3):
-                assert np.array_equal(many[i][k], np.asarray(one[i]))
+        sorted_ts = ts_for(traj.total_time)
+        # Sorted times walk the phases; shuffled ones find each sample's phase on its own.
+        for ts in (sorted_ts, rng.permutation(sorted_ts)):
+            many = traj.sample_many(ts)
+            for k, t in enumerate(ts):
+                one = traj.sample(float(t))
+                for i in range(3):
+                    assert np.array_equal(many[i][k], np.asarray(one[i]))
 
 
 def test_sample_many_shapes_and_inputs():

@@ -391,6 +391,11 @@ class TeamPlanner:
     def last_call_ms(self) -> float:
         """Wall clock of the Rust planning call inside the last ``plan`` (ms); the Python
         call's time minus this is the binding's overhead."""
+    @property
+    def last_call_cpu_ms(self) -> float:
+        """CPU time of the calling thread inside the Rust planning call of the last ``plan``
+        (ms; the robots are planned on worker threads): the Python call's thread CPU time
+        minus this is the binding's overhead at any load. 0 without a thread CPU clock."""
     def plan(self, world: World, requests: Dict[int, Union[Sequence[float], Dict[str, Any]]]) -> Dict[int, Plan]:
         """Plans every requested robot against one snapshot: ``requests`` maps robot id to a
         destination ``(x, y)`` (m) or ``{"dest", "orientation" (rad), "vmax" (m/s), "amax"

@@ -111,7 +111,9 @@ def evaluate_vs_cli(cli: Optional[str], runs: int, threads: Optional[int], reps:
 
 def team_overhead() -> dict:
     """TeamPlanner.plan for 11 robots on the rows world (the first 11 of our 16 robots,
-    each sent to its mirror image): Python call, Rust call, and the difference (us)."""
+    each sent to its mirror image): Python call, Rust call, and the difference (us, wall
+    clock); ``overhead_cpu`` is the difference of the calling thread's CPU time (the robots
+    are planned on worker threads), which the machine's load does not inflate."""
     robots = sslplan.Sim("rows").world()["robots"]
     team = {"own": "blue", "opponent": "yellow"}
     world = sslplan.World(
@@ -120,14 +122,21 @@ def team_overhead() -> dict:
     ours = [r for r in robots if r["team"] == "own"][:11]
     requests = {r["id"]: (-r["pos"][0], r["pos"][1]) for r in ours}
     planner = sslplan.TeamPlanner("blue")
-    total, inner = [], []
+    total, inner, over_cpu = [], [], []
     for _ in range(200):
-        w = time.perf_counter()
+        w, c = time.perf_counter(), time.thread_time()
         planner.plan(world, requests)
+        cpu = time.thread_time() - c
         total.append((time.perf_counter() - w) * 1e6)
         inner.append(planner.last_call_ms * 1e3)
+        over_cpu.append((cpu - planner.last_call_cpu_ms * 1e-3) * 1e6)
     over = [t - i for t, i in zip(total, inner)]
-    return {"python": statistics.median(total), "rust": statistics.median(inner), "overhead": statistics.median(over)}
+    return {
+        "python": statistics.median(total),
+        "rust": statistics.median(inner),
+        "overhead": statistics.median(over),
+        "overhead_cpu": statistics.median(over_cpu),
+    }
 
 
 def small_figures(out: dict, cli: Optional[str]) -> None:
