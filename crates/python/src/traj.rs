@@ -111,8 +111,11 @@ pub(crate) fn sample_many<'py, T: SampleMany>(
         Ok(s) => Cow::Borrowed(s),
         Err(_) => Cow::Owned(ts.as_array().to_vec()),
     };
-    if let Some(&t) = ts.iter().find(|t| !t.is_finite()) {
-        check_time(t)?;
+    // One pass without early exit (vectorized), then the first bad time for the message.
+    if !ts.iter().fold(true, |ok, t| ok & t.is_finite()) {
+        if let Some(&t) = ts.iter().find(|t| !t.is_finite()) {
+            check_time(t)?;
+        }
     }
     let (n, d) = (ts.len(), T::DIM);
     let shape: &[usize] = if d == 1 { &[n] } else { &[n, d] };

@@ -204,7 +204,12 @@ impl<L: Lane, const P: usize> Phases<L, P> {
             .min(acc.len() / d);
         let ts = &ts[..n];
         // Sorted (no NaN either: a NaN fails every comparison; alone it goes the other way).
-        let sorted = ts.windows(2).all(|w| w[0] <= w[1]) && !ts.first().is_some_and(|t| t.is_nan());
+        // (One pass without early exit: the compiler vectorizes it.)
+        let in_order = ts
+            .iter()
+            .zip(&ts[1.min(n)..])
+            .fold(true, |ok, (a, b)| ok & (a <= b));
+        let sorted = in_order && !ts.first().is_some_and(|t| t.is_nan());
         if sorted {
             let mut i = 0;
             for (k, phase) in self.phases[..self.n].iter().enumerate() {
