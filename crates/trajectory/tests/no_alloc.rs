@@ -3,7 +3,8 @@
 //! the std build too.)
 
 use sslplan_trajectory::{
-    Composed2d, DVec2, Limits, Request2d, Traj1d, Traj2d, TrajError, TrajOrientation,
+    Composed2d, DVec2, Limits, Request2d, Sampler1d, Sampler2d, Traj1d, Traj2d, TrajError,
+    TrajOrientation,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -56,6 +57,27 @@ fn hot_paths_allocate_nothing() {
         (DVec2::new(0.0, 1.0), DVec2::ZERO, DVec2::new(0.0, -3.0)),
         (DVec2::ZERO, DVec2::new(0.0, 2.0), DVec2::ZERO),
     ];
+    // Sampling many times into buffers the caller owns: sorted, then out of order.
+    let mut ts = [0.0; 32];
+    let (mut p, mut v, mut a) = ([0.0; 64], [0.0; 64], [0.0; 64]);
+    let n = allocations(|| {
+        for _ in 0..100 {
+            for &(s0, v0, s1) in &cases {
+                let t = Traj2d::new(s0, v0, s1, l).unwrap();
+                for (i, slot) in ts.iter_mut().enumerate() {
+                    *slot = t.total_time() * (i as f64 / 20.0 - 0.2);
+                }
+                Sampler2d::new(&t).sample_into(&ts, &mut p, &mut v, &mut a);
+                ts.reverse();
+                Sampler2d::new(&t).sample_into(&ts, &mut p, &mut v, &mut a);
+                Sampler1d::new(t.x()).sample_into(&ts, &mut p, &mut v, &mut a);
+                let o = TrajOrientation::new(s0.x, v0.y, s1.y, l).unwrap();
+                Sampler1d::orientation(&o).sample_into(&ts, &mut p, &mut v, &mut a);
+                std::hint::black_box((&p, &v, &a));
+            }
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations sampling many times");
     let n = allocations(|| {
         for _ in 0..100 {
             for &(s0, v0, s1) in &cases {
