@@ -186,6 +186,33 @@ impl ObstacleSet {
         (s.n_steps == n_steps && n_steps > 0 && s.dt == dt).then_some(&s.shapes[..])
     }
 
+    /// Puts our robot `id` (its [`OwnRobotObstacle`], margins and priority kept) on
+    /// `trajectory`, `time_offset` s along it at time 0, and re-samples its shapes at the
+    /// collision steps when [`Self::sample_steps`] was taken. Returns whether the set had
+    /// that robot. Allocates nothing.
+    pub fn set_own_trajectory(
+        &mut self,
+        id: sslplan_world::RobotId,
+        trajectory: sslplan_trajectory::Composed2d,
+        time_offset: f64,
+    ) -> bool {
+        let n = self.items.len();
+        let found = self.items.iter_mut().enumerate().find_map(|(e, item)| match item {
+            ObstacleEntry::OwnRobot(o) if o.id == id => Some((e, o)),
+            _ => None,
+        });
+        let Some((e, o)) = found else {
+            return false;
+        };
+        o.trajectory = trajectory;
+        o.time_offset = time_offset;
+        let s = &mut self.steps;
+        for k in 0..s.n_steps {
+            s.shapes[k * n + e] = o.shape_at(k as f64 * s.dt);
+        }
+        true
+    }
+
     /// Whether `point` (m) collides with any obstacle at `t` (s).
     pub fn colliding(&self, point: DVec2, t: f64) -> bool {
         self.items.iter().any(|e| e.shape_at(t).contains(point))

@@ -95,6 +95,8 @@ pub struct TeamPlanner {
     obstacles: ObstacleSet,
     planned: Vec<PlannedRobot>,
     results: Vec<RobotPlan>,
+    /// Scratch: the jobs in planning order (priority, id, slot).
+    order: Vec<(std::cmp::Reverse<u32>, RobotId, usize)>,
     parallel: bool,
     /// The roles of the current call's requests.
     roles: Roles,
@@ -113,6 +115,7 @@ impl Clone for TeamPlanner {
             obstacles: ObstacleSet::with_capacity(self.obstacles.len()),
             planned: self.planned.clone(),
             results: self.results.clone(),
+            order: Vec::with_capacity(self.order.capacity()),
             parallel: self.parallel,
             roles: self.roles,
             zones: self.zones,
@@ -131,6 +134,7 @@ impl TeamPlanner {
             obstacles: ObstacleSet::with_capacity(40),
             planned: Vec::with_capacity(16),
             results: Vec::with_capacity(16),
+            order: Vec::with_capacity(16),
             parallel: true,
             roles: Roles::default(),
             zones: [None; MAX_RULE_ZONES],
@@ -349,8 +353,13 @@ impl TeamPlanner {
         }
     }
 
-    /// Step 3: every job planned against the shared obstacles, in parallel.
+    /// Step 3: every job planned against the shared obstacles: in priority order, each
+    /// against the plans made before it ([`TeamModel::priority_order`]), or in parallel.
     fn run_jobs(&mut self) {
+        let jobs = self.slots.iter().filter(|s| s.job.is_some()).count();
+        if self.model.priority_order && jobs > 1 {
+            return self.run_jobs_in_order();
+        }
         let obstacles = &self.obstacles;
         let model = &self.model;
         let run = |s: &mut Slot| {
@@ -358,7 +367,6 @@ impl TeamPlanner {
                 job.out = Some(plan_one(model, &mut s.planner, obstacles, job));
             }
         };
-        let jobs = self.slots.iter().filter(|s| s.job.is_some()).count();
         if self.parallel && jobs > 1 {
             self.slots.par_iter_mut().for_each(run);
         } else {
@@ -366,7 +374,30 @@ impl TeamPlanner {
         }
     }
 
-    /// Step 4: the results in request order; each plan becomes what its robot drives.
+    /// Step 3 in priority order (section 2.6): highest priority first, ties by id; each
+    /// plan, as its robot drives it (the safety verdict applied along its path), becomes
+    /// that robot's obstacle for the robots after it.
+    fn run_jobs_in_order(&mut self) {
+        self.order.clear();
+        let with_job = self.slots.iter().enumerate().filter_map(|(k, s)| {
+            s.job.as_ref().map(|j| (std::cmp::Reverse(j.req.priority), s.id, k))
+        });
+        self.order.extend(with_job);
+        self.order.sort_unstable();
+        for &(_, id, k) in &self.order {
+            let s = &mut self.slots[k];
+            let Some(job) = &mut s.job else { continue };
+            let out = plan_one(&self.model, &mut s.planner, &self.obstacles, job);
+            if let Ok(p) = &out.result {
+                let driven = p.with_verdict(p.trajectory, job.req.limits);
+                self.obstacles.set_own_trajectory(id, driven, 0.0);
+            }
+            job.out = Some(out);
+        }
+    }
+
+    /// Step 4: the results in request order; each plan, its safety verdict applied along
+    /// its path ([`crate::PlanResult::with_verdict`]), becomes what its robot drives.
     fn collect_results(
         &mut self,
         snapshot: &WorldSnapshot,
@@ -382,7 +413,9 @@ impl TeamPlanner {
                         let mut out = job.out.take().expect("every job was planned");
                         out.cpu_ms += shared_cpu_ms;
                         if let Ok(p) = &out.result {
-                            s.driving = Some((p.trajectory, Along::StartedAt(snapshot.time)));
+                            // What the robot drives: the plan with its verdict, along its path.
+                            let driven = p.with_verdict(p.trajectory, job.req.limits);
+                            s.driving = Some((driven, Along::StartedAt(snapshot.time)));
                         }
                         out
                     }

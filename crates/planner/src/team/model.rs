@@ -128,6 +128,15 @@ pub struct TeamModel {
     /// (`rows` seeds 0-99 with it: 41 bot crashes, without: 6; a neglected robot does not
     /// get out of the way in time).
     pub priority_map: bool,
+    /// Our robots plan one after the other in priority order (section 2.6's priority map;
+    /// highest first, ties by id), each against the plans made before it in the same call
+    /// (with their safety verdicts, as driven), instead of all against the previous call's
+    /// plans. Planned side by side, two robots that cross each dodge where the other was
+    /// going: each plan is free against the other's old one and the two new ones collide
+    /// (`rows` seed 11, found 0.4 m apart at 2 m/s closing). In order, every pair of new
+    /// plans has been checked by the later robot, which gives way. `false`: every robot
+    /// plans in parallel against the previous plans. Default true.
+    pub priority_order: bool,
     /// A slow-down verdict stands only when the plan slowed along its path
     /// ([`crate::slow_along`]) meets an obstacle at rest no sooner than the plan itself;
     /// otherwise it is waived ([`crate::team::RobotPlan::slow_down_waived`]). Since the
@@ -162,6 +171,7 @@ impl Default for TeamModel {
             rule_destination_clearance: 0.1,
             stopped_free_movement: false,
             priority_map: false,
+            priority_order: true,
             check_slow_down: true,
             limits: Limits {
                 vmax: 3.0,
