@@ -33,6 +33,15 @@ fn world() -> WorldSnapshot {
 /// The obstacles blue should see in `world()` at its first call, written out by hand from
 /// the documented rules (robot 2 is not requested, so it stands).
 fn hand_built(m: &TeamModel, w: &WorldSnapshot) -> ObstacleSet {
+    hand_built_with(m, w, None)
+}
+
+/// [`hand_built`] with robot 1 replaced by `robot1` when given.
+fn hand_built_with(
+    m: &TeamModel,
+    w: &WorldSnapshot,
+    robot1: Option<OwnRobotObstacle>,
+) -> ObstacleSet {
     let f = w.field;
     let mut set = ObstacleSet::new();
     set.push(FieldBorderObstacle::new(f.playing_area(), ROBOT_RADIUS));
@@ -43,7 +52,10 @@ fn hand_built(m: &TeamModel, w: &WorldSnapshot) -> ObstacleSet {
         (1, w.robots[1].pos),
         (2, w.robots[2].pos),
     ] {
-        set.push(OwnRobotObstacle::standing(id, pos));
+        match robot1.filter(|_| id == 1) {
+            Some(o) => set.push(o),
+            None => set.push(OwnRobotObstacle::standing(id, pos)),
+        }
     }
     set.push(OpponentObstacle::new(DVec2::ZERO, DVec2::ZERO));
     // Moving at 1.5 m/s, beyond the full-horizon speed: predicted 0.5 s ahead.
@@ -65,7 +77,9 @@ fn hand_built(m: &TeamModel, w: &WorldSnapshot) -> ObstacleSet {
 #[test]
 fn first_call_plans_as_a_planner_on_the_hand_built_obstacles() {
     let w = world();
-    let model = TeamModel::default();
+    // Side by side: every robot against the same set (the order is the next test's).
+    let mut model = TeamModel::default();
+    model.priority_order = false;
     let mut team = TeamPlanner::new(Team::Blue, model).unwrap();
     let requests = [
         MoveRequest::new(0, DVec2::new(3.0, 0.0)),
@@ -85,9 +99,58 @@ fn first_call_plans_as_a_planner_on_the_hand_built_obstacles() {
 }
 
 #[test]
+fn in_priority_order_each_robot_plans_against_the_plans_made_before_it() {
+    // Robots 0 and 1 of `world()` swap places, so they cross; robot 1 (the higher priority,
+    // section 2.6) plans first against the hand-built set, robot 0 against the same set
+    // with robot 1 on its new plan as driven (its verdict applied along the path).
+    let mut w = world();
+    w.robots[0].pos = DVec2::new(-3.0, 0.0);
+    w.robots[1].pos = DVec2::new(-1.0, 0.2);
+    let model = TeamModel::default();
+    assert!(model.priority_order, "the default");
+    let mut team = TeamPlanner::new(Team::Blue, model).unwrap();
+    let requests = [
+        MoveRequest::new(0, DVec2::new(-1.0, 0.0)),
+        MoveRequest::new(1, DVec2::new(-3.0, 0.2)),
+    ];
+    let plans = team.plan(&w, &requests).to_vec();
+    let plan_of = |id: u32, set: &ObstacleSet| {
+        let r = w.robot(Team::Blue, id).unwrap();
+        let dest = requests[id as usize].dest;
+        let pr = PlanRequest::new(id, r.pos, r.vel, dest, model.limits)
+            .at_time(w.time)
+            .with_priority(id);
+        Planner::new(model.planner).plan(&pr, set).unwrap()
+    };
+    let first = plan_of(1, &hand_built(&model, &w));
+    let got1 = plans[1].result.as_ref().unwrap();
+    assert_eq!(got1.trajectory, first.trajectory);
+    let mut moved =
+        OwnRobotObstacle::new(1, first.with_verdict(first.trajectory, model.limits), 0.0);
+    moved.margin_base = model.own_planned_margin;
+    moved.margin_per_speed = model.own_margin_per_speed;
+    let second = plan_of(0, &hand_built_with(&model, &w, Some(moved)));
+    let got0 = plans[0].result.as_ref().unwrap();
+    assert_eq!(got0.trajectory, second.trajectory);
+    assert_eq!(
+        got0.intermediate_destination,
+        second.intermediate_destination
+    );
+    // Robot 1's entry after the call is its new plan.
+    let entry = team.obstacles().entries().iter().find_map(|e| match e {
+        sslplan_planner::ObstacleEntry::OwnRobot(o) if o.id == 1 => Some(*o),
+        _ => None,
+    });
+    assert_eq!(entry, Some(moved));
+}
+
+#[test]
 fn second_call_sees_the_first_plans_as_own_robot_trajectories() {
     let w1 = world();
-    let model = TeamModel::default();
+    // Side by side, so that the set keeps the first plans (in order, each robot's entry
+    // moves on to its new plan once it has planned).
+    let mut model = TeamModel::default();
+    model.priority_order = false;
     let mut team = TeamPlanner::new(Team::Blue, model).unwrap();
     let requests = [
         MoveRequest::new(0, DVec2::new(3.0, 0.0)),

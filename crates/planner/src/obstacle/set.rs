@@ -186,26 +186,20 @@ impl ObstacleSet {
         (s.n_steps == n_steps && n_steps > 0 && s.dt == dt).then_some(&s.shapes[..])
     }
 
-    /// Puts our robot `id` (its [`OwnRobotObstacle`], margins and priority kept) on
-    /// `trajectory`, `time_offset` s along it at time 0, and re-samples its shapes at the
-    /// collision steps when [`Self::sample_steps`] was taken. Returns whether the set had
-    /// that robot. Allocates nothing.
-    pub fn set_own_trajectory(
-        &mut self,
-        id: sslplan_world::RobotId,
-        trajectory: sslplan_trajectory::Composed2d,
-        time_offset: f64,
-    ) -> bool {
+    /// Replaces the entry of our robot `o.id` (an [`OwnRobotObstacle`]) by `o`, in its
+    /// place, and re-samples its shapes at the collision steps when [`Self::sample_steps`]
+    /// was taken (the other samples stay). Returns whether the set had that robot.
+    /// Allocates nothing.
+    pub fn replace_own_robot(&mut self, o: OwnRobotObstacle) -> bool {
         let n = self.items.len();
-        let found = self.items.iter_mut().enumerate().find_map(|(e, item)| match item {
-            ObstacleEntry::OwnRobot(o) if o.id == id => Some((e, o)),
-            _ => None,
-        });
-        let Some((e, o)) = found else {
+        let found = self
+            .items
+            .iter()
+            .position(|e| matches!(e, ObstacleEntry::OwnRobot(own) if own.id == o.id));
+        let Some(e) = found else {
             return false;
         };
-        o.trajectory = trajectory;
-        o.time_offset = time_offset;
+        self.items[e] = ObstacleEntry::OwnRobot(o);
         let s = &mut self.steps;
         for k in 0..s.n_steps {
             s.shapes[k * n + e] = o.shape_at(k as f64 * s.dt);
@@ -240,5 +234,44 @@ mod tests {
         s.clear();
         assert!(s.is_empty());
         assert!(!s.colliding(DVec2::new(0.5, 0.0), 0.0));
+    }
+
+    #[test]
+    fn a_replaced_own_robot_is_sampled_as_a_fresh_set_samples_it() {
+        use sslplan_trajectory::{Composed2d, Limits, Traj2d};
+        let l = Limits {
+            vmax: 3.0,
+            amax: 3.0,
+        };
+        let traj =
+            |a: DVec2, b: DVec2| Composed2d::single(Traj2d::new(a, DVec2::ZERO, b, l).unwrap());
+        let build = |own1: OwnRobotObstacle| {
+            let mut s = ObstacleSet::new();
+            s.push(CircleObstacle::new(DVec2::ZERO, 0.5));
+            s.push(OwnRobotObstacle::standing(0, DVec2::new(1.0, 1.0)));
+            s.push(own1);
+            s.push(RectObstacle::new(rect()));
+            s
+        };
+        let params = crate::PlannerParams::default();
+        let old = OwnRobotObstacle::new(1, traj(DVec2::new(-2.0, 0.0), DVec2::new(2.0, 0.0)), 0.3);
+        let mut new =
+            OwnRobotObstacle::new(1, traj(DVec2::new(0.0, -2.0), DVec2::new(0.0, 3.0)), 0.0);
+        new.margin_base = 0.07;
+        let mut replaced = build(old);
+        replaced.sample_steps(&params);
+        assert!(replaced.replace_own_robot(new));
+        let mut fresh = build(new);
+        fresh.sample_steps(&params);
+        let n = crate::obstacle_samples::SampledObstacles::steps_of(&params);
+        let (a, b) = (
+            replaced.step_samples(params.collision_step, n).unwrap(),
+            fresh.step_samples(params.collision_step, n).unwrap(),
+        );
+        assert_eq!(a, b);
+        assert!(matches!(replaced.entries()[2], ObstacleEntry::OwnRobot(o) if o == new));
+        // A robot the set does not have: nothing changes.
+        assert!(!replaced.replace_own_robot(OwnRobotObstacle::standing(9, DVec2::ZERO)));
+        assert_eq!(replaced.len(), 4);
     }
 }

@@ -380,7 +380,9 @@ impl TeamPlanner {
     fn run_jobs_in_order(&mut self) {
         self.order.clear();
         let with_job = self.slots.iter().enumerate().filter_map(|(k, s)| {
-            s.job.as_ref().map(|j| (std::cmp::Reverse(j.req.priority), s.id, k))
+            s.job
+                .as_ref()
+                .map(|j| (std::cmp::Reverse(j.req.priority), s.id, k))
         });
         self.order.extend(with_job);
         self.order.sort_unstable();
@@ -389,8 +391,14 @@ impl TeamPlanner {
             let Some(job) = &mut s.job else { continue };
             let out = plan_one(&self.model, &mut s.planner, &self.obstacles, job);
             if let Ok(p) = &out.result {
-                let driven = p.with_verdict(p.trajectory, job.req.limits);
-                self.obstacles.set_own_trajectory(id, driven, 0.0);
+                let planned = PlannedRobot {
+                    id,
+                    trajectory: p.with_verdict(p.trajectory, job.req.limits),
+                    time_offset: 0.0,
+                    priority: job.req.priority,
+                };
+                let o = obstacles::planned_obstacle(&self.model, &planned);
+                self.obstacles.replace_own_robot(o);
             }
             job.out = Some(out);
         }

@@ -88,18 +88,7 @@ pub fn build_obstacles_with_roles(
             continue;
         }
         match planned.iter().find(|p| p.id == r.id) {
-            Some(p) => {
-                let mut o = OwnRobotObstacle::new(r.id, p.trajectory, p.time_offset);
-                o.margin_base = model.own_planned_margin;
-                o.margin_per_speed = model.own_margin_per_speed;
-                // Section 2.6's priority map, for robots on their way only: one that has
-                // arrived (its trajectory ended) is not neglected, as nobody can expect it
-                // to leave its destination for a robot passing by.
-                if model.priority_map && p.time_offset < p.trajectory.total_time() {
-                    o = o.with_priority(p.priority);
-                }
-                set.push(o);
-            }
+            Some(p) => set.push(planned_obstacle(model, p)),
             None if r.vel == glam::DVec2::ZERO => {
                 let mut o = OwnRobotObstacle::standing(r.id, r.pos);
                 o.margin_base = model.own_standing_margin;
@@ -124,4 +113,19 @@ pub fn build_obstacles_with_roles(
             set.push(o);
         }
     }
+}
+
+/// The obstacle of our planner-controlled robot `p`: along its trajectory with the planned
+/// margins and, with the priority map on, its priority while it is on its way. Section
+/// 2.6's priority map neglects robots on their way only: one that has arrived (its
+/// trajectory ended) is not neglected, as nobody can expect it to leave its destination
+/// for a robot passing by.
+pub(crate) fn planned_obstacle(model: &TeamModel, p: &PlannedRobot) -> OwnRobotObstacle {
+    let mut o = OwnRobotObstacle::new(p.id, p.trajectory, p.time_offset);
+    o.margin_base = model.own_planned_margin;
+    o.margin_per_speed = model.own_margin_per_speed;
+    if model.priority_map && p.time_offset < p.trajectory.total_time() {
+        o = o.with_priority(p.priority);
+    }
+    o
 }
