@@ -252,3 +252,28 @@ fn without_any_way_the_robot_holds_at_rest_outside_the_lattice() {
         end.0
     );
 }
+
+#[test]
+fn rows_seed_11_crosses_without_bot_crashes() {
+    // The file is `rows` seed 11 (16 against 16, every robot crossing the half-way line),
+    // where two robots of one team planned side by side dodged into each other at 2 m/s
+    // closing speed; planned in priority order, the later one gives way.
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/rows_seed_11.json");
+    let file = ScenarioFile::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(file, sslplan_sim::scenario::rows(11, 16));
+    let (r, _) = run("rows_seed_11.json");
+    assert!(r.reach_times.iter().all(Option::is_some));
+    assert_eq!(r.events.bot_crashes, 0);
+    assert_eq!(r.events.contacts, 0);
+}
+
+#[test]
+fn rows_seeds_that_crashed_before_cross_without_bot_crashes() {
+    // `rows` seeds with a bot crash before our robots planned in priority order.
+    for seed in [16, 46, 76, 80] {
+        let s = sslplan_sim::scenario::rows(seed, 16);
+        let r = Sim::new(&s, SimConfig::default(), seed).run(|_| {});
+        assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
+        assert_eq!(r.events.bot_crashes, 0, "seed {seed}");
+    }
+}
