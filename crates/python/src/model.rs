@@ -74,7 +74,8 @@ record!(TeamModel {
     real own_planned_margin, real own_standing_margin, real own_margin_per_speed, group ball,
     real ball_radius, real stop_ball_radius, real stop_destination_clearance, real stop_speed,
     real rule_margin, real rule_destination_clearance, flag stopped_free_movement,
-    flag priority_map, flag check_slow_down, group limits, group rot_limits, group planner,
+    flag priority_map, flag priority_order, flag check_slow_down, group limits, group rot_limits,
+    group planner,
 });
 record!(OpponentModel {
     real radius, real acc, real horizon, real moving_horizon, real full_horizon_speed,

@@ -125,7 +125,7 @@ pub struct TeamModel {
     /// Priority map (section 2.6): planners neglect our planner-controlled robots of lower
     /// priority while those are on their way (not once they have arrived). Default off:
     /// every robot avoids every other one, the priority map with all priorities equal
-    /// (`rows` seeds 0-99 with it: 41 bot crashes, without: 6; a neglected robot does not
+    /// (`rows` seeds 0-99 with it: 43 bot crashes, without: 4; a neglected robot does not
     /// get out of the way in time).
     pub priority_map: bool,
     /// Our robots plan one after the other in priority order (section 2.6's priority map;
@@ -135,7 +135,8 @@ pub struct TeamModel {
     /// going: each plan is free against the other's old one and the two new ones collide
     /// (`rows` seed 11, found 0.4 m apart at 2 m/s closing). In order, every pair of new
     /// plans has been checked by the later robot, which gives way. `false`: every robot
-    /// plans in parallel against the previous plans. Default true.
+    /// plans in parallel against the previous plans. Default true (`rows` seeds 0-99: 4 bot
+    /// crashes, all between the teams, against 6 side by side).
     pub priority_order: bool,
     /// A slow-down verdict stands only when the plan slowed along its path
     /// ([`crate::slow_along`]) meets an obstacle at rest no sooner than the plan itself;

@@ -296,7 +296,7 @@ class TeamModel:
     ``own_standing_margin``, ``ball_radius``, ``stop_ball_radius``,
     ``stop_destination_clearance``, ``rule_margin``, ``rule_destination_clearance`` (m),
     ``own_margin_per_speed`` (m per m/s), ``stop_speed`` (m/s), ``defense_areas``,
-    ``stopped_free_movement``, ``priority_map``, ``check_slow_down`` (bool).
+    ``stopped_free_movement``, ``priority_map``, ``priority_order``, ``check_slow_down`` (bool).
 
     ``opponent`` (the motion model of robots we do not plan for): ``radius`` (m), ``acc``
     (m/s^2), ``horizon``, ``moving_horizon`` (s), ``full_horizon_speed`` (m/s),
@@ -345,6 +345,7 @@ class TeamModel:
     rule_destination_clearance: float
     stopped_free_movement: bool
     priority_map: bool
+    priority_order: bool
     check_slow_down: bool
     limits: Dict[str, float]
     rot_limits: Dict[str, float]
