@@ -450,15 +450,19 @@ fn follow(
     };
     let la = p.lookahead;
     let gap = settle::deadband(res.start_pos - measured, deadband);
-    // The verdict the simulator's way (one rule): the plan driven slower, or braked, along
-    // its own path.
-    let driven = res.with_verdict(res.trajectory, p.team.limits);
-    let vel = driven.velocity(la) + p.position_gain * gap;
-    let verdict = match res.safety {
-        Safety::ReduceSpeed { .. } => Verdict::ReducedSpeed,
-        Safety::EmergencyBrake { .. } => Verdict::EmergencyBrake,
-        Safety::Free => Verdict::Free,
-    };
+    let mut vel = res.trajectory.velocity(la) + p.position_gain * gap;
+    let mut verdict = Verdict::Free;
+    match res.safety {
+        Safety::ReduceSpeed { vmax, .. } => {
+            vel = vel.clamp_length_max(vmax.max(0.0));
+            verdict = Verdict::ReducedSpeed;
+        }
+        Safety::EmergencyBrake { .. } => {
+            vel = DVec2::ZERO;
+            verdict = Verdict::EmergencyBrake;
+        }
+        _ => {}
+    }
     let vmax = p.team.limits.vmax.max(0.0);
     let vel = vel.clamp_length_max(vmax);
     let rot = p.team.rot_limits;
