@@ -19,8 +19,9 @@
 //! distance to the target and `u` the start velocity towards it), which synchronizes the
 //! long trapezoid `T ~ vmax/amax + a/k`, and is exact for rest to rest; then two Newton
 //! steps on that model with the trapezoid's `u^2 / (2 amax vmax k^2)` term included. On
-//! random field requests (12 x 9 m, start speed up to 3 m/s) the search then needs 2.9
-//! evaluations of the two axis times on average (median 2; 37% need one).
+//! random field requests (12 x 9 m, start speed up to 3 m/s; the workload of `sslplan bench
+//! traj`) the search then needs 2.5 evaluations of the two axis times on average (median 2;
+//! 37% need one, 31% two, 16% three, 7% six or more; pinned by a test below).
 //!
 //! **Stopping.** Once `|T_x - T_y| <= 3e-4 s` the next Newton step is taken without
 //! evaluating it (the iteration is quadratic with a small constant there, so it lands near
@@ -396,4 +397,64 @@ pub(super) fn fast_tan(x: &Axis, y: &Axis, vmax: f64, amax: f64) -> f64 {
     };
     let guess = first_guess(x, y, &sync.l);
     sync.solve_fast(guess)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sslplan_traj_testkit::{requests, Workload};
+
+    /// Evaluations of the two axis times that [`Synchronization::solve_fast`] takes for one
+    /// request (0 for an axis at rest on its target), counted on a copy of its loop.
+    fn evaluations(r: &sslplan_traj_testkit::Request) -> usize {
+        let (vmax, amax) = (r.limits.vmax, r.limits.amax);
+        let v0 = crate::two_d::clamp_overspeed_2d(r.v0, vmax);
+        let x = Axis::new(r.s0.x, v0.x, r.s1.x);
+        let y = Axis::new(r.s0.y, v0.y, r.s1.y);
+        if at_rest_tan(&x, &y).is_some() {
+            return 0;
+        }
+        let sync = Synchronization {
+            x,
+            y,
+            l: InvLimits::new(vmax, amax),
+        };
+        let mut search = FastSearch::new(first_guess(&x, &y, &sync.l));
+        let mut n = 0;
+        loop {
+            n += 1;
+            if search.step(&sync.eval(search.tan)).is_some() {
+                return n;
+            }
+        }
+    }
+
+    /// The first guess's claim in the module docs, on the workload of `sslplan bench
+    /// traj`: about 2.5 evaluations per request on average, median 2, over a third need
+    /// one. Fails when a change of the guess or the stopping rule costs iterations.
+    #[test]
+    fn field_requests_need_few_evaluations() {
+        let reqs = requests(100_000, 2019, Workload::Field);
+        let mut histogram = [0usize; MAX_ITER + 1];
+        for r in &reqs {
+            histogram[evaluations(r)] += 1;
+        }
+        let n = reqs.len() as f64;
+        let mean = histogram
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| (k * c) as f64)
+            .sum::<f64>()
+            / n;
+        let share = |k: usize| histogram[k] as f64 / n;
+        #[cfg(feature = "std")]
+        std::println!(
+            "evaluations per request: mean {mean:.3}; histogram {:?}",
+            &histogram[..12]
+        );
+        assert!(mean <= 2.6, "mean {mean}");
+        assert!(share(1) >= 0.33, "one evaluation: {}", share(1));
+        assert!(share(1) + share(2) >= 0.5, "median above 2");
+        assert_eq!(histogram[MAX_ITER], 0, "a search hit MAX_ITER");
+    }
 }
