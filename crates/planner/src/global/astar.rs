@@ -8,6 +8,12 @@
 //! A search depends only on the grid, the start and goal cells and which cells near the
 //! start and the goal the endpoint rule opens; when all of them are those of the last
 //! search, its result and search tree are reused as they are (ours).
+//!
+//! Without a way the search closes the whole component of the start: its end is the cell of
+//! the component nearest to the goal (ties to the lower index), the same from any start in
+//! it. The path there is then the search from the start to that cell. While the grid, the
+//! goal cell and the opened cells are the same and a new start lies in the component
+//! remembered, only that second search runs (ours): the result is the fresh one exactly.
 
 use super::grid::{Grid, BLOCKED_CLEARANCE, CLEARANCE_CAP};
 use glam::DVec2;
@@ -35,6 +41,17 @@ pub(crate) struct AStar {
     /// The cells the endpoint rule opened for the last search, and for this one.
     memo_open: Vec<u32>,
     open: Vec<u32>,
+    /// This search's opened cells sorted (a set), and those of the remembered component.
+    open_set: Vec<u32>,
+    component_open: Vec<u32>,
+    /// The remembered component without a way: its grid generation, goal cell, end cell
+    /// and stamp in `component` (0: none).
+    pub(crate) component_memo: Option<(u64, usize, usize)>,
+    component_stamp: u32,
+    /// Searches that reused the remembered component (for tests).
+    pub(crate) component_reuses: u64,
+    /// Per cell, the stamp of the exhausted search that closed it.
+    component: Vec<u32>,
 }
 
 /// Most cells the endpoint rule can open around one point (a disc of
@@ -49,6 +66,16 @@ fn open_bound() -> usize {
 pub(crate) struct Found {
     pub(crate) end: usize,
     pub(crate) reached_goal: bool,
+}
+
+/// Whether cell `i` may be entered on a search from `start` to `goal` (m): free, or
+/// blocked but not inside an obstacle near either end (the endpoint rule).
+fn passable(grid: &Grid, start: DVec2, goal: DVec2, i: usize) -> bool {
+    let c = grid.clearance[i];
+    c >= BLOCKED_CLEARANCE
+        || (c > 0.0
+            && (grid.center(i).distance(start) <= ENDPOINT_RADIUS
+                || grid.center(i).distance(goal) <= ENDPOINT_RADIUS))
 }
 
 /// Octile distance between two cells (in cells).
@@ -75,12 +102,22 @@ impl AStar {
     /// Room for `n` cells.
     pub(crate) fn reserve(&mut self, n: usize) {
         self.g.reserve(n.saturating_sub(self.g.len()));
-        for v in [&mut self.parent, &mut self.stamp, &mut self.closed] {
+        for v in [
+            &mut self.parent,
+            &mut self.stamp,
+            &mut self.closed,
+            &mut self.component,
+        ] {
             v.reserve(n.saturating_sub(v.len()));
         }
         self.heap
             .reserve(heap_bound(n).saturating_sub(self.heap.len()));
-        for v in [&mut self.open, &mut self.memo_open] {
+        for v in [
+            &mut self.open,
+            &mut self.memo_open,
+            &mut self.open_set,
+            &mut self.component_open,
+        ] {
             v.reserve((2 * open_bound()).saturating_sub(v.len()));
         }
     }
@@ -117,6 +154,9 @@ impl AStar {
             self.stamp.resize(n, 0);
             self.closed.clear();
             self.closed.resize(n, 0);
+            self.component.clear();
+            self.component.resize(n, 0);
+            self.component_memo = None;
             self.current = 0;
             let want = heap_bound(n);
             if self.heap.capacity() < want {
@@ -128,6 +168,8 @@ impl AStar {
         if self.current == 0 {
             self.stamp.iter_mut().for_each(|s| *s = 0);
             self.closed.iter_mut().for_each(|s| *s = 0);
+            self.component.iter_mut().for_each(|s| *s = 0);
+            self.component_memo = None;
             self.current = 1;
         }
     }
@@ -146,10 +188,53 @@ impl AStar {
                 return found;
             }
         }
-        let found = self.search_fresh(grid, start, goal, s, t);
+        self.open_set.clear();
+        self.open_set.extend_from_slice(&self.open);
+        self.open_set.sort_unstable();
+        self.open_set.dedup();
+        let passable_start = passable(grid, start, goal, s);
+        let found = match self.component_memo {
+            Some((generation, mt, end))
+                if (generation, mt) == (grid.generation, t)
+                    && passable_start
+                    && self.component.get(s) == Some(&self.component_stamp)
+                    && self.open_set == self.component_open =>
+            {
+                // Same component as the last exhausted search: the same end.
+                self.component_reuses += 1;
+                self.search_fresh(grid, start, goal, s, end);
+                Found {
+                    end,
+                    reached_goal: false,
+                }
+            }
+            _ => {
+                let found = self.search_fresh(grid, start, goal, s, t);
+                if !found.reached_goal {
+                    self.remember_component(grid, t, found.end, passable_start);
+                    if found.end != s {
+                        self.search_fresh(grid, start, goal, s, found.end);
+                    }
+                }
+                found
+            }
+        };
         self.memo = Some((grid.generation, s, t, found));
         std::mem::swap(&mut self.open, &mut self.memo_open);
         found
+    }
+
+    /// Remembers the cells the exhausted search closed, its component, when its start
+    /// cell is passable (else the start may join components no other start joins).
+    fn remember_component(&mut self, grid: &Grid, t: usize, end: usize, passable_start: bool) {
+        if !passable_start {
+            self.component_memo = None;
+            return;
+        }
+        self.component.clone_from(&self.closed);
+        self.component_stamp = self.current;
+        self.component_open.clone_from(&self.open_set);
+        self.component_memo = Some((grid.generation, t, end));
     }
 
     /// The search itself, from cell `s` (at `start`) to cell `t` (at `goal`).
@@ -163,13 +248,7 @@ impl AStar {
     ) -> Found {
         let n = grid.nx * grid.ny;
         self.prepare(n);
-        let passable = |i: usize| {
-            let c = grid.clearance[i];
-            c >= BLOCKED_CLEARANCE
-                || (c > 0.0
-                    && (grid.center(i).distance(start) <= ENDPOINT_RADIUS
-                        || grid.center(i).distance(goal) <= ENDPOINT_RADIUS))
-        };
+        let passable = |i: usize| passable(grid, start, goal, i);
         let cur = self.current;
         self.g[s] = 0.0;
         self.parent[s] = s as u32;
@@ -189,7 +268,7 @@ impl AStar {
                 };
             }
             let h = octile(grid, i, t);
-            if h < best.0 {
+            if h < best.0 || (h == best.0 && i < best.1) {
                 best = (h, i);
             }
             self.expand(grid, i, t, &passable);

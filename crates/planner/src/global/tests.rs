@@ -150,3 +150,66 @@ proptest! {
         }
     }
 }
+
+/// A closed ring of standing opponents around `center` (m), 0.18 m apart on radius `r`.
+fn ring(center: DVec2, r: f64) -> Vec<DVec2> {
+    let n = (std::f64::consts::TAU * r / 0.18).ceil() as usize;
+    (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            center + r * DVec2::new(a.cos(), a.sin())
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    /// No way at all (the destination inside a closed ring): the robot moves about outside
+    /// it, from frame to frame, sometimes next to an obstacle (opened cells), sometimes
+    /// behind a second ring; the remembered component gives the fresh search's end and
+    /// waypoints bit for bit.
+    #[test]
+    fn a_remembered_component_equals_a_fresh_search(
+        cx in -3.5..3.5f64, cy in -2.0..2.0f64, r in 0.4..1.0f64,
+        others in prop::collection::vec((-5.5..5.5f64, -4.0..4.0f64), 0..12),
+        sx in -5.0..5.0f64, sy in -4.0..4.0f64,
+        steps in prop::collection::vec((-0.3..0.3f64, -0.3..0.3f64), 2..14),
+        ddx in -0.2..0.2f64, ddy in -0.2..0.2f64,
+    ) {
+        let c = DVec2::new(cx, cy);
+        let mut opponents = ring(c, r);
+        opponents.extend(others.iter().map(|&(x, y)| DVec2::new(x, y)));
+        let set = set_of(&opponents);
+        let dest = c + DVec2::new(ddx, ddy);
+        let mut start = DVec2::new(sx, sy);
+        let mut g = GlobalPlanner::default();
+        g.reserve();
+        for (ex, ey) in steps {
+            g.hold = None;
+            let (kept, fresh) = both(&mut g, &set, start, dest);
+            prop_assert_eq!(kept, fresh);
+            start = (start + DVec2::new(ex, ey)).clamp(DVec2::new(-5.9, -4.4), DVec2::new(5.9, 4.4));
+        }
+    }
+}
+
+#[test]
+fn a_start_in_the_remembered_component_searches_only_to_its_end() {
+    let c = DVec2::new(3.0, 1.0);
+    let set = set_of(&ring(c, 0.6));
+    let mut g = GlobalPlanner::default();
+    g.reserve();
+    let first = call(&mut g, &set, DVec2::new(-4.0, -3.0), c);
+    assert!(!first.0, "no way");
+    let memo = g.astar.component_memo;
+    assert!(memo.is_some(), "component remembered");
+    // Further on the same component: the same end (the hold point), and the memo kept.
+    for k in 1..6 {
+        let start = DVec2::new(-4.0 + 0.7 * k as f64, -3.0 + 0.4 * k as f64);
+        let (kept, fresh) = both(&mut g, &set, start, c);
+        assert_eq!(kept, fresh);
+        assert_eq!(kept.2.last(), first.2.last(), "same nearest reachable point");
+        assert_eq!(g.astar.component_memo, memo);
+        assert_eq!(g.astar.component_reuses, k, "only the search to the end ran");
+    }
+}
