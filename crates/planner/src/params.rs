@@ -103,6 +103,12 @@ pub struct PlannerParams {
     pub distance_step: f64,
     /// Number of rings. Default 4 (0.1, 1.1, 2.1, 3.1 m).
     pub num_distances: u32,
+    /// While the robot follows the global path and the last call's candidate through its
+    /// first waypoint was collision-free, the systematic search rates only the angles
+    /// below this index (0, ±1, ... steps from the direction to the destination) on every
+    /// ring: it only has to notice when the way has cleared (ours). 0 or at least
+    /// `num_angles`: all. Default 5 (20 of the 60 destinations).
+    pub global_follow_angles: u32,
     /// Seed of [`Sampling::Random`]. Default 0.
     pub random_seed: u64,
     /// Reset the assumed state from the measurement when the position differs by more than
@@ -163,6 +169,7 @@ impl Default for PlannerParams {
             distance_offset: 0.1,
             distance_step: 1.0,
             num_distances: 4,
+            global_follow_angles: 5,
             random_seed: 0,
             reset_position_threshold: 0.1,
             reset_velocity_threshold: 0.3,

@@ -188,10 +188,16 @@ fn choose(
     hysteresis: &Hysteresis,
     calls: u64,
 ) -> Result<(RatedCandidate, DVec2), PlanError> {
+    // Following the global path on a free candidate: fewer angles (ours).
+    let angles = if global.active && global.last_free {
+        rater.params.global_follow_angles as usize
+    } else {
+        0
+    };
     let normal = if direct.collision_free() {
         direct
     } else {
-        search_intermediates(rater, direct, hysteresis, calls)?
+        search_intermediates(rater, direct, hysteresis, calls, angles)?
     };
     global.begin_call();
     if global.active && global::clear_way(rater, global, req, obstacles, &normal)? {
@@ -233,10 +239,11 @@ fn search_intermediates(
     direct: RatedCandidate,
     hysteresis: &Hysteresis,
     calls: u64,
+    angles: usize,
 ) -> Result<RatedCandidate, PlanError> {
     let bonus = rater.params.hysteresis_bonus;
     let previous = rate_previous_destination(rater, &direct, hysteresis)?;
-    let best_new = rate_new_destinations(rater, direct, previous, calls)?;
+    let best_new = rate_new_destinations(rater, direct, previous, calls, angles)?;
     Ok(match previous {
         Some(prev) if best_new.compared_penalty + bonus >= prev.compared_penalty => prev,
         _ => best_new,
@@ -276,12 +283,14 @@ fn rate_previous_destination(
 
 /// Section 2.4: new intermediate destinations. A new candidate is only chosen when below
 /// both the best new one so far (the direct one to begin with) and the previous one minus
-/// the bonus.
+/// the bonus. With `angles` above 0, systematic destinations of that angle index or more
+/// are skipped ([`PlannerParams::global_follow_angles`]).
 fn rate_new_destinations(
     rater: &mut Rater,
     direct: RatedCandidate,
     previous: Option<RatedCandidate>,
     calls: u64,
+    angles: usize,
 ) -> Result<RatedCandidate, PlanError> {
     let params = rater.params;
     let prev_limit = previous.map_or(f64::INFINITY, |r| {
@@ -308,9 +317,15 @@ fn rate_new_destinations(
         stop_at_free: true,
         kind: CandidateKind::Sampled,
     };
+    let na = params.num_angles.max(1) as usize;
+    let skip =
+        |i: usize| angles > 0 && params.sampling == crate::Sampling::Systematic && i % na >= angles;
     for i in 0..params.num_intermediate_destinations() {
         if rater.counters.work_cap_hit {
             break;
+        }
+        if skip(i) {
+            continue;
         }
         let p = intermediate_destination(params, i, &mut rng, rater.start_pos, dir);
         rater.along_intermediate(p, grid, &mut best_new, &to_beat)?;

@@ -50,6 +50,9 @@ pub(crate) struct GlobalPlanner {
     /// The first waypoint of the last global candidate chosen (m): kept while it still
     /// leads on (hysteresis, [`GlobalPlanner::keep_waypoint`]).
     pub(crate) previous_waypoint: Option<DVec2>,
+    /// The last call chose a collision-free candidate through the first waypoint: this
+    /// call's search may rate fewer destinations (`PlannerParams::global_follow_angles`).
+    pub(crate) last_free: bool,
 }
 
 /// Standing obstacles the buffers have room for from the first call (more grow them once).
@@ -73,6 +76,7 @@ impl GlobalPlanner {
     pub(crate) fn leave(&mut self) {
         self.active = false;
         self.previous_waypoint = None;
+        self.last_free = false;
     }
 
     /// Forgets the mode (a state reset): not following the path, no hold, no backing.

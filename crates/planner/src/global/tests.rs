@@ -208,8 +208,15 @@ fn a_start_in_the_remembered_component_searches_only_to_its_end() {
         let start = DVec2::new(-4.0 + 0.7 * k as f64, -3.0 + 0.4 * k as f64);
         let (kept, fresh) = both(&mut g, &set, start, c);
         assert_eq!(kept, fresh);
-        assert_eq!(kept.2.last(), first.2.last(), "same nearest reachable point");
+        assert_eq!(
+            kept.2.last(),
+            first.2.last(),
+            "same nearest reachable point"
+        );
         assert_eq!(g.astar.component_memo, memo);
-        assert_eq!(g.astar.component_reuses, k, "only the search to the end ran");
+        assert_eq!(
+            g.astar.component_reuses, k,
+            "only the search to the end ran"
+        );
     }
 }
