@@ -103,8 +103,8 @@ pub struct PlannerParams {
     pub distance_step: f64,
     /// Number of rings. Default 4 (0.1, 1.1, 2.1, 3.1 m).
     pub num_distances: u32,
-    /// While the robot follows the global path and the last call's candidate through its
-    /// first waypoint was collision-free, the systematic search rates only the angles
+    /// Once the robot has followed the global path for 10 calls in a row on candidates
+    /// that drive freely to their first waypoint, the systematic search rates only the angles
     /// below this index (0, ±1, ... steps from the direction to the destination) on every
     /// ring: it only has to notice when the way has cleared (ours). 0 or at least
     /// `num_angles`: all. Default 5 (20 of the 60 destinations).

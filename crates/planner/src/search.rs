@@ -188,8 +188,8 @@ fn choose(
     hysteresis: &Hysteresis,
     calls: u64,
 ) -> Result<(RatedCandidate, DVec2), PlanError> {
-    // Following the global path on a free candidate: fewer angles (ours).
-    let angles = if global.active && global.last_free {
+    // Following the global path on free candidates for a while: fewer angles (ours).
+    let angles = if global.active && global.free_calls >= global::SETTLED_CALLS {
         rater.params.global_follow_angles as usize
     } else {
         0

@@ -41,7 +41,7 @@ pub(crate) fn escape(
     normal: RatedCandidate,
 ) -> Result<(RatedCandidate, DVec2), PlanError> {
     let dest = rater.dest;
-    global.last_free = false;
+    let free_calls = std::mem::take(&mut global.free_calls);
     let free = normal.collision_free();
     // Backing away (the intermediate destination lies behind the robot) without a free
     // candidate, from a standing obstacle, counted over consecutive calls: hovering, not a
@@ -98,8 +98,9 @@ pub(crate) fn escape(
                 || cand.compared_penalty < normal.compared_penalty =>
         {
             global.previous_waypoint = cand.intermediate;
-            global.last_free =
-                cand.kind == CandidateKind::Global && (cand.collision_free() || leads_on(&cand));
+            if cand.kind == CandidateKind::Global && (cand.collision_free() || leads_on(&cand)) {
+                global.free_calls = free_calls.saturating_add(1);
+            }
             Ok((cand, end))
         }
         _ => {

@@ -50,13 +50,17 @@ pub(crate) struct GlobalPlanner {
     /// The first waypoint of the last global candidate chosen (m): kept while it still
     /// leads on (hysteresis, [`GlobalPlanner::keep_waypoint`]).
     pub(crate) previous_waypoint: Option<DVec2>,
-    /// The last call chose a collision-free candidate through the first waypoint: this
-    /// call's search may rate fewer destinations (`PlannerParams::global_follow_angles`).
-    pub(crate) last_free: bool,
+    /// Consecutive calls that chose a candidate through the first waypoint driving freely
+    /// to it: from [`SETTLED_CALLS`] on, the search may rate fewer destinations
+    /// (`PlannerParams::global_follow_angles`).
+    pub(crate) free_calls: u32,
 }
 
 /// Standing obstacles the buffers have room for from the first call (more grow them once).
 const STANDING_CAPACITY: usize = 128;
+/// Consecutive free calls on the global path after which following it has settled (at
+/// 100 Hz, 0.1 s): brief spells, as in a crowd, keep the whole search.
+pub(crate) const SETTLED_CALLS: u32 = 10;
 /// A hold point is kept while the robot is this close to it (m).
 const HOLD_RADIUS: f64 = 0.3;
 /// The previous first waypoint is dropped once the robot is this close to it (m).
@@ -76,7 +80,7 @@ impl GlobalPlanner {
     pub(crate) fn leave(&mut self) {
         self.active = false;
         self.previous_waypoint = None;
-        self.last_free = false;
+        self.free_calls = 0;
     }
 
     /// Forgets the mode (a state reset): not following the path, no hold, no backing.
