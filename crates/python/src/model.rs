@@ -90,6 +90,7 @@ record!(PlannerParams {
     real committed_collision_time, flag committed_moving_obstacles, real collision_penalty,
     real front_collision_factor, real border_penalty, sampling sampling, real angle_step,
     count num_angles, real distance_offset, real distance_step, count num_distances,
+    count global_follow_angles,
     seed random_seed, real reset_position_threshold, real reset_velocity_threshold,
     real slow_down_time, real slow_down_time_static, real slow_down_factor,
     real emergency_brake_time, real emergency_brake_speed, count max_trajectories_per_call,

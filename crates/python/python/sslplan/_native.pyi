@@ -312,7 +312,8 @@ class TeamModel:
     ``angle_step`` (rad), ``distance_offset``, ``distance_step``,
     ``reset_position_threshold``, ``destination_clearance`` (m),
     ``reset_velocity_threshold``, ``emergency_brake_speed`` (m/s), ``num_angles``,
-    ``num_distances``, ``max_trajectories_per_call``, ``random_seed`` (int), ``sampling``
+    ``num_distances``, ``global_follow_angles``, ``max_trajectories_per_call``,
+    ``random_seed`` (int), ``sampling``
     (``"systematic"`` or ``"random"``), ``swept_collision_check``,
     ``direct_continuation_grace``, ``committed_moving_obstacles``, ``batched_stepping``
     (bool).
