@@ -122,6 +122,13 @@ pub struct PlannerParams {
     pub emergency_brake_time: f64,
     /// Minimum speed for the emergency brake (m/s, ours). Default 1.0.
     pub emergency_brake_speed: f64,
+    /// Ours: a first collision with a moving opponent whose closing speed (along the line of
+    /// centres, from our plan and its prediction) exceeds this (m/s) brakes once the
+    /// collision is no further than the time to shed the excess at `amax` plus
+    /// [`Self::moving_brake_margin`]. Default 1.5, the rules' crash speed.
+    pub moving_brake_closing_speed: f64,
+    /// ... the margin (s). Default 0.25.
+    pub moving_brake_margin: f64,
     /// Most trajectories one call generates (and steps), the direct one, first parts and
     /// two-part candidates counted as in [`crate::PlanCounters::trajectories_generated`]
     /// (ours). When the search reaches it, it stops and the call returns the best candidate
@@ -171,6 +178,8 @@ impl Default for PlannerParams {
             slow_down_factor: 0.5,
             emergency_brake_time: 0.2,
             emergency_brake_speed: 1.0,
+            moving_brake_closing_speed: sslplan_world::rules::BOT_CRASH_SPEED,
+            moving_brake_margin: 0.25,
             max_trajectories_per_call: 3000,
             destination_clearance: 0.01,
             batched_stepping: true,
@@ -214,6 +223,11 @@ impl PlannerParams {
             ("slow_down_factor", self.slow_down_factor),
             ("emergency_brake_time", self.emergency_brake_time),
             ("emergency_brake_speed", self.emergency_brake_speed),
+            (
+                "moving_brake_closing_speed",
+                self.moving_brake_closing_speed,
+            ),
+            ("moving_brake_margin", self.moving_brake_margin),
             ("destination_clearance", self.destination_clearance),
         ];
         for (name, value) in non_negative {

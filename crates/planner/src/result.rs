@@ -71,6 +71,10 @@ pub struct CollisionInfo {
 ///   `emergency_brake_time` at a speed above `emergency_brake_speed`: the emergency brake;
 ///   within `slow_down_time` (robots, ball) or `slow_down_time_static` (others): a velocity
 ///   limit of `slow_down_factor * vmax`.
+/// * Ours: an intermediate collision with a moving opponent whose closing speed (along the
+///   line of centres one collision step before the contact) exceeds
+///   `moving_brake_closing_speed`, while we approach it: the emergency brake at any speed
+///   once the collision is no further than `excess / amax + moving_brake_margin`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Safety {
     /// No collision soon: drive the trajectory.

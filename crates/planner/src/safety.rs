@@ -21,6 +21,8 @@ use sslplan_trajectory::{Composed2d, Limits};
 /// * An intermediate collision within `emergency_brake_time` at a speed above
 ///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
 ///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
+/// * Ours: a first collision with a moving opponent at a closing speed above
+///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]).
 pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,
@@ -48,7 +50,10 @@ pub(crate) fn safety_verdict(
     let (Some(t), Some(kind)) = (c.first_collision_time, c.first_collision_kind) else {
         return Safety::Free;
     };
-    if t <= p.emergency_brake_time && speed > p.emergency_brake_speed {
+    let closing_brake = kind == ObstacleKind::Opponent
+        && c.first_collision_moving
+        && closing_brake_due(p, sampled, trajectory, start_vel, limits, t);
+    if closing_brake || (t <= p.emergency_brake_time && speed > p.emergency_brake_speed) {
         return Safety::EmergencyBrake {
             time_to_collision: t,
             kind,
@@ -67,6 +72,51 @@ pub(crate) fn safety_verdict(
     } else {
         Safety::Free
     }
+}
+
+/// Ours, for a moving opponent first hit at `t`: the closing speed along the line of
+/// centres just before the contact (our planned velocity against the opponent's predicted one)
+/// above `moving_brake_closing_speed` calls for braking once `t` is no longer than the time
+/// to shed the excess at `amax`, plus `moving_brake_margin`. Only while we approach it.
+fn closing_brake_due(
+    p: &PlannerParams,
+    s: &SampledObstacles,
+    trajectory: &Composed2d,
+    start_vel: DVec2,
+    limits: Limits,
+    t: f64,
+) -> bool {
+    if s.n_steps < 2 {
+        return false;
+    }
+    let nc = s.n_circles;
+    let k = ((t / p.collision_step).round() as usize).clamp(1, s.n_steps - 1);
+    let at = trajectory.position(t);
+    let nearest = (0..nc)
+        .filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent)
+        .min_by(|&a, &b| {
+            let da = (s.circles[k * nc + a].center - at).length_squared();
+            let db = (s.circles[k * nc + b].center - at).length_squared();
+            da.total_cmp(&db)
+        });
+    let Some(j) = nearest else {
+        return false;
+    };
+    let (then, before) = (
+        s.circles[k * nc + j].center,
+        s.circles[(k - 1) * nc + j].center,
+    );
+    let obstacle_vel = (then - before) / p.collision_step;
+    // The line of centres one step before the contact: at the contact step the centres
+    // may already overlap deeply (3 m/s closing covers 0.3 m in a 0.1 s step).
+    let t_before = (k - 1) as f64 * p.collision_step;
+    let n = (before - trajectory.position(t_before)).normalize_or_zero();
+    if start_vel.dot(n) <= 0.0 {
+        return false;
+    }
+    let closing = (trajectory.velocity(t) - obstacle_vel).dot(n);
+    let excess = closing - p.moving_brake_closing_speed;
+    excess > 0.0 && t <= excess / limits.amax + p.moving_brake_margin
 }
 
 /// Inside an obstacle of `kind` without a way out: brake at speed, else drive no faster

@@ -378,6 +378,20 @@ fn bad_input_gives_errors_not_panics() {
         Planner::new(p).plan(&ok, &set),
         Err(PlanError::InvalidParam { .. })
     ));
+    for bad in [-0.1, f64::NAN] {
+        let mut p = PlannerParams::default();
+        p.moving_brake_margin = bad;
+        assert!(matches!(
+            Planner::new(p).plan(&ok, &set),
+            Err(PlanError::InvalidParam {
+                name: "moving_brake_margin",
+                ..
+            })
+        ));
+        let mut p = PlannerParams::default();
+        p.moving_brake_closing_speed = bad;
+        assert!(Planner::new(p).plan(&ok, &set).is_err());
+    }
     // Errors have messages that name the value.
     let mut r = ok;
     r.pos.x = f64::NAN;

@@ -142,3 +142,60 @@ fn every_step_colliding_brakes_at_speed_and_is_held_slow_otherwise() {
         }
     }
 }
+
+/// Ours below the emergency brake speed, head-on against a fast opponent (constant
+/// velocity): the closing speed at the contact, computed here from the plan and the
+/// opponent's line, is above the crash speed and the contact is sooner than the time to
+/// shed the excess plus the margin, so the robot brakes; with the rule off it only slows.
+#[test]
+fn a_fast_closing_opponent_brakes_a_slow_robot() {
+    let (opp0, opp_v) = (DVec2::new(0.6, 0.0), DVec2::new(-2.5, 0.0));
+    let plan = |params: PlannerParams| {
+        let mut set = field_only();
+        let mut opp = OpponentObstacle::new(opp0, opp_v);
+        opp.horizon = 3.0;
+        opp.acc = 0.0;
+        set.push(opp);
+        let req = PlanRequest::new(
+            0,
+            DVec2::new(-0.5, 0.0),
+            DVec2::new(0.8, 0.0),
+            DVec2::new(2.0, 0.0),
+            lim(),
+        );
+        Planner::new(params).plan(&req, &set).unwrap()
+    };
+    let params = PlannerParams::default();
+    assert!(0.8 < params.emergency_brake_speed);
+    let r = plan(params);
+    let t = r
+        .collision
+        .first_collision_time
+        .expect("an unavoidable contact");
+    assert!(t > params.emergency_brake_time, "{t}");
+    // The line of centres one 0.1 s step before the contact (at it they may overlap).
+    let tb = t - 0.1;
+    let n = (opp0 + opp_v * tb - r.trajectory.position(tb)).normalize();
+    let closing = (r.trajectory.velocity(t) - opp_v).dot(n);
+    let excess = closing - params.moving_brake_closing_speed;
+    assert!(
+        excess > 0.0 && t <= excess / lim().amax + params.moving_brake_margin,
+        "t {t} closing {closing} v {:?} safety {:?}",
+        r.trajectory.velocity(t),
+        r.safety
+    );
+    assert!(matches!(
+        r.safety,
+        Safety::EmergencyBrake {
+            kind: ObstacleKind::Opponent,
+            ..
+        }
+    ));
+    let mut off = params;
+    off.moving_brake_closing_speed = 1e3;
+    assert!(
+        matches!(plan(off).safety, Safety::ReduceSpeed { .. }),
+        "{:?}",
+        plan(off).safety
+    );
+}

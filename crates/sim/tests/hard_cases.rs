@@ -269,8 +269,9 @@ fn rows_seed_11_crosses_without_bot_crashes() {
 
 #[test]
 fn rows_seeds_that_crashed_before_cross_without_bot_crashes() {
-    // `rows` seeds with a bot crash before our robots planned in priority order.
-    for seed in [16, 46, 76, 80] {
+    // `rows` seeds with a bot crash before our robots planned in priority order (16, 46,
+    // 76, 80), and before braking for the closing speed of moving opponents (12, 56, 57, 74).
+    for seed in [12, 16, 46, 56, 57, 74, 76, 80] {
         let s = sslplan_sim::scenario::rows(seed, 16);
         let r = Sim::new(&s, SimConfig::default(), seed).run(|_| {});
         assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
