@@ -308,10 +308,10 @@ class TeamModel:
     ``collision_lookahead``, ``collision_step``, ``switch_step``, ``hysteresis_step``,
     ``hysteresis_bonus``, ``previous_collision_grace``, ``committed_collision_time``,
     ``collision_penalty``, ``border_penalty``, ``slow_down_time``, ``slow_down_time_static``,
-    ``emergency_brake_time`` (s), ``front_collision_factor``, ``slow_down_factor``,
+    ``emergency_brake_time``, ``moving_brake_margin`` (s), ``front_collision_factor``, ``slow_down_factor``,
     ``angle_step`` (rad), ``distance_offset``, ``distance_step``,
     ``reset_position_threshold``, ``destination_clearance`` (m),
-    ``reset_velocity_threshold``, ``emergency_brake_speed`` (m/s), ``num_angles``,
+    ``reset_velocity_threshold``, ``emergency_brake_speed``, ``moving_brake_closing_speed`` (m/s), ``num_angles``,
     ``num_distances``, ``global_follow_angles``, ``max_trajectories_per_call``,
     ``random_seed`` (int), ``sampling``
     (``"systematic"`` or ``"random"``), ``swept_collision_check``,
