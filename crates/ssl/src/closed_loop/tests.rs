@@ -164,12 +164,11 @@ fn rows_cross_from_one_touch_line_without_bot_crashes() {
             "the teams never came close: {min_distance}"
         );
         assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
-        // Target 0 (issue 17) not met: the crashes left are head-on meetings at the center
-        // line, one robot braked, the other still at 1-2 m/s (`contact_log`); the ideal
-        // profile with exact states has one too, so they are the planners' mutual
-        // avoidance, not the vision delay. This bound catches a regression.
+        // Issue 17's target, 0 bot crashes: met on these seeds since the moving-opponent
+        // brake (before it 1/1/1, and 2/1/0 before the priority order); over seeds 0-11 one
+        // crash is left (seed 6, release build), a head-on meeting at the center line.
         assert!(
-            r.events.bot_crashes <= 2,
+            r.events.bot_crashes == 0,
             "seed {seed}: {:?}",
             run.contact_log
         );
