@@ -3,19 +3,12 @@
 //! never speed: the run's duration is wall time, but what is judged is how still the robots
 //! stand once they are there.
 
+mod common;
+use common::free_port;
 use std::net::UdpSocket;
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-/// An ephemeral port that was free a moment ago.
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
 
 fn scratch(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("sslplan-serve-{name}-{}", std::process::id()))

@@ -4,6 +4,8 @@
 //! stop commands and a summary), never speed: each phase waits for its event with a generous
 //! bound. The loop's logic and timing are tested on an injected clock in `sslplan-ssl`.
 
+mod common;
+use common::free_port;
 use prost::Message;
 use sslplan_ssl::peer_sim::{PeerSim, PeerSimConfig};
 use sslplan_ssl::proto;
@@ -13,15 +15,6 @@ use std::net::UdpSocket;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-/// An ephemeral port that was free a moment ago.
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
 
 /// The simulator and game controller side of a test.
 struct Field {

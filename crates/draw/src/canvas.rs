@@ -176,17 +176,7 @@ impl Canvas {
     /// A polyline through field points (m), `width_px` pixels wide. Non-finite points are
     /// skipped.
     pub fn polyline(&mut self, points: &[DVec2], color: Color, width_px: f32) {
-        let mut pb = PathBuilder::new();
-        let mut started = false;
-        for p in points.iter().filter(|p| p.is_finite()) {
-            let (x, y) = self.to_px(*p);
-            if started {
-                pb.line_to(x, y);
-            } else {
-                pb.move_to(x, y);
-                started = true;
-            }
-        }
+        let mut pb = self.path_through(points);
         if points.iter().filter(|p| p.is_finite()).count() == 1 {
             // A single point: draw a dot so it is visible.
             let (x, y) = self.to_px(points[0]);
@@ -205,18 +195,7 @@ impl Canvas {
 
     /// A dashed polyline (dash and gap in pixels).
     pub fn dashed_polyline(&mut self, points: &[DVec2], color: Color, width_px: f32, dash: f32) {
-        let mut pb = PathBuilder::new();
-        let mut started = false;
-        for p in points.iter().filter(|p| p.is_finite()) {
-            let (x, y) = self.to_px(*p);
-            if started {
-                pb.line_to(x, y);
-            } else {
-                pb.move_to(x, y);
-                started = true;
-            }
-        }
-        if let Some(path) = pb.finish() {
+        if let Some(path) = self.path_through(points).finish() {
             let mut s = Self::stroke(width_px);
             s.line_cap = LineCap::Butt;
             s.dash = tiny_skia::StrokeDash::new(vec![dash.max(1.0), dash.max(1.0)], 0.0);
@@ -228,6 +207,31 @@ impl Canvas {
                 Some(&self.clip),
             );
         }
+    }
+
+    /// A path through the finite ones of `points` (m), in pixels.
+    fn path_through(&self, points: &[DVec2]) -> PathBuilder {
+        let mut pb = PathBuilder::new();
+        for (i, p) in points.iter().filter(|p| p.is_finite()).enumerate() {
+            let (x, y) = self.to_px(*p);
+            if i == 0 {
+                pb.move_to(x, y);
+            } else {
+                pb.line_to(x, y);
+            }
+        }
+        pb
+    }
+
+    /// Strokes a pixel path unclipped (the band below the view), `width_px` wide.
+    pub(crate) fn stroke_px(&mut self, path: &tiny_skia::Path, color: Color, width_px: f32) {
+        self.pixmap.stroke_path(
+            path,
+            &Self::paint(color),
+            &Self::stroke(width_px),
+            Transform::identity(),
+            None,
+        );
     }
 
     /// A straight line between two field points (m).

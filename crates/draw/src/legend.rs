@@ -58,25 +58,13 @@ impl Canvas {
                         None,
                     );
                     if matches!(s, Symbol::Robot(_)) {
-                        self.pixmap.stroke_path(
-                            &p,
-                            &Self::paint(colors::BLACK),
-                            &Self::stroke(1.0),
-                            Transform::identity(),
-                            None,
-                        );
+                        self.stroke_px(&p, colors::BLACK, 1.0);
                     }
                 }
             }
             Symbol::Ring(c) => {
                 if let Some(p) = p {
-                    self.pixmap.stroke_path(
-                        &p,
-                        &Self::paint(c),
-                        &Self::stroke(2.0),
-                        Transform::identity(),
-                        None,
-                    );
+                    self.stroke_px(&p, c, 2.0);
                 }
             }
             Symbol::Line(c) => {
@@ -84,13 +72,7 @@ impl Canvas {
                 pb.move_to(x, y + 6.0);
                 pb.line_to(x + 16.0, y + 6.0);
                 if let Some(p) = pb.finish() {
-                    self.pixmap.stroke_path(
-                        &p,
-                        &Self::paint(c),
-                        &Self::stroke(3.0),
-                        Transform::identity(),
-                        None,
-                    );
+                    self.stroke_px(&p, c, 3.0);
                 }
             }
             Symbol::Box(c) => {
@@ -106,13 +88,7 @@ impl Canvas {
                 pb.move_to(x + 3.0, y + 11.0);
                 pb.line_to(x + 13.0, y + 1.0);
                 if let Some(p) = pb.finish() {
-                    self.pixmap.stroke_path(
-                        &p,
-                        &Self::paint(c),
-                        &Self::stroke(2.0),
-                        Transform::identity(),
-                        None,
-                    );
+                    self.stroke_px(&p, c, 2.0);
                 }
             }
         }
