@@ -20,6 +20,8 @@ use std::collections::{BTreeMap, VecDeque};
 pub const SETTLE_WINDOW: f64 = 5.0;
 /// Positions kept per series (one robot's filtered positions, or its detections by one camera).
 pub const MAX_SAMPLES: usize = 1024;
+/// Cameras kept per robot.
+pub const MAX_CAMERAS: usize = 8;
 
 /// How one of our robots ended a run (`run --json`: `per_robot`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -73,6 +75,11 @@ impl Series {
     }
 }
 
+/// When a series last got a position (s; minus infinity when empty).
+fn last_time(s: &Series) -> f64 {
+    s.0.back().map_or(f64::NEG_INFINITY, |&(t, _)| t)
+}
+
 /// The positions of our robots over the end of a run.
 #[derive(Debug, Clone, Default)]
 pub struct SettleWatch {
@@ -86,8 +93,21 @@ impl SettleWatch {
         self.filtered.entry(id).or_default().push(t, p);
     }
 
-    /// A raw detection `p` of robot `id` by `camera`, arrived at `t` (s).
+    /// A raw detection `p` of robot `id` by `camera`, arrived at `t` (s). At most
+    /// [`MAX_CAMERAS`] cameras are kept per robot: a new one beyond them replaces the one
+    /// seen longest ago (camera ids come off the wire).
     pub fn detection(&mut self, id: RobotId, camera: u32, t: f64, p: DVec2) {
+        if !self.detections.contains_key(&(id, camera)) {
+            let of_robot = || self.detections.range((id, 0)..=(id, u32::MAX));
+            if of_robot().count() >= MAX_CAMERAS {
+                let stalest = of_robot()
+                    .min_by(|a, b| last_time(a.1).total_cmp(&last_time(b.1)))
+                    .map(|(&k, _)| k);
+                if let Some(k) = stalest {
+                    self.detections.remove(&k);
+                }
+            }
+        }
         self.detections.entry((id, camera)).or_default().push(t, p);
     }
 
@@ -189,5 +209,28 @@ mod tests {
         }
         let e = w.ends(&BTreeMap::from([(0, target(0.0, 0.0))]), 10.0)[0];
         assert_eq!(e.filtered_samples, MAX_SAMPLES);
+    }
+
+    #[test]
+    fn cameras_per_robot_are_bounded_and_the_stalest_goes() {
+        let mut w = SettleWatch::default();
+        // Camera 0 sees the robot all along; 1000 bogus camera ids come once each.
+        for k in 0..1000u32 {
+            let t = 6.0 + f64::from(k) * 1e-3;
+            w.detection(4, 0, t, DVec2::ZERO);
+            w.detection(4, 100 + k, t, DVec2::new(f64::from(k), 0.0));
+        }
+        assert_eq!(w.detections.len(), MAX_CAMERAS);
+        assert!(w.detections.contains_key(&(4, 0)));
+        // The bogus ones kept are the newest: 1000 - 7 .. 1000.
+        let kept: Vec<u32> = w
+            .detections
+            .keys()
+            .map(|&(_, c)| c)
+            .filter(|&c| c != 0)
+            .collect();
+        assert_eq!(kept, (993..1000).map(|k| 100 + k).collect::<Vec<_>>());
+        let e = w.ends(&BTreeMap::from([(4, target(0.0, 0.0))]), 10.0)[0];
+        assert_eq!(e.cameras, MAX_CAMERAS);
     }
 }
