@@ -121,6 +121,13 @@ mod tests {
             // Away from the target: near it the simulation's stopping test is ambiguous.
             prop_assume!((s1 - s0).abs() > 0.2);
             let (vmax, amax) = (2.5, 3.0);
+            // Degenerate too: heading for the target with a stopping distance within 1 cm
+            // of it. The closed form comes back from an overshoot of a fraction of a
+            // millimetre (up to 2 sqrt(0.01 / amax) = 0.12 s), which the simulation's 2 mm
+            // stopping tolerance accepts without the return (s0 = -1.2142, v0 = 1.2230,
+            // s1 = -0.9656: 0.437 s against 0.401 s).
+            let d_stop = v0 * v0 / (2.0 * amax);
+            prop_assume!(v0 * (s1 - s0) <= 0.0 || (d_stop - (s1 - s0).abs()).abs() > 0.01);
             let sim = simulated_time(s0, v0, s1, vmax, amax);
             prop_assert!((time_1d(s0, v0, s1, vmax, amax) - sim).abs() < 0.02,
                 "closed form {} simulation {}", time_1d(s0, v0, s1, vmax, amax), sim);
