@@ -2,6 +2,9 @@
 # Every test of the workspace: formatting, lints, unit, property, integration and doc tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The property tests draw their cases from this seed, so a run is reproducible; set
+# PROPTEST_RNG_SEED to another number to explore other cases (plain `cargo test` draws new ones).
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-1}"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked --no-fail-fast
