@@ -2,7 +2,11 @@
 //! (key = field number << 3 | wire type; varints little-endian base 128; fixed32/64 LE).
 
 use super::*;
+use crate::proto;
+use glam::DVec2;
 use proptest::prelude::*;
+use prost::Message;
+use sslplan_world::{BallModel, Field, Team};
 
 fn varint(mut v: u64) -> Vec<u8> {
     let mut out = Vec::new();
