@@ -183,13 +183,7 @@ impl Canvas {
             pb.line_to(x + 0.01, y);
         }
         if let Some(path) = pb.finish() {
-            self.pixmap.stroke_path(
-                &path,
-                &Self::paint(color),
-                &Self::stroke(width_px),
-                Transform::identity(),
-                Some(&self.clip),
-            );
+            self.stroke_clipped(&path, color, &Self::stroke(width_px));
         }
     }
 
@@ -199,14 +193,19 @@ impl Canvas {
             let mut s = Self::stroke(width_px);
             s.line_cap = LineCap::Butt;
             s.dash = tiny_skia::StrokeDash::new(vec![dash.max(1.0), dash.max(1.0)], 0.0);
-            self.pixmap.stroke_path(
-                &path,
-                &Self::paint(color),
-                &s,
-                Transform::identity(),
-                Some(&self.clip),
-            );
+            self.stroke_clipped(&path, color, &s);
         }
+    }
+
+    /// Strokes a pixel path with `stroke`, clipped to the view.
+    fn stroke_clipped(&mut self, path: &tiny_skia::Path, color: Color, stroke: &Stroke) {
+        self.pixmap.stroke_path(
+            path,
+            &Self::paint(color),
+            stroke,
+            Transform::identity(),
+            Some(&self.clip),
+        );
     }
 
     /// A path through the finite ones of `points` (m), in pixels.
@@ -255,13 +254,7 @@ impl Canvas {
     /// A ring of `radius_m` metres (to scale), `width_px` pixels wide.
     pub fn ring(&mut self, c: DVec2, radius_m: f64, color: Color, width_px: f32) {
         if let Some(path) = self.circle_path(c, (radius_m * self.px_per_m) as f32) {
-            self.pixmap.stroke_path(
-                &path,
-                &Self::paint(color),
-                &Self::stroke(width_px),
-                Transform::identity(),
-                Some(&self.clip),
-            );
+            self.stroke_clipped(&path, color, &Self::stroke(width_px));
         }
     }
 
