@@ -48,6 +48,18 @@ fn team_legend(l: &mut Legend) {
         .add(Symbol::Robot(colors::OPPONENTS), colors::OPPONENTS_LABEL);
 }
 
+/// The legend of a one-robot path figure (path, wall): the path's colours, the robot's
+/// final position and destination, and the two teams.
+fn path_legend() -> Legend {
+    let mut l = Legend::new();
+    l.add(Symbol::Line(colors::GREEN), "path, start")
+        .add(Symbol::Line(colors::RED), "path, end")
+        .add(Symbol::Ring(colors::WHITE), "final position")
+        .add(Symbol::Ring(colors::DESTINATION), "destination");
+    team_legend(&mut l);
+    l
+}
+
 /// The half of the field the benchmarks use, with a little run-off around it.
 fn half_view() -> Rect {
     Rect::from_corners(DVec2::new(-6.25, -4.75), DVec2::new(0.25, 4.75))

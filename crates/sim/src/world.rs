@@ -336,22 +336,24 @@ pub(crate) fn bounce_step(
     if vel == DVec2::ZERO {
         return (pos, vel);
     }
-    let (mut pos, mut vel) = (pos + vel * dt, vel);
-    if pos.x < play.min.x {
-        pos.x = 2.0 * play.min.x - pos.x;
-        vel.x = vel.x.abs();
-    } else if pos.x > play.max.x {
-        pos.x = 2.0 * play.max.x - pos.x;
-        vel.x = -vel.x.abs();
+    let (x, vx) = reflect(pos.x + vel.x * dt, vel.x, play.min.x, play.max.x);
+    let (y, vy) = reflect(pos.y + vel.y * dt, vel.y, play.min.y, play.max.y);
+    (
+        DVec2::new(x, y).clamp(play.min, play.max),
+        DVec2::new(vx, vy),
+    )
+}
+
+/// One coordinate `p` moving at `v` mirrored at the edge of `[lo, hi]` it crossed, its
+/// velocity turned back inside.
+fn reflect(p: f64, v: f64, lo: f64, hi: f64) -> (f64, f64) {
+    if p < lo {
+        (2.0 * lo - p, v.abs())
+    } else if p > hi {
+        (2.0 * hi - p, -v.abs())
+    } else {
+        (p, v)
     }
-    if pos.y < play.min.y {
-        pos.y = 2.0 * play.min.y - pos.y;
-        vel.y = vel.y.abs();
-    } else if pos.y > play.max.y {
-        pos.y = 2.0 * play.max.y - pos.y;
-        vel.y = -vel.y.abs();
-    }
-    (pos.clamp(play.min, play.max), vel)
 }
 
 #[cfg(test)]

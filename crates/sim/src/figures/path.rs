@@ -3,12 +3,12 @@
 //! destination, and a caption with the outcome, computed from the run.
 
 use super::{
-    destination_marker, draw_world, reach_outcome, team_legend, time_coloured_path, PX_PER_M,
+    destination_marker, draw_world, path_legend, reach_outcome, time_coloured_path, PX_PER_M,
 };
 use crate::sim::{RunResult, Sim, SimConfig};
 use crate::Scenario;
 use glam::DVec2;
-use sslplan_draw::{colors, Canvas, DrawError, Legend, Symbol};
+use sslplan_draw::{Canvas, DrawError};
 use sslplan_world::Rect;
 use std::path::Path;
 
@@ -48,12 +48,6 @@ pub(super) fn figure_path(
         run.events.field_exits,
         run.min_clearance.first().copied().unwrap_or(f64::NAN)
     ));
-    let mut l = Legend::new();
-    l.add(Symbol::Line(colors::GREEN), "path, start")
-        .add(Symbol::Line(colors::RED), "path, end")
-        .add(Symbol::Ring(colors::WHITE), "final position")
-        .add(Symbol::Ring(colors::DESTINATION), "destination");
-    team_legend(&mut l);
-    c.legend(&l);
+    c.legend(&path_legend());
     c.save_png(file)
 }

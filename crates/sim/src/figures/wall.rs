@@ -2,12 +2,12 @@
 //! from the drawn path (which end of the wall it went round).
 
 use super::{
-    destination_marker, draw_world, reach_outcome, team_legend, time_coloured_path, PX_PER_M,
+    destination_marker, draw_world, path_legend, reach_outcome, time_coloured_path, PX_PER_M,
 };
 use crate::scenario;
 use crate::sim::{RunResult, Sim, SimConfig};
 use glam::DVec2;
-use sslplan_draw::{colors, Canvas, DrawError, Legend, Symbol};
+use sslplan_draw::{Canvas, DrawError};
 use sslplan_world::ROBOT_RADIUS;
 use std::path::Path;
 
@@ -80,12 +80,6 @@ pub(super) fn figure5(path: &Path, run: &RunResult, config: SimConfig) -> Result
         "Contacts: {}; times the robot's center left the field (crossed a field line): {}.",
         run.events.contacts, run.events.field_exits
     ));
-    let mut l = Legend::new();
-    l.add(Symbol::Line(colors::GREEN), "path, start")
-        .add(Symbol::Line(colors::RED), "path, end")
-        .add(Symbol::Ring(colors::WHITE), "final position")
-        .add(Symbol::Ring(colors::DESTINATION), "destination");
-    team_legend(&mut l);
-    c.legend(&l);
+    c.legend(&path_legend());
     c.save_png(path)
 }
