@@ -179,6 +179,11 @@ impl<T> DelayLine<T> {
         }
     }
 
+    /// When the next item is due (s), if any waits.
+    pub fn next_due(&self) -> Option<f64> {
+        self.queue.front().map(|(t, _)| *t)
+    }
+
     /// Items waiting.
     pub fn len(&self) -> usize {
         self.queue.len()

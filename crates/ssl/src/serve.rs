@@ -104,10 +104,53 @@ fn closest_teams(sim: &PeerSim) -> Option<f64> {
         .reduce(f64::min)
 }
 
+/// The serve loop's clock: seconds since the start of the run, and a way to wait.
+pub trait Clock {
+    /// The time now (s).
+    fn now(&mut self) -> f64;
+    /// Waits until [`Clock::now`] reaches `t` (s); may return early (the loop asks again).
+    fn sleep_until(&mut self, t: f64);
+}
+
+/// The machine's monotonic clock, from its creation.
+#[derive(Debug, Clone, Copy)]
+pub struct WallClock {
+    start: Instant,
+}
+
+impl WallClock {
+    /// A clock at 0 now.
+    pub fn new() -> Self {
+        WallClock {
+            start: Instant::now(),
+        }
+    }
+}
+
+impl Default for WallClock {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Clock for WallClock {
+    fn now(&mut self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    fn sleep_until(&mut self, t: f64) {
+        let wait = t - self.now();
+        if wait > 0.0 && wait.is_finite() {
+            std::thread::sleep(Duration::from_secs_f64(wait));
+        }
+    }
+}
+
 /// The bound sockets of a server (bind first, so a caller can start clients right after).
 pub struct Server {
     cfg: ServeConfig,
-    vision: UdpSocket,
+    /// Publishes one vision datagram (to `cfg.vision_addr`; tests record instead).
+    vision: Box<dyn FnMut(&[u8]) + Send>,
     control: UdpSocket,
     blue: UdpSocket,
     yellow: UdpSocket,
@@ -134,8 +177,14 @@ fn bind(ip: Ipv4Addr, port: u16) -> Result<UdpSocket, NetError> {
 impl Server {
     /// Binds every socket of `cfg`.
     pub fn bind(cfg: ServeConfig) -> Result<Self, NetError> {
+        let vision = net::sender(cfg.vision_iface, cfg.ttl)?;
+        let dest = cfg.vision_addr;
         Ok(Server {
-            vision: net::sender(cfg.vision_iface, cfg.ttl)?,
+            vision: Box::new(move |bytes: &[u8]| {
+                // A full send buffer or an unreachable network: the datagram is lost, as
+                // on a real network.
+                let _ = vision.send_to(bytes, dest);
+            }),
             control: bind(cfg.bind, cfg.control_port)?,
             blue: bind(cfg.bind, cfg.blue_port)?,
             yellow: bind(cfg.bind, cfg.yellow_port)?,
@@ -218,10 +267,19 @@ impl Server {
 
     /// [`Server::run`], showing the world to `observe` after every frame (the live field
     /// view; it must not block).
-    pub fn run_observed(
+    pub fn run_observed(self, stop: &AtomicBool, observe: impl FnMut(&PeerSim)) -> ServeSummary {
+        self.run_clocked(stop, observe, &mut WallClock::new())
+    }
+
+    /// [`Server::run_observed`] on `clock`. The loop wakes at the next vision frame or at the
+    /// next delayed packet's due time, whichever comes first, so that packets leave the
+    /// profile's delay after their frame (divided by the simulation speed, as simulated
+    /// time runs that much faster), not at the next frame after it.
+    pub fn run_clocked(
         mut self,
         stop: &AtomicBool,
         mut observe: impl FnMut(&PeerSim),
+        clock: &mut impl Clock,
     ) -> ServeSummary {
         let mut out = ServeSummary::default();
         let rate = if self.cfg.vision_rate.is_finite() && self.cfg.vision_rate > 0.0 {
@@ -229,65 +287,59 @@ impl Server {
         } else {
             100.0
         };
-        let period = Duration::from_secs_f64(1.0 / rate);
+        let period = 1.0 / rate;
         let substeps = self.cfg.substeps.clamp(1, 100);
-        let start = Instant::now();
-        let mut next = start;
+        let mut next = clock.now();
         let mut last_geometry: Option<f64> = None;
         let mut buf = vec![0u8; 65_536];
         let mut bytes = Vec::with_capacity(4096);
-        let dest = self.cfg.vision_addr;
-        let mut prev_frame: Option<Instant> = None;
+        let mut prev_frame: Option<f64> = None;
         let mut intervals = crate::stats::Histogram::new();
         let delay = self.sim.config().realism.total_delay_s();
+        // Due times on the loop's clock (s).
         let mut in_flight: sslplan_sim::vision::DelayLine<Vec<u8>> = Default::default();
         loop {
-            let now = Instant::now();
-            let elapsed = now.duration_since(start).as_secs_f64();
-            if stop.load(Ordering::Relaxed) || self.cfg.duration.is_some_and(|d| elapsed >= d) {
+            let now = clock.now();
+            if stop.load(Ordering::Relaxed) || self.cfg.duration.is_some_and(|d| now >= d) {
                 break;
             }
-            if now < next {
-                std::thread::sleep(next - now);
+            let wake = in_flight.next_due().map_or(next, |due| due.min(next));
+            if now < wake {
+                clock.sleep_until(wake);
                 continue;
             }
-            next += period;
-            if Instant::now() > next {
-                // More than a period late (machine busy): do not try to catch up in a burst.
-                out.late_frames += 1;
-                next = Instant::now() + period;
-            }
-            let frame_start = Instant::now();
-            if let Some(p) = prev_frame {
-                intervals.record(frame_start.duration_since(p).as_secs_f64());
-            }
-            prev_frame = Some(frame_start);
-            self.drain(&mut buf, &mut out);
-            let dt = self.sim.speed / rate / f64::from(substeps);
-            for _ in 0..substeps {
-                self.sim.step(dt);
-            }
-            observe(&self.sim);
-            if let Some(d) = closest_teams(&self.sim) {
-                out.closest_teams_m = Some(out.closest_teams_m.map_or(d, |c| c.min(d)));
-            }
-            let wall = start.elapsed().as_secs_f64();
-            if last_geometry.is_none_or(|t| wall - t >= self.cfg.geometry_period) {
-                last_geometry = Some(wall);
-                bytes.clear();
-                let _ = self.sim.geometry_packet().encode(&mut bytes);
-                let _ = self.vision.send_to(&bytes, dest);
-            }
-            for mut p in self.sim.detection_packets() {
-                if let Some(d) = p.detection.as_mut() {
-                    d.t_sent = self.sim.time + self.sim.config().realism.processing_delay_s;
+            if now >= next {
+                next += period;
+                if now > next {
+                    // More than a period late (machine busy): do not try to catch up in a burst.
+                    out.late_frames += 1;
+                    next = now + period;
                 }
-                in_flight.push(self.sim.time + delay, p.encode_to_vec());
+                self.frame(rate, substeps, &mut buf, &mut out, &mut observe);
+                if let Some(p) = prev_frame {
+                    intervals.record(now - p);
+                }
+                prev_frame = Some(now);
+                if last_geometry.is_none_or(|t| now - t >= self.cfg.geometry_period) {
+                    last_geometry = Some(now);
+                    bytes.clear();
+                    let _ = self.sim.geometry_packet().encode(&mut bytes);
+                    (self.vision)(&bytes);
+                }
+                // Simulated time runs `speed` times faster than the clock: so does the delay.
+                let speed = self.sim.speed;
+                let due = now + if speed > 0.0 { delay / speed } else { delay };
+                for mut p in self.sim.detection_packets() {
+                    if let Some(d) = p.detection.as_mut() {
+                        d.t_sent = self.sim.time + self.sim.config().realism.processing_delay_s;
+                    }
+                    in_flight.push(due, p.encode_to_vec());
+                }
+                out.frames += 1;
             }
-            while let Some(b) = in_flight.pop_due(self.sim.time) {
-                let _ = self.vision.send_to(&b, dest);
+            while let Some(b) = in_flight.pop_due(now) {
+                (self.vision)(&b);
             }
-            out.frames += 1;
         }
         out.sim_time = self.sim.time;
         out.contacts = self.sim.contact_stats();
@@ -296,4 +348,28 @@ impl Server {
         out.frame_interval = intervals.quantiles();
         out
     }
+
+    /// One vision frame: the commands that arrived, the physics steps of one period, the
+    /// observer.
+    fn frame(
+        &mut self,
+        rate: f64,
+        substeps: u32,
+        buf: &mut [u8],
+        out: &mut ServeSummary,
+        observe: &mut impl FnMut(&PeerSim),
+    ) {
+        self.drain(buf, out);
+        let dt = self.sim.speed / rate / f64::from(substeps);
+        for _ in 0..substeps {
+            self.sim.step(dt);
+        }
+        observe(&self.sim);
+        if let Some(d) = closest_teams(&self.sim) {
+            out.closest_teams_m = Some(out.closest_teams_m.map_or(d, |c| c.min(d)));
+        }
+    }
 }
+
+#[cfg(test)]
+mod tests;
