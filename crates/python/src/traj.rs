@@ -5,8 +5,8 @@ use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
 use sslplan_trajectory::{
-    Composed2d, DVec2, Limits, Sampler1d, Sampler2d, State1d, State2d, Traj1d, Traj2d, TrajError,
-    TrajOrientation,
+    Composed2d, DVec2, Limits, Sampler1d, Sampler2d, SamplerComposed2d, State1d, State2d, Traj1d,
+    Traj2d, TrajError, TrajOrientation,
 };
 use std::borrow::Cow;
 
@@ -86,16 +86,7 @@ impl SampleMany for TrajOrientation {
 impl SampleMany for Composed2d {
     const DIM: usize = 2;
     fn fill(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
-        let rows = pos
-            .chunks_exact_mut(2)
-            .zip(vel.chunks_exact_mut(2))
-            .zip(acc.chunks_exact_mut(2));
-        for (&t, ((p, v), a)) in ts.iter().zip(rows) {
-            let s = self.state(t);
-            p.copy_from_slice(&s.pos.to_array());
-            v.copy_from_slice(&s.vel.to_array());
-            a.copy_from_slice(&s.acc.to_array());
-        }
+        SamplerComposed2d::new(self).sample_into(ts, pos, vel, acc);
     }
 }
 

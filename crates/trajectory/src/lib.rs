@@ -7,7 +7,8 @@
 //! * [`TrajOrientation`]: one axis on the angle, the short way round.
 //! * [`Composed2d`]: follow one trajectory until `t_switch`, then a second one generated from
 //!   the first one's state at `t_switch`.
-//! * [`Sampler1d`], [`Sampler2d`]: one trajectory sampled at many times at once.
+//! * [`Sampler1d`], [`Sampler2d`], [`SamplerComposed2d`]: one trajectory sampled at many
+//!   times at once.
 //!
 //! Everything is in SI units (m, s, rad, f64), allocation-free and `no_std` (math via `libm`).
 //! Bad input (NaN, infinities, limits not > 0, magnitudes beyond [`MAX_MAGNITUDE`] or limits
@@ -42,7 +43,7 @@ pub use error::TrajError;
 pub use glam::DVec2;
 pub use one_d::{Part, State1d, Traj1d, MAX_PARTS};
 pub use orientation::{wrap_angle, TrajOrientation};
-pub use sampling::{Sampler1d, Sampler2d};
+pub use sampling::{Sampler1d, Sampler2d, SamplerComposed2d};
 pub use two_d::{State2d, Traj2d};
 pub use warp::TimeWarp;
 

@@ -7,7 +7,7 @@
 //! The arithmetic is that of [`Traj1d::state`] in the same order (`s + v dt + a/2 dt^2`,
 //! `v + a dt`, with `dt` from the clamped time), so the samples equal `state` bit for bit.
 
-use crate::{wrap_angle, Part, Traj1d, Traj2d, TrajOrientation, MAX_PARTS};
+use crate::{wrap_angle, Composed2d, Part, TimeWarp, Traj1d, Traj2d, TrajOrientation, MAX_PARTS};
 use core::ops::{Add, Mul, Sub};
 use glam::DVec2;
 
@@ -303,5 +303,115 @@ impl Sampler2d {
     /// holds rows.
     pub fn sample_into(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
         self.phases.sample_into(ts, pos, vel, acc);
+    }
+}
+
+/// Times sampled per run of [`SamplerComposed2d`] (its stack buffers: 4 kB).
+const CHUNK: usize = 128;
+
+/// A composed trajectory ([`Composed2d`]) prepared for sampling at many times: each part's
+/// [`Sampler2d`] on the runs of times before and after the switch, the time warp (if any)
+/// applied around it by the chain rule, in the arithmetic of [`Composed2d::state`], so the
+/// samples equal `state` bit for bit. No allocation.
+#[derive(Debug, Clone, Copy)]
+pub struct SamplerComposed2d {
+    first: Sampler2d,
+    /// The second part's sampler and the switch time (s, unwarped).
+    second: Option<(Sampler2d, f64)>,
+    warp: Option<TimeWarp>,
+    /// The unwarped path's duration (s).
+    path_time: f64,
+}
+
+impl SamplerComposed2d {
+    /// The sampler of `traj`.
+    pub fn new(traj: &Composed2d) -> Self {
+        let first = traj.first();
+        let second = traj.second();
+        SamplerComposed2d {
+            first: Sampler2d::new(first),
+            second: second.map(|s| (Sampler2d::new(s), traj.t_switch())),
+            warp: traj.warp().copied(),
+            path_time: match second {
+                Some(s) => traj.t_switch() + s.total_time(),
+                None => first.total_time(),
+            },
+        }
+    }
+
+    /// The state at every time of `ts` (s, any order) into rows of `pos`, `vel`, `acc` as
+    /// [`Sampler2d::sample_into`] writes them, equal to [`Composed2d::state`]`(ts[i])`.
+    /// Samples as many times as the shortest slice holds rows.
+    pub fn sample_into(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        let n = ts
+            .len()
+            .min(pos.len() / 2)
+            .min(vel.len() / 2)
+            .min(acc.len() / 2);
+        let Some(w) = &self.warp else {
+            self.path_into(&ts[..n], pos, vel, acc);
+            return;
+        };
+        let (mut sigma, mut rate, mut rate_dot) = ([0.0; CHUNK], [0.0; CHUNK], [0.0; CHUNK]);
+        for start in (0..n).step_by(CHUNK) {
+            let end = (start + CHUNK).min(n);
+            let m = end - start;
+            for (i, &t) in ts[start..end].iter().enumerate() {
+                (sigma[i], rate[i], rate_dot[i]) = w.at(t);
+            }
+            // At rest once the path ends: its end state, not scaled.
+            let ended = |i: usize| sigma[i] >= self.path_time;
+            let path: [f64; CHUNK] = core::array::from_fn(|i| {
+                if i < m && ended(i) {
+                    self.path_time
+                } else {
+                    sigma[i]
+                }
+            });
+            let (p, v, a) = (
+                &mut pos[2 * start..2 * end],
+                &mut vel[2 * start..2 * end],
+                &mut acc[2 * start..2 * end],
+            );
+            self.path_into(&path[..m], p, v, a);
+            for i in (0..m).filter(|&i| !ended(i)) {
+                let sv = DVec2::new(v[2 * i], v[2 * i + 1]);
+                let sa = DVec2::new(a[2 * i], a[2 * i + 1]);
+                (sv * rate[i]).write(&mut v[2 * i..2 * i + 2]);
+                (sa * (rate[i] * rate[i]) + sv * rate_dot[i]).write(&mut a[2 * i..2 * i + 2]);
+            }
+        }
+    }
+
+    /// The unwarped path at the times `ts` (s): the first part's sampler before the switch,
+    /// the second's (on the times since the switch) from it on, run by run.
+    fn path_into(&self, ts: &[f64], pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        let Some((second, t_switch)) = &self.second else {
+            self.first.sample_into(ts, pos, vel, acc);
+            return;
+        };
+        let mut shifted = [0.0; CHUNK];
+        let mut i = 0;
+        while i < ts.len() {
+            let after = ts[i] >= *t_switch;
+            let mut j = i + 1;
+            while j < ts.len() && j - i < CHUNK && (ts[j] >= *t_switch) == after {
+                j += 1;
+            }
+            let (p, v, a) = (
+                &mut pos[2 * i..2 * j],
+                &mut vel[2 * i..2 * j],
+                &mut acc[2 * i..2 * j],
+            );
+            if after {
+                for (s, &t) in shifted.iter_mut().zip(&ts[i..j]) {
+                    *s = t - t_switch;
+                }
+                second.sample_into(&shifted[..j - i], p, v, a);
+            } else {
+                self.first.sample_into(&ts[i..j], p, v, a);
+            }
+            i = j;
+        }
     }
 }

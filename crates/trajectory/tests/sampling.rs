@@ -158,3 +158,52 @@ fn odd_times_and_lengths() {
     assert_eq!(p[4..], [9.0; 2]);
     assert_eq!(v[4], 9.0);
 }
+
+fn sample_composed(t: &Composed2d, ts: &[f64]) -> Vec<[[f64; 2]; 3]> {
+    let n = ts.len();
+    let (mut p, mut v, mut a) = (vec![0.0; 2 * n], vec![0.0; 2 * n], vec![0.0; 2 * n]);
+    SamplerComposed2d::new(t).sample_into(ts, &mut p, &mut v, &mut a);
+    let row = |s: &[f64], i: usize| [s[2 * i], s[2 * i + 1]];
+    (0..n)
+        .map(|i| [row(&p, i), row(&v, i), row(&a, i)])
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    /// Single, two-part and slowed compositions, on times around the switch and the ends in
+    /// any order (more than one run of the sampler's buffers): `state` bit for bit.
+    #[test]
+    fn sampler_composed_matches_state(
+        s0 in (coord(), coord()), v0 in (vel(), vel()), s1 in (coord(), coord()),
+        s2 in (coord(), coord()), l in limits(), switch in 0.0..1.2f64, two in any::<bool>(),
+        warp in prop::option::of((0.0..1.0f64, 0.1..20.0f64)),
+        n in 2usize..400, shuffle in prop::collection::vec(any::<u32>(), 0..4),
+    ) {
+        let first = Traj2d::new(DVec2::new(s0.0, s0.1), DVec2::new(v0.0, v0.1), DVec2::new(s1.0, s1.1), l).unwrap();
+        let mut c = if two {
+            Composed2d::new(first, switch * first.total_time(), DVec2::new(s2.0, s2.1), l).unwrap()
+        } else {
+            Composed2d::single(first)
+        };
+        if let Some(w) = warp.and_then(|(rate, fall)| TimeWarp::new(rate, fall)) {
+            c = c.slowed(w);
+        }
+        let mut axes = vec![first.x(), first.y()];
+        if let Some(s) = c.second() {
+            axes.extend([s.x(), s.y()]);
+        }
+        let mut ts = times(&axes, n, &shuffle);
+        ts.extend([c.t_switch(), c.total_time(), c.total_time() + 1.0, -1.0]);
+        // The warped clock runs longer than the path's: times over all of it too.
+        let total = c.total_time();
+        if total.is_finite() {
+            ts.extend((0..50).map(|i| total * f64::from(i) / 49.0));
+        }
+        for (&time, got) in ts.iter().zip(sample_composed(&c, &ts)) {
+            let s = c.state(time);
+            prop_assert_eq!(got, [s.pos.to_array(), s.vel.to_array(), s.acc.to_array()], "t {}", time);
+        }
+    }
+}
