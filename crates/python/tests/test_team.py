@@ -65,3 +65,25 @@ def test_bad_team_input():
         sslplan.TeamPlanner("blue").plan(world, {1: {"dest": (1, 1), "speed": 2}})
     with pytest.raises(ValueError, match="vmax must be greater than 0"):
         sslplan.TeamPlanner("blue").plan(world, {1: {"dest": (1, 1), "vmax": -2, "amax": 3}})
+
+
+def test_planned_sample_many_equals_sample():
+    # A direct plan and a two-part one (around the opponent), sampled on sorted and shuffled
+    # times through the switch and past the end: the same numbers as `sample`, bit for bit.
+    import numpy as np
+
+    world = sslplan.World(robots=[{"team": "blue", "id": 0, "pos": (-2, 0)}, {"team": "yellow", "id": 0, "pos": (0, 0)}])
+    plans = sslplan.TeamPlanner("blue").plan(world, {0: (2, 0)})
+    free = sslplan.TeamPlanner("blue").plan(sslplan.World(robots=[{"team": "blue", "id": 1, "pos": (1, 1)}]), {1: (-1, 2)})
+    rng = np.random.default_rng(7)
+    for traj in (plans[0].trajectory, free[1].trajectory):
+        total, switch = traj.total_time, traj.t_switch
+        sorted_ts = np.concatenate([[-1.0, 0.0, switch], np.linspace(0.0, total, 301), [total + 1.0]])
+        for ts in (sorted_ts, rng.permutation(sorted_ts)):
+            many = traj.sample_many(ts)
+            assert many[0].shape == (len(ts), 2)
+            for k, t in enumerate(ts):
+                one = traj.sample(float(t))
+                for i in range(3):
+                    assert np.array_equal(many[i][k], np.asarray(one[i])), (t, i, many[i][k], one[i])
+    assert plans[0].intermediate_destination is not None and 0 < plans[0].trajectory.t_switch < plans[0].trajectory.total_time

@@ -61,14 +61,22 @@ fn times(axes: &[&Traj1d], n: usize, shuffle: &[u32]) -> Vec<f64> {
     ts
 }
 
-fn sample_2d(t: &Traj2d, ts: &[f64]) -> Vec<[[f64; 2]; 3]> {
+/// The rows `fill` writes for `ts` (2D samplers), one `[pos, vel, acc]` per time.
+fn rows_2d(
+    ts: &[f64],
+    fill: impl FnOnce(&[f64], &mut [f64], &mut [f64], &mut [f64]),
+) -> Vec<[[f64; 2]; 3]> {
     let n = ts.len();
     let (mut p, mut v, mut a) = (vec![0.0; 2 * n], vec![0.0; 2 * n], vec![0.0; 2 * n]);
-    Sampler2d::new(t).sample_into(ts, &mut p, &mut v, &mut a);
+    fill(ts, &mut p, &mut v, &mut a);
     let row = |s: &[f64], i: usize| [s[2 * i], s[2 * i + 1]];
     (0..n)
         .map(|i| [row(&p, i), row(&v, i), row(&a, i)])
         .collect()
+}
+
+fn sample_2d(t: &Traj2d, ts: &[f64]) -> Vec<[[f64; 2]; 3]> {
+    rows_2d(ts, |ts, p, v, a| Sampler2d::new(t).sample_into(ts, p, v, a))
 }
 
 fn sample_1d(s: &Sampler1d, ts: &[f64]) -> Vec<[f64; 3]> {
@@ -160,13 +168,9 @@ fn odd_times_and_lengths() {
 }
 
 fn sample_composed(t: &Composed2d, ts: &[f64]) -> Vec<[[f64; 2]; 3]> {
-    let n = ts.len();
-    let (mut p, mut v, mut a) = (vec![0.0; 2 * n], vec![0.0; 2 * n], vec![0.0; 2 * n]);
-    SamplerComposed2d::new(t).sample_into(ts, &mut p, &mut v, &mut a);
-    let row = |s: &[f64], i: usize| [s[2 * i], s[2 * i + 1]];
-    (0..n)
-        .map(|i| [row(&p, i), row(&v, i), row(&a, i)])
-        .collect()
+    rows_2d(ts, |ts, p, v, a| {
+        SamplerComposed2d::new(t).sample_into(ts, p, v, a)
+    })
 }
 
 proptest! {
