@@ -11,9 +11,10 @@
 //!   from `Workload::Wide`. `gen2d dumpbatch [N] [wide]` prints the same from the batched
 //!   path.
 //! * `gen2d dump1d [N] [wide]`: the same for 1D trajectories (the x axes, full limits).
-//! * `gen2d time [N] [wide]`: a quick wall-clock comparison while iterating, single calls
-//!   against the batched path, alternated, medians of 9 (the figures to quote come from
-//!   `sslplan bench traj`, on the thread's CPU time).
+//! * `gen2d time [N] [wide]`: a quick comparison while iterating, single calls against the
+//!   batched path, alternated, medians of 9, on the thread's CPU time where Linux gives it
+//!   (`/proc/thread-self/schedstat`), else wall-clock (the figures to quote come from
+//!   `sslplan bench traj`).
 
 use sslplan_traj_testkit::{requests, Request, Workload};
 use sslplan_trajectory::{Composed2d, Request2d, Traj1d, Traj2d, TrajError};
@@ -68,6 +69,15 @@ fn dump(trajs: &[Traj2d]) {
     }
 }
 
+/// Nanoseconds this thread has run on a core (Linux), else wall-clock nanoseconds since
+/// `epoch`: a busy machine's waiting for a core does not count.
+fn now_ns(epoch: std::time::Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .unwrap_or_else(|| epoch.elapsed().as_secs_f64() * 1e9)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let mode = args.get(1).map_or("run", String::as_str);
@@ -110,24 +120,25 @@ fn main() {
         }
         "time" => {
             let (mut single, mut batch_ns) = (Vec::new(), Vec::new());
+            let epoch = std::time::Instant::now();
             for _ in 0..9 {
-                let t0 = std::time::Instant::now();
+                let t0 = now_ns(epoch);
                 for r in &batch {
                     black_box(Traj2d::new(black_box(r.s0), r.v0, r.s1, r.limits)).ok();
                 }
-                single.push(t0.elapsed().as_secs_f64() * 1e9 / n as f64);
-                let t0 = std::time::Instant::now();
+                single.push((now_ns(epoch) - t0) / n as f64);
+                let t0 = now_ns(epoch);
                 for (c, o) in batch.chunks(64).zip(batched.chunks_mut(64)) {
                     run_2d_batched(c, o);
                 }
-                batch_ns.push(t0.elapsed().as_secs_f64() * 1e9 / n as f64);
+                batch_ns.push((now_ns(epoch) - t0) / n as f64);
             }
             let median = |mut v: Vec<f64>| {
                 v.sort_by(f64::total_cmp);
                 v[v.len() / 2]
             };
             println!(
-                "single {:.1} ns, batched {:.1} ns per trajectory (wall, median of 9)",
+                "single {:.1} ns, batched {:.1} ns per trajectory (median of 9)",
                 median(single),
                 median(batch_ns)
             );
