@@ -97,6 +97,22 @@ impl Limits {
     }
 }
 
+/// The correctly rounded square root (IEEE 754, so the same bits either way): the
+/// compiler's intrinsic with `std`, which it can schedule and vectorize (the batched 2D
+/// path computes two lanes in one instruction), else `libm` (opaque inline assembly on
+/// x86_64).
+#[inline(always)]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sqrt(x)
+    }
+}
+
 /// A finite position or velocity within [`MAX_MAGNITUDE`].
 pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), TrajError> {
     if !value.is_finite() {

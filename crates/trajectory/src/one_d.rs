@@ -251,7 +251,7 @@ impl Axis {
         if vp2 <= vm * vm {
             // Triangle with peak speed vp: T = (2 vp - u) / am. (d / vp as vp d / vp^2: the
             // division does not wait for the square root.)
-            let vp = libm::sqrt(vp2);
+            let vp = crate::sqrt(vp2);
             let d_vp2 = d / vp2;
             let t = (2.0 * vp - u) * inv_am;
             let dt = if vp > 0.0 {
@@ -302,7 +302,7 @@ fn rest_to_rest(e: f64, de: f64, inv_k: f64, vm: f64, inv_vm: f64, inv_am: f64) 
     // Peak speed sqrt(am e) <= vm, i.e. e / am <= (vm / am)^2.
     if g <= t_vm * t_vm {
         // Triangle: T = 2 sqrt(e / am); 1 / sqrt(g) as sqrt(g) / g, in parallel.
-        let r = libm::sqrt(g);
+        let r = crate::sqrt(g);
         let inv_g = 1.0 / g;
         (2.0 * r, (de - e * inv_k) * inv_am * r * inv_g)
     } else {
@@ -392,7 +392,7 @@ impl Builder<'_> {
             }
         }
         // Accelerate to the peak speed vp (eq. of the triangle: amax d = vp^2 - v^2 / 2).
-        let vp = libm::sqrt(amax * d + 0.5 * v * v);
+        let vp = crate::sqrt(amax * d + 0.5 * v * v);
         if vp <= vmax {
             self.push((vp - v) * ia, amax * dir);
             self.push(vp * ia, -amax * dir);

@@ -70,7 +70,7 @@ impl TimeWarp {
         if sigma <= s1 {
             // sigma = t - fall t^2 / 2, the smaller root.
             let d = (1.0 - 2.0 * self.fall * sigma).max(0.0);
-            (1.0 - libm::sqrt(d)) / self.fall
+            (1.0 - crate::sqrt(d)) / self.fall
         } else if self.rate > 0.0 {
             t1 + (sigma - s1) / self.rate
         } else {

@@ -221,7 +221,7 @@ pub(crate) fn clamp_overspeed_2d(v0: DVec2, vmax: f64) -> DVec2 {
     let speed2 = v0.length_squared();
     let hi = vmax + OVERSPEED_CLAMP;
     if speed2 > vmax * vmax && speed2 < hi * hi {
-        let speed = libm::sqrt(speed2);
+        let speed = crate::sqrt(speed2);
         if speed > vmax && speed < hi {
             return v0 * (vmax / speed);
         }

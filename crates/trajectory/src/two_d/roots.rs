@@ -48,7 +48,7 @@ impl Synchronization {
                 // |tx - ty| <= f_hi - f_lo everywhere in here: take the better end.
                 return Some(if l.f().abs() <= r.f().abs() { l } else { r });
             }
-            let m = self.eval(libm::sqrt(l.tan * r.tan));
+            let m = self.eval(crate::sqrt(l.tan * r.tan));
             evals += 1;
             if n + 2 > DEPTH {
                 return Some(m);
@@ -93,7 +93,7 @@ impl Synchronization {
             if best.is_some_and(|b| floor >= b.total()) {
                 continue;
             }
-            let mid = libm::sqrt(l.tan * r.tan);
+            let mid = crate::sqrt(l.tan * r.tan);
             let x_falls = inside(x_dip, mid);
             let y_rises = inside(y_dip, mid);
             if x_falls == y_rises && known.is_some_and(|k| k.tan >= l.tan && k.tan <= r.tan) {
@@ -162,13 +162,13 @@ fn dip(a: &Axis, vmax: f64, amax: f64) -> Option<(f64, f64)> {
 /// `tan alpha` for `cos alpha = k` in (0, 1].
 #[inline]
 fn tan_of_cos(k: f64) -> f64 {
-    (libm::sqrt((1.0 - k * k).max(0.0)) / k).clamp(TAN_MIN, TAN_MAX)
+    (crate::sqrt((1.0 - k * k).max(0.0)) / k).clamp(TAN_MIN, TAN_MAX)
 }
 
 /// `tan alpha` for `sin alpha = k` in (0, 1].
 #[inline]
 fn tan_of_sin(k: f64) -> f64 {
-    (k / libm::sqrt((1.0 - k * k).max(0.0))).clamp(TAN_MIN, TAN_MAX)
+    (k / crate::sqrt((1.0 - k * k).max(0.0))).clamp(TAN_MIN, TAN_MAX)
 }
 
 /// Where a root's share `k` of one axis lies relative to that axis's dip (module docs).

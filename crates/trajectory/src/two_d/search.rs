@@ -73,12 +73,12 @@ pub(super) fn shares_raw(tan: f64) -> (f64, f64) {
 pub(super) fn shares_and_inverses(tan: f64) -> (f64, f64, f64, f64) {
     const MAX_INV: f64 = 1.0 / MIN_SHARE;
     if tan <= 1.0 {
-        let r = libm::sqrt(1.0 + tan * tan);
+        let r = crate::sqrt(1.0 + tan * tan);
         let c = 1.0 / r;
         (c, tan * c, r, (r / tan).min(MAX_INV))
     } else {
         let cot = 1.0 / tan;
-        let r = libm::sqrt(1.0 + cot * cot);
+        let r = crate::sqrt(1.0 + cot * cot);
         let s = 1.0 / r;
         (cot * s, s, (r * tan).min(MAX_INV), r)
     }
@@ -121,7 +121,7 @@ impl Synchronization {
     pub(crate) fn eval(&self, tan: f64) -> Eval {
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
         let t2 = 1.0 + tan * tan;
-        let r = libm::sqrt(t2);
+        let r = crate::sqrt(t2);
         let w = 1.0 / t2;
         let inv_tan = 1.0 / tan;
         let c = r * w;
@@ -186,7 +186,7 @@ impl Synchronization {
         let mut tan = if guess > lo && guess < hi {
             guess
         } else {
-            libm::sqrt(lo * hi)
+            crate::sqrt(lo * hi)
         };
         let mut best: Option<Eval> = None;
         let mut f_old = f64::INFINITY;
@@ -221,7 +221,7 @@ impl Synchronization {
             let next = if newton_ok {
                 newton
             } else {
-                libm::sqrt(lo * hi)
+                crate::sqrt(lo * hi)
             };
             f_old = f.abs();
             tan = next;
@@ -254,7 +254,7 @@ impl FastSearch {
         let tan = if guess > lo && guess < hi {
             guess
         } else {
-            libm::sqrt(lo * hi)
+            crate::sqrt(lo * hi)
         };
         FastSearch {
             tan,
@@ -300,7 +300,7 @@ impl FastSearch {
         self.tan = if newton_ok {
             newton
         } else {
-            libm::sqrt(lo * hi)
+            crate::sqrt(lo * hi)
         };
         self.evals += 1;
         (self.evals >= MAX_ITER).then_some(self.best_tan)
@@ -352,7 +352,7 @@ pub(crate) fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
         let mut t = ay / ax;
         for _ in 0..GUESS_ITERATIONS {
             let t2 = 1.0 + t * t;
-            let r = libm::sqrt(t2);
+            let r = crate::sqrt(t2);
             // 1 / r as r / (1 + t^2): the division does not wait for the square root.
             let inv_r = r * (1.0 / t2);
             let w = bx * t * t - by;
