@@ -171,36 +171,20 @@ fn tan_of_sin(k: f64) -> f64 {
     (k / crate::sqrt((1.0 - k * k).max(0.0))).clamp(TAN_MIN, TAN_MAX)
 }
 
-/// Where a root's share `k` of one axis lies relative to that axis's dip (module docs).
-enum DipSide {
-    /// No dip: the axis time is monotone in its share.
-    None,
-    /// Share below the dip (`k < k_c`).
-    Below,
-    /// Share above the dip (`k > k_m`); the axis takes at least `2 d / u` at every share
-    /// from the dip down, so with `2 d / u > T` no root there beats the one at time `T`.
-    Above { clear: bool },
-    /// Inside the dip.
-    Inside,
-}
-
-/// Division-free classification for the share `k` of axis `a` at a root of time `t`.
-#[inline]
-fn dip_side(a: &Axis, k: f64, t: f64, vmax: f64, amax: f64) -> DipSide {
+/// Where a root's share `k` of one axis lies relative to that axis's dip (module docs),
+/// without divisions or branches: `(none, below, above_clear)`, no dip at all; share below
+/// the dip (`k < k_c`); share above it (`k > k_m`) with `2 d / u > t`, so that no root
+/// from the dip down beats the one at time `t` (the axis takes at least `2 d / u` there).
+/// All false: inside the dip, or above it without that bound.
+#[inline(always)]
+fn dip_side(a: &Axis, k: f64, t: f64, vmax: f64, amax: f64) -> (bool, bool, bool) {
     let u2 = a.u * a.u;
     let ad = amax * a.d;
     // Dip exists: u > 0, d amax > u vmax and k_c = u^2 / (2 amax d) < 1.
-    if !(a.u > 0.0 && ad > a.u * vmax && u2 < 2.0 * ad) {
-        DipSide::None
-    } else if k * 2.0 * ad < u2 {
-        DipSide::Below
-    } else if k * (a.u * vmax + ad) > u2 {
-        DipSide::Above {
-            clear: 2.0 * a.d > t * a.u,
-        }
-    } else {
-        DipSide::Inside
-    }
+    let dip = (a.u > 0.0) & (ad > a.u * vmax) & (u2 < 2.0 * ad);
+    let below = dip & (k * 2.0 * ad < u2);
+    let above = dip & !below & (k * (a.u * vmax + ad) > u2);
+    (!dip, below, above & (2.0 * a.d > t * a.u))
 }
 
 /// True when the root with shares `(c, s)` and total time `t` (an upper bound) is provably
@@ -211,16 +195,16 @@ fn dip_side(a: &Axis, k: f64, t: f64, vmax: f64, amax: f64) -> DipSide {
 ///   the others are slower; a root before it (share above) is the only one when the dip
 ///   side is cleared by the `2 d / u` bound;
 /// * with both dips, a root between them (both shares above) when both bounds clear.
+///
+/// As boolean logic (no jump table to mispredict): one axis without a dip and the other
+/// without a dip, below it, or above it and cleared; or both above and cleared.
 #[inline]
 pub(super) fn only_root(x: &Axis, y: &Axis, c: f64, s: f64, t: f64, vmax: f64, amax: f64) -> bool {
-    use DipSide::*;
-    match (dip_side(x, c, t, vmax, amax), dip_side(y, s, t, vmax, amax)) {
-        (None, None) => true,
-        (Below, None) | (None, Below) => true,
-        (Above { clear }, None) | (None, Above { clear }) => clear,
-        (Above { clear: cx }, Above { clear: cy }) => cx && cy,
-        _ => false,
-    }
+    let (x_none, x_below, x_clear) = dip_side(x, c, t, vmax, amax);
+    let (y_none, y_below, y_clear) = dip_side(y, s, t, vmax, amax);
+    let x_alone = x_none | x_below | x_clear;
+    let y_alone = y_none | y_below | y_clear;
+    (y_none & x_alone) | (x_none & y_alone) | (x_clear & y_clear)
 }
 
 /// Finds `tan alpha` for the split angle where both axes take the same time, the fastest
