@@ -1,22 +1,33 @@
-//! Batched 2D generation: the split searches of [`LANES`] trajectories in lockstep.
+//! Batched 2D generation: [`LANES`] split searches side by side, in vector registers.
 //!
 //! [`Traj2d::new_batch`] runs the fast search of [`Traj2d::new`] (first guess, then the
 //! safeguarded Newton iteration on `ln tan alpha`; see the `two_d` module docs) for
-//! [`LANES`] requests side by side: each round evaluates the axis times of every lane that
-//! has not stopped yet, then takes one step of each lane's search. The lanes' evaluations
-//! are independent, so the processor overlaps their long chains of divisions and square
-//! roots, which one search alone has to wait for. Each lane performs the single call's
-//! operations in the same order (the same `Synchronization::eval` and `FastSearch::step`), so every
-//! trajectory is bit for bit the single call's; building the axes, the verification and
-//! the rare verified search are the single call's code. Requests with a bad input or an
-//! axis at rest on its target take the single call.
+//! [`LANES`] requests at once. One search alone waits on its chain of square roots and
+//! divisions; the lanes' chains are independent. The lanes live in a structure of arrays
+//! (`SearchLanes`), and each round evaluates the axis times and takes the search step of
+//! every lane with the branch-free twins of the single call's code
+//! (`Synchronization::eval_selected`, `FastSearch::step_selected`: every case computed,
+//! one selected by bit masks, the same operations on the selected case, so the same bits),
+//! which the compiler turns into vector instructions, two lanes each (SSE2), with no branch
+//! to mispredict. A lane whose search stops takes the next request at once, so no lane
+//! idles while another one needs many steps. The first guesses come before, branch-free
+//! too, and each request's axes are built in place after, with the single call's code
+//! (build, verification, the rare verified search). Every trajectory is bit for bit what
+//! [`Traj2d::new`] gives. Requests with a bad input or an axis at rest on its target take
+//! the single call.
 
 use crate::one_d::{Axis, InvLimits};
-use crate::two_d::{check_inputs, clamp_overspeed_2d, first_guess, FastSearch, Synchronization};
+use crate::two_d::{
+    check_inputs, clamp_overspeed_2d, first_guess_selected, FastSearch, SearchLanes,
+    Synchronization,
+};
 use crate::{DVec2, Limits, Traj2d, TrajError};
 
-/// Requests searched together by [`Traj2d::new_batch`].
-pub const LANES: usize = 4;
+/// Searches run side by side by [`Traj2d::new_batch`].
+pub const LANES: usize = crate::two_d::LANES;
+
+/// Requests handled together (their first guesses, searches and results on the stack).
+const CHUNK: usize = 64;
 
 /// One 2D request of [`Traj2d::new_batch`]: from `s0` (m) with velocity `v0` (m/s) to rest at
 /// `s1` (m) under `limits`, as the arguments of [`Traj2d::new`].
@@ -34,9 +45,9 @@ pub struct Request2d {
 
 impl Traj2d {
     /// Generates one trajectory per request into `out`, each exactly what
-    /// [`Traj2d::new`] gives for it (the same bits), [`LANES`] searches at a time; see the
-    /// module docs. Handles `min(requests.len(), out.len())` requests and returns that
-    /// number. Allocates nothing.
+    /// [`Traj2d::new`] gives for it (the same bits), with [`LANES`] searches side by side;
+    /// see the module docs. Handles `min(requests.len(), out.len())` requests and returns
+    /// that number. Allocates nothing.
     ///
     /// ```
     /// use sslplan_trajectory::{DVec2, Limits, Request2d, Traj2d};
@@ -58,81 +69,106 @@ impl Traj2d {
     /// ```
     pub fn new_batch(requests: &[Request2d], out: &mut [Result<Traj2d, TrajError>]) -> usize {
         let n = requests.len().min(out.len());
-        for (reqs, outs) in requests[..n].chunks(LANES).zip(out[..n].chunks_mut(LANES)) {
+        for (reqs, outs) in requests[..n].chunks(CHUNK).zip(out[..n].chunks_mut(CHUNK)) {
             generate_chunk(reqs, outs);
         }
         n
     }
 }
 
-/// One chunk of at most [`LANES`] requests.
+/// At most [`CHUNK`] requests: first guesses, searches, then the axes built in place.
 #[inline(always)]
 fn generate_chunk(reqs: &[Request2d], out: &mut [Result<Traj2d, TrajError>]) {
-    let mut lanes: [Option<Lane>; LANES] = [None; LANES];
-    for (lane, r) in lanes.iter_mut().zip(reqs) {
-        *lane = Lane::new(r);
+    let idle = Synchronization {
+        x: Axis { d: 1.0, u: 0.0 },
+        y: Axis { d: 1.0, u: 0.0 },
+        l: InvLimits::new(1.0, 1.0),
+    };
+    // The problems and first guesses (branch-free, independent chains); `None` for the
+    // requests that take the single call.
+    let mut problems = [None; CHUNK];
+    let mut tans = [0.0; CHUNK];
+    for ((r, p), t) in reqs.iter().zip(problems.iter_mut()).zip(tans.iter_mut()) {
+        *p = problem(r);
+        let s = p.as_ref().unwrap_or(&idle);
+        *t = first_guess_selected(&s.x, &s.y, &s.l);
     }
-    // The searches in lockstep, each until it stops (at most MAX_ITER evaluations).
-    let mut running = lanes.iter().filter(|l| l.is_some()).count();
-    while running > 0 {
-        for lane in lanes.iter_mut().flatten() {
-            if lane.tan.is_none() {
-                let e = lane.sync.eval(lane.search.tan);
-                if let Some(tan) = lane.search.step(&e) {
-                    lane.tan = Some(tan);
-                    running -= 1;
+    // The searches, LANES side by side; a lane whose search stops takes the next request.
+    let mut lanes = SearchLanes::new();
+    let mut lane_request = [usize::MAX; LANES];
+    let mut next = 0;
+    let mut busy = 0;
+    for (i, req) in lane_request.iter_mut().enumerate() {
+        if take(&mut lanes, i, req, &problems, &tans, &mut next) {
+            busy += 1;
+        }
+    }
+    let (mut stops, mut results) = ([false; LANES], [0.0; LANES]);
+    while busy > 0 {
+        lanes.round(&mut stops, &mut results);
+        for (i, req) in lane_request.iter_mut().enumerate() {
+            if stops[i] && *req != usize::MAX {
+                tans[*req] = results[i];
+                if !take(&mut lanes, i, req, &problems, &tans, &mut next) {
+                    busy -= 1;
                 }
             }
         }
     }
-    for ((lane, r), o) in lanes.iter().zip(reqs).zip(out.iter_mut()) {
-        match (lane, lane.and_then(|l| l.tan)) {
-            (Some(lane), Some(tan)) => {
-                // Built in place, as in Traj2d::new.
-                *o = Ok(Traj2d::EMPTY);
-                if let Ok(t) = o {
-                    let (vmax, amax) = (r.limits.vmax, r.limits.amax);
-                    t.build_verified(tan, r.s0, lane.v0, r.s1, vmax, amax);
-                    if let Err(e) = t.check() {
-                        *o = Err(e);
-                    }
+    for (((r, o), p), &tan) in reqs.iter().zip(out.iter_mut()).zip(&problems).zip(&tans) {
+        if p.is_some() {
+            // Built in place, as in Traj2d::new.
+            *o = Ok(Traj2d::EMPTY);
+            if let Ok(t) = o {
+                let v0 = clamp_overspeed_2d(r.v0, r.limits.vmax);
+                let (vmax, amax) = (r.limits.vmax, r.limits.amax);
+                t.build_verified(tan, r.s0, v0, r.s1, vmax, amax);
+                if let Err(e) = t.check() {
+                    *o = Err(e);
                 }
             }
-            _ => *o = Traj2d::new(r.s0, r.v0, r.s1, r.limits),
+        } else {
+            *o = Traj2d::new(r.s0, r.v0, r.s1, r.limits);
         }
     }
 }
 
-/// One request's search in a chunk.
-#[derive(Clone, Copy)]
-struct Lane {
-    /// The start velocity after the overspeed clamp (m/s).
-    v0: DVec2,
-    sync: Synchronization,
-    search: FastSearch,
-    /// The search's result, once it has stopped.
-    tan: Option<f64>,
+/// The synchronization problem of a request with valid inputs and no axis at rest on its
+/// target, else `None` (the single call's cases).
+#[inline(always)]
+fn problem(r: &Request2d) -> Option<Synchronization> {
+    check_inputs(r.s0, r.v0, r.s1, r.limits).ok()?;
+    let v0 = clamp_overspeed_2d(r.v0, r.limits.vmax);
+    let x = Axis::new(r.s0.x, v0.x, r.s1.x);
+    let y = Axis::new(r.s0.y, v0.y, r.s1.y);
+    if x.at_rest_on_target() || y.at_rest_on_target() {
+        return None;
+    }
+    let l = InvLimits::new(r.limits.vmax, r.limits.amax);
+    Some(Synchronization { x, y, l })
 }
 
-impl Lane {
-    /// The lane of a request with valid inputs and no axis at rest on its target; `None`
-    /// for the others, which take the single call.
-    #[inline(always)]
-    fn new(r: &Request2d) -> Option<Lane> {
-        check_inputs(r.s0, r.v0, r.s1, r.limits).ok()?;
-        let v0 = clamp_overspeed_2d(r.v0, r.limits.vmax);
-        let x = Axis::new(r.s0.x, v0.x, r.s1.x);
-        let y = Axis::new(r.s0.y, v0.y, r.s1.y);
-        if x.at_rest_on_target() || y.at_rest_on_target() {
-            return None;
+/// Puts the next request that needs a search into lane `i` (its index into `request`),
+/// starting from its first guess in `tans`; false (`request` set to `usize::MAX`, the lane
+/// left on its last problem) when there is none.
+#[inline(always)]
+fn take(
+    lanes: &mut SearchLanes,
+    i: usize,
+    request: &mut usize,
+    problems: &[Option<Synchronization>; CHUNK],
+    tans: &[f64; CHUNK],
+    next: &mut usize,
+) -> bool {
+    while *next < CHUNK {
+        let j = *next;
+        *next += 1;
+        if let Some(p) = &problems[j] {
+            lanes.set(i, p, FastSearch::new(tans[j]));
+            *request = j;
+            return true;
         }
-        let l = InvLimits::new(r.limits.vmax, r.limits.amax);
-        let guess = first_guess(&x, &y, &l);
-        Some(Lane {
-            v0,
-            sync: Synchronization { x, y, l },
-            search: FastSearch::new(guess),
-            tan: None,
-        })
     }
+    *request = usize::MAX;
+    false
 }

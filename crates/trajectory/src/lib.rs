@@ -113,6 +113,15 @@ pub(crate) fn sqrt(x: f64) -> f64 {
     }
 }
 
+/// `if c { a } else { b }` as bit masks, without a branch: the x86_64 backend turns a
+/// select of floats on a combined condition into a branch, which the batched search avoids
+/// (its lanes' conditions are random).
+#[inline(always)]
+pub(crate) fn select(c: bool, a: f64, b: f64) -> f64 {
+    let m = (c as u64).wrapping_neg();
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
 /// A finite position or velocity within [`MAX_MAGNITUDE`].
 pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), TrajError> {
     if !value.is_finite() {

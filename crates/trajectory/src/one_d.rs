@@ -267,6 +267,68 @@ impl Axis {
             (t, dt)
         }
     }
+
+    /// [`Axis::time_and_slope`] without branches, the same bits: every case is computed
+    /// and one selected, with the one square root and the one division shared by the cases
+    /// that need them. For the batched search, whose lanes run side by side (several
+    /// requests' chains overlap, and no mispredicted branch flushes them); a single search
+    /// waits on its chain of square roots and divisions, and a predicted branch lets the
+    /// root start before the case is known, so it takes the branches.
+    #[inline(always)]
+    pub(crate) fn time_and_slope_selected(&self, k: f64, inv_k: f64, l: &InvLimits) -> (f64, f64) {
+        use crate::select;
+        let vm = k * l.vmax;
+        let inv_vm = inv_k * l.inv_vmax;
+        let inv_am = inv_k * l.inv_amax;
+        let (d, u) = (self.d, self.u);
+        let w = u.abs();
+        let d_stop = 0.5 * w * w * inv_am;
+        // Moving away (u < 0) or too fast to stop in time: brake to rest (|u| / am), then
+        // rest to rest over e = d + u^2 / (2 am), resp. u^2 / (2 am) - d (coming back).
+        let away = u < 0.0;
+        let braking = away | (d_stop > d);
+        let e = select(away, d + d_stop, d_stop - d);
+        let de = -d_stop * inv_k;
+        let g = e * inv_am;
+        let t_vm = vm * inv_am;
+        // Else the triangle's peak speed vp: am d = vp^2 - u^2 / 2.
+        let vp2 = k * l.amax * d + 0.5 * u * u;
+        // The one square root and division: sqrt(g) and 1 / g (1 / sqrt(g) as sqrt(g) / g)
+        // after braking, else vp and d / vp^2 (d / vp as vp d / vp^2).
+        let root = crate::sqrt(select(braking, g, vp2));
+        let quot = select(braking, 1.0, d) / select(braking, g, vp2);
+        // Rest to rest: triangle T = 2 sqrt(e / am) while the peak speed sqrt(am e) <= vm
+        // (e / am <= (vm / am)^2), else trapezoid T = e / vm + vm / am; nothing for e <= 0.
+        let rest_triangle = g <= t_vm * t_vm;
+        let rest_t = select(rest_triangle, 2.0 * root, e * inv_vm + t_vm);
+        let rest_dt = select(
+            rest_triangle,
+            (de - e * inv_k) * inv_am * root * quot,
+            (de - e * inv_k) * inv_vm,
+        );
+        let moves = e > 0.0;
+        let (rest_t, rest_dt) = (select(moves, rest_t, 0.0), select(moves, rest_dt, 0.0));
+        let braked_t = w * inv_am + rest_t;
+        let braked_dt = -w * inv_am * inv_k + rest_dt;
+        // Brake down to vm, cruise, brake to rest: T = u/am + (d - u^2/(2 am)) / vm.
+        let cruise = d - d_stop;
+        let above_t = u * inv_am + cruise * inv_vm;
+        let above_dt = (-u * inv_am + (d_stop - cruise) * inv_vm) * inv_k;
+        // Triangle with peak speed vp: T = (2 vp - u) / am.
+        let tri_t = (2.0 * root - u) * inv_am;
+        let tri_dt = select(root > 0.0, (root * quot - tri_t) * inv_k, 0.0);
+        // Trapezoid: T = d/vm + ((vm - u)^2 + vm^2) / (2 am vm).
+        let trap_t = d * inv_vm + ((vm - u) * (vm - u) + vm * vm) * 0.5 * inv_am * inv_vm;
+        let trap_dt = (-d * inv_vm + u * inv_am - u * u * inv_am * inv_vm) * inv_k;
+        let triangle = vp2 <= vm * vm;
+        let (t, dt) = (
+            select(triangle, tri_t, trap_t),
+            select(triangle, tri_dt, trap_dt),
+        );
+        let above = u > vm;
+        let (t, dt) = (select(above, above_t, t), select(above, above_dt, dt));
+        (select(braking, braked_t, t), select(braking, braked_dt, dt))
+    }
 }
 
 /// Limits with their reciprocals, computed once per 2D trajectory.
@@ -429,6 +491,25 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        /// The branch-free twin [`Axis::time_and_slope_selected`] gives the same bits as
+        /// [`Axis::time_and_slope`] in every case, including the boundaries (at rest,
+        /// on the target, a share near zero, limits far apart).
+        #[test]
+        fn selected_time_and_slope_is_bit_identical(
+            d in prop_oneof![Just(0.0), 0.0..6.0f64, 1e-12..1e-6f64, 1e3..1e6f64],
+            u in prop_oneof![Just(0.0), -4.0..4.0f64, -1e6..1e6f64],
+            k in prop_oneof![Just(1e-12), Just(1.0), 1e-12..1e-6f64, 0.05..1.0f64],
+            vmax in prop_oneof![0.5..4.0f64, 1e-9..1e-3f64, 1e3..1e9f64],
+            amax in prop_oneof![0.5..5.0f64, 1e-9..1e-3f64, 1e3..1e9f64],
+        ) {
+            let axis = Axis { d, u };
+            let l = InvLimits::new(vmax, amax);
+            let (t, dt) = axis.time_and_slope(k, 1.0 / k, &l);
+            let (ts, dts) = axis.time_and_slope_selected(k, 1.0 / k, &l);
+            prop_assert_eq!(t.to_bits(), ts.to_bits(), "T {} selected {}", t, ts);
+            prop_assert_eq!(dt.to_bits(), dts.to_bits(), "dT/dk {} selected {}", dt, dts);
+        }
 
         /// The closed-form slope `dT/dk` of [`Axis::time_and_slope`] against a central
         /// difference of `T(k)`, and `T(k)` against the trajectory the builder generates

@@ -23,7 +23,9 @@
 mod roots;
 mod search;
 
-pub(crate) use search::{first_guess, shares, Eval, FastSearch, Synchronization};
+pub(crate) use search::{
+    first_guess_selected, shares, Eval, FastSearch, SearchLanes, Synchronization, LANES,
+};
 
 use crate::one_d::{Axis, Traj1d};
 use crate::{check_finite, Limits, TrajError, MAX_MAGNITUDE, OVERSPEED_CLAMP};

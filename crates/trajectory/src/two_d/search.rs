@@ -119,6 +119,24 @@ pub(crate) struct Synchronization {
 impl Synchronization {
     #[inline(always)]
     pub(crate) fn eval(&self, tan: f64) -> Eval {
+        self.eval_with::<false>(tan)
+    }
+
+    /// [`Synchronization::eval`] without branches (the same bits), for the batched search.
+    #[inline(always)]
+    pub(crate) fn eval_selected(&self, tan: f64) -> Eval {
+        self.eval_with::<true>(tan)
+    }
+
+    /// Both axis times and the Newton step at `tan`; the axis times branch-free with
+    /// `SELECTED`.
+    #[inline(always)]
+    fn eval_with<const SELECTED: bool>(&self, tan: f64) -> Eval {
+        let time_and_slope = if SELECTED {
+            Axis::time_and_slope_selected
+        } else {
+            Axis::time_and_slope
+        };
         // r = sqrt(1 + tan^2) = 1 / cos; the divisions do not wait for the square root.
         let t2 = 1.0 + tan * tan;
         let r = crate::sqrt(t2);
@@ -127,8 +145,8 @@ impl Synchronization {
         let c = r * w;
         let s = tan * c;
         let (inv_c, inv_s) = (r.min(MAX_INV_SHARE), (r * inv_tan).min(MAX_INV_SHARE));
-        let (tx, dtx) = self.x.time_and_slope(c.max(MIN_SHARE), inv_c, &self.l);
-        let (ty, dty) = self.y.time_and_slope(s.max(MIN_SHARE), inv_s, &self.l);
+        let (tx, dtx) = time_and_slope(&self.x, c.max(MIN_SHARE), inv_c, &self.l);
+        let (ty, dty) = time_and_slope(&self.y, s.max(MIN_SHARE), inv_s, &self.l);
         // dc/dz = -s^2 c and ds/dz = s c^2 for z = ln tan alpha.
         let dcz = if c > MIN_SHARE { -s * s * c } else { 0.0 };
         let dsz = if s > MIN_SHARE { s * c * c } else { 0.0 };
@@ -243,7 +261,9 @@ pub(crate) struct FastSearch {
     best_f: f64,
     best_tan: f64,
     f_old: f64,
-    evals: usize,
+    /// Evaluations so far (a whole number; a float so that the batched lanes keep it in
+    /// the same vector registers as the rest).
+    evals: f64,
 }
 
 impl FastSearch {
@@ -263,7 +283,7 @@ impl FastSearch {
             best_f: f64::INFINITY,
             best_tan: tan,
             f_old: f64::INFINITY,
-            evals: 0,
+            evals: 0.0,
         }
     }
 
@@ -275,7 +295,7 @@ impl FastSearch {
         let tan = self.tan;
         let f = e.f();
         let f_abs = f.abs();
-        if self.evals == 0 || f_abs < self.best_f {
+        if self.evals == 0.0 || f_abs < self.best_f {
             self.best_f = f_abs;
             self.best_tan = tan;
         }
@@ -302,8 +322,164 @@ impl FastSearch {
         } else {
             crate::sqrt(lo * hi)
         };
-        self.evals += 1;
-        (self.evals >= MAX_ITER).then_some(self.best_tan)
+        self.evals += 1.0;
+        (self.evals >= MAX_ITER as f64).then_some(self.best_tan)
+    }
+
+    /// [`FastSearch::step`] without branches, the same iterates and result: returns
+    /// whether the search stops and its result then (else the state holds the next `tan`).
+    /// For the batched search's lanes, which run side by side.
+    #[inline(always)]
+    pub(crate) fn step_selected(&mut self, e: &Eval) -> (bool, f64) {
+        use crate::select;
+        let tan = self.tan;
+        let f = e.f();
+        let f_abs = f.abs();
+        let better = (self.evals == 0.0) | (f_abs < self.best_f);
+        self.best_f = select(better, f_abs, self.best_f);
+        self.best_tan = select(better, tan, self.best_tan);
+        let synced = f_abs <= SYNC_TOL;
+        let below = f < 0.0;
+        self.lo = select(below, tan, self.lo);
+        self.hi = select(below, self.hi, tan);
+        let (lo, hi) = (self.lo, self.hi);
+        let narrow = hi - lo <= TAN_REL * hi;
+        let newton = tan * exp_step_selected(e.nz, e.nd);
+        let newton_ok = (newton > lo) & (newton < hi) & (f_abs <= 0.5 * self.f_old);
+        let accept = newton_ok & (f_abs <= SYNC_ACCEPT);
+        self.f_old = f_abs;
+        let bisect = crate::sqrt(lo * hi);
+        self.tan = select(newton_ok, newton, bisect);
+        self.evals += 1.0;
+        let result = select(synced, tan, select(narrow | !accept, self.best_tan, newton));
+        (
+            synced | narrow | accept | (self.evals >= MAX_ITER as f64),
+            result,
+        )
+    }
+}
+
+/// The fast searches of [`LANES`] requests side by side for
+/// [`Traj2d::new_batch`](crate::Traj2d::new_batch), as a structure of arrays (one array per
+/// quantity, one entry per lane): each round is the same branch-free code for every lane
+/// ([`Synchronization::eval_selected`], [`FastSearch::step_selected`]), which the compiler
+/// runs in vector registers, two lanes per instruction.
+#[derive(Clone, Copy)]
+pub(crate) struct SearchLanes {
+    xd: [f64; LANES],
+    xu: [f64; LANES],
+    yd: [f64; LANES],
+    yu: [f64; LANES],
+    vmax: [f64; LANES],
+    amax: [f64; LANES],
+    inv_vmax: [f64; LANES],
+    inv_amax: [f64; LANES],
+    tan: [f64; LANES],
+    lo: [f64; LANES],
+    hi: [f64; LANES],
+    best_f: [f64; LANES],
+    best_tan: [f64; LANES],
+    f_old: [f64; LANES],
+    evals: [f64; LANES],
+}
+
+/// Lanes of [`SearchLanes`].
+pub(crate) const LANES: usize = 4;
+
+impl SearchLanes {
+    /// Every lane on the same harmless problem (both axes 1 m from rest, limits 1).
+    pub(crate) fn new() -> Self {
+        let sync = Synchronization {
+            x: Axis { d: 1.0, u: 0.0 },
+            y: Axis { d: 1.0, u: 0.0 },
+            l: InvLimits::new(1.0, 1.0),
+        };
+        let search = FastSearch::new(1.0);
+        let mut lanes = SearchLanes {
+            xd: [0.0; LANES],
+            xu: [0.0; LANES],
+            yd: [0.0; LANES],
+            yu: [0.0; LANES],
+            vmax: [0.0; LANES],
+            amax: [0.0; LANES],
+            inv_vmax: [0.0; LANES],
+            inv_amax: [0.0; LANES],
+            tan: [0.0; LANES],
+            lo: [0.0; LANES],
+            hi: [0.0; LANES],
+            best_f: [0.0; LANES],
+            best_tan: [0.0; LANES],
+            f_old: [0.0; LANES],
+            evals: [0.0; LANES],
+        };
+        for i in 0..LANES {
+            lanes.set(i, &sync, search);
+        }
+        lanes
+    }
+
+    /// Puts the problem `sync` with the search `search` into lane `i`.
+    #[inline(always)]
+    pub(crate) fn set(&mut self, i: usize, sync: &Synchronization, search: FastSearch) {
+        self.xd[i] = sync.x.d;
+        self.xu[i] = sync.x.u;
+        self.yd[i] = sync.y.d;
+        self.yu[i] = sync.y.u;
+        self.vmax[i] = sync.l.vmax;
+        self.amax[i] = sync.l.amax;
+        self.inv_vmax[i] = sync.l.inv_vmax;
+        self.inv_amax[i] = sync.l.inv_amax;
+        self.tan[i] = search.tan;
+        self.lo[i] = search.lo;
+        self.hi[i] = search.hi;
+        self.best_f[i] = search.best_f;
+        self.best_tan[i] = search.best_tan;
+        self.f_old[i] = search.f_old;
+        self.evals[i] = search.evals;
+    }
+
+    /// One evaluation and step of every lane: `stops[i]` says whether lane `i`'s search
+    /// stopped, with the result `tans[i]` (see [`FastSearch::step_selected`]).
+    #[inline(always)]
+    pub(crate) fn round(&mut self, stops: &mut [bool; LANES], tans: &mut [f64; LANES]) {
+        for i in 0..LANES {
+            let sync = Synchronization {
+                x: Axis {
+                    d: self.xd[i],
+                    u: self.xu[i],
+                },
+                y: Axis {
+                    d: self.yd[i],
+                    u: self.yu[i],
+                },
+                l: InvLimits {
+                    vmax: self.vmax[i],
+                    amax: self.amax[i],
+                    inv_vmax: self.inv_vmax[i],
+                    inv_amax: self.inv_amax[i],
+                },
+            };
+            let mut search = FastSearch {
+                tan: self.tan[i],
+                lo: self.lo[i],
+                hi: self.hi[i],
+                best_f: self.best_f[i],
+                best_tan: self.best_tan[i],
+                f_old: self.f_old[i],
+                evals: self.evals[i],
+            };
+            let e = sync.eval_selected(search.tan);
+            let (stop, tan) = search.step_selected(&e);
+            self.tan[i] = search.tan;
+            self.lo[i] = search.lo;
+            self.hi[i] = search.hi;
+            self.best_f[i] = search.best_f;
+            self.best_tan[i] = search.best_tan;
+            self.f_old[i] = search.f_old;
+            self.evals[i] = search.evals;
+            stops[i] = stop;
+            tans[i] = tan;
+        }
     }
 }
 
@@ -313,6 +489,21 @@ impl FastSearch {
 /// One division: with `x = dz / 4`, `(1 + x/2 + x^2/12) / (1 - x/2 + x^2/12)` times
 /// `192 nd^2` is `(192 nd^2 + 24 nz nd + nz^2) / (192 nd^2 - 24 nz nd + nz^2)`. NaN when
 /// `nd` is 0 or NaN (the caller then bisects).
+/// [`exp_step`] without branches, the same bits.
+#[inline(always)]
+fn exp_step_selected(nz: f64, nd: f64) -> f64 {
+    use crate::select;
+    let flip = nd < 0.0;
+    let (nz, nd) = (select(flip, -nz, nz), select(flip, -nd, nd));
+    let lim = 12.0 * nd;
+    let nz = select(nz > lim, lim, select(nz < -lim, -lim, nz));
+    let d2 = 192.0 * nd * nd + nz * nz;
+    let cross = 24.0 * nz * nd;
+    let p = (d2 + cross) / (d2 - cross);
+    let p2 = p * p;
+    p2 * p2
+}
+
 #[inline]
 pub(super) fn exp_step(nz: f64, nd: f64) -> f64 {
     let (nz, nd) = if nd < 0.0 { (-nz, -nd) } else { (nz, nd) };
@@ -372,6 +563,35 @@ pub(crate) fn first_guess(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
     .clamp(TAN_MIN, TAN_MAX)
 }
 
+/// [`first_guess`] without branches, the same bits: both cases computed (their one
+/// division shared), one selected. For the batched search.
+#[inline(always)]
+pub(crate) fn first_guess_selected(x: &Axis, y: &Axis, l: &InvLimits) -> f64 {
+    let (ax, ay) = (
+        x.d * l.inv_vmax - x.u * l.inv_amax,
+        y.d * l.inv_vmax - y.u * l.inv_amax,
+    );
+    let model = (ax > 0.0) & (ay > 0.0);
+    let half = 0.5 * l.inv_amax;
+    let num = crate::select(model, ay, y.d + y.u * y.u * half);
+    let den = crate::select(model, ax, x.d + x.u * x.u * half);
+    let q = num / den;
+    let b = 0.5 * l.inv_amax * l.inv_vmax;
+    let (bx, by) = (b * x.u * x.u, b * y.u * y.u);
+    let mut t = q;
+    for _ in 0..GUESS_ITERATIONS {
+        let t2 = 1.0 + t * t;
+        let r = crate::sqrt(t2);
+        let inv_r = r * (1.0 / t2);
+        let w = bx * t * t - by;
+        let h = ax * t * t + r * w - ay * t;
+        let dh = 2.0 * ax * t + t * inv_r * w + 2.0 * r * bx * t - ay;
+        let next = t - h / dh;
+        t = crate::select(next > 0.0, next, t);
+    }
+    crate::select(model, t, q).clamp(TAN_MIN, TAN_MAX)
+}
+
 /// The split when an axis already rests on its target, without a search: everything to
 /// the other axis (tan 0 when y rests, infinite when only x rests, 0 when both rest).
 #[inline(always)]
@@ -425,6 +645,66 @@ mod tests {
             n += 1;
             if search.step(&sync.eval(search.tan)).is_some() {
                 return n;
+            }
+        }
+    }
+
+    /// The branch-free twins of the batched lanes against the single search, bit for
+    /// bit: the first guess, and every step (its stop, result and next `tan`) of whole
+    /// searches, on the field and the wide workloads.
+    #[test]
+    fn selected_twins_are_bit_identical() {
+        let mut reqs = requests(20_000, 7, Workload::Field);
+        reqs.extend(requests(20_000, 8, Workload::Wide));
+        for r in &reqs {
+            let (vmax, amax) = (r.limits.vmax, r.limits.amax);
+            let v0 = crate::two_d::clamp_overspeed_2d(r.v0, vmax);
+            let x = Axis::new(r.s0.x, v0.x, r.s1.x);
+            let y = Axis::new(r.s0.y, v0.y, r.s1.y);
+            if at_rest_tan(&x, &y).is_some() {
+                continue;
+            }
+            let sync = Synchronization {
+                x,
+                y,
+                l: InvLimits::new(vmax, amax),
+            };
+            let guess = first_guess(&x, &y, &sync.l);
+            assert_eq!(
+                guess.to_bits(),
+                first_guess_selected(&x, &y, &sync.l).to_bits()
+            );
+            let mut single = FastSearch::new(guess);
+            let mut selected = single;
+            loop {
+                let e = sync.eval(single.tan);
+                let es = sync.eval_selected(selected.tan);
+                assert_eq!(
+                    (
+                        e.tx.to_bits(),
+                        e.ty.to_bits(),
+                        e.nz.to_bits(),
+                        e.nd.to_bits()
+                    ),
+                    (
+                        es.tx.to_bits(),
+                        es.ty.to_bits(),
+                        es.nz.to_bits(),
+                        es.nd.to_bits()
+                    )
+                );
+                let (stops, tan) = selected.step_selected(&es);
+                match single.step(&e) {
+                    Some(t) => {
+                        assert!(stops);
+                        assert_eq!(t.to_bits(), tan.to_bits());
+                        break;
+                    }
+                    None => {
+                        assert!(!stops);
+                        assert_eq!(single.tan.to_bits(), selected.tan.to_bits());
+                    }
+                }
             }
         }
     }
