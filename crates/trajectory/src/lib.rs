@@ -98,6 +98,31 @@ impl Limits {
     }
 }
 
+/// The correctly rounded square root (IEEE 754, so the same bits either way): the
+/// compiler's intrinsic with `std`, which it can schedule and vectorize (the batched 2D
+/// path computes two lanes in one instruction), else `libm` (opaque inline assembly on
+/// x86_64).
+#[inline(always)]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sqrt(x)
+    }
+}
+
+/// `if c { a } else { b }` as bit masks, without a branch: the x86_64 backend turns a
+/// select of floats on a combined condition into a branch, which the batched search avoids
+/// (its lanes' conditions are random).
+#[inline(always)]
+pub(crate) fn select(c: bool, a: f64, b: f64) -> f64 {
+    let m = (c as u64).wrapping_neg();
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
 /// A finite position or velocity within [`MAX_MAGNITUDE`].
 pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), TrajError> {
     if !value.is_finite() {
