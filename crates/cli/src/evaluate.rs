@@ -311,6 +311,17 @@ pub fn table(s: &Summary) -> String {
             "state resets / planning errors (calls)",
             format!("{} / {}", s.call_events.state_resets, s.call_events.errors),
         ),
+        (
+            "work cap hits: trajectories / grid cells (calls)",
+            format!(
+                "{} / {}",
+                s.call_events.trajectory_cap_hits, s.call_events.grid_cap_hits
+            ),
+        ),
+        (
+            "grid cells closed per call: max",
+            s.call_events.max_grid_cells.to_string(),
+        ),
         ("simulated time (s)", format!("{:.1}", s.simulated_s)),
     ];
     let mut out = String::new();

@@ -145,6 +145,17 @@ pub struct PlannerParams {
     /// need at most 794 (`random` 535, `wall` 589, `rows` 794), absurd inputs (a start
     /// velocity of 1e6 m/s) over 60,000. Must be at least 1.
     pub max_trajectories_per_call: u32,
+    /// Most cells of the global path's clearance grid one call's searches close (A*,
+    /// ours). A search that reaches it is kept and continued in the next call from where
+    /// it stopped, while the grid, the destination cell and (within 0.3 m) the start are
+    /// the same; meanwhile the call uses the route found before for the same destination,
+    /// or, without one, the search's own choice, and sets
+    /// [`crate::PlanCounters::grid_cap_hit`]. With it and
+    /// [`Self::max_trajectories_per_call`] no input makes one call's work unbounded: the
+    /// grid has at most 20,000 cells, each closed cell relaxes 8 neighbours. Default
+    /// 4000 (about 0.3 ms): the trap library's largest search closes about 14,000 cells
+    /// (the lattice without a way), `random` at most 3,000. Must be at least 1.
+    pub max_grid_cells_per_call: u32,
     /// Destinations inside a defense area or outside the field border obstacle are moved
     /// this far beyond the border of the obstacle (m, ours). Default 0.01.
     pub destination_clearance: f64,
@@ -188,6 +199,7 @@ impl Default for PlannerParams {
             moving_brake_closing_speed: sslplan_world::rules::BOT_CRASH_SPEED,
             moving_brake_margin: 0.25,
             max_trajectories_per_call: 3000,
+            max_grid_cells_per_call: 4000,
             destination_clearance: 0.01,
             batched_stepping: true,
         }
@@ -245,6 +257,12 @@ impl PlannerParams {
         if self.max_trajectories_per_call == 0 {
             return Err(PlanError::InvalidParam {
                 name: "max_trajectories_per_call",
+                value: 0.0,
+            });
+        }
+        if self.max_grid_cells_per_call == 0 {
+            return Err(PlanError::InvalidParam {
+                name: "max_grid_cells_per_call",
                 value: 0.0,
             });
         }

@@ -117,6 +117,13 @@ pub struct PlanCounters {
     /// The call reached [`crate::PlannerParams::max_trajectories_per_call`] and returned
     /// the best candidate rated until then.
     pub work_cap_hit: bool,
+    /// Cells of the global path's grid closed by its searches (A* on the clearance
+    /// grid of the trap rule, see the crate docs).
+    pub grid_cells_expanded: u32,
+    /// The global path's search reached [`crate::PlannerParams::max_grid_cells_per_call`]:
+    /// it goes on from where it stopped in the next call, and this call used the route
+    /// found before for the same destination, or, without one, the search's choice.
+    pub grid_cap_hit: bool,
 }
 
 /// Which candidate a result or debug record entry is.

@@ -199,12 +199,15 @@ fn choose(
     } else {
         search_intermediates(rater, direct, hysteresis, calls, angles)?
     };
-    global.begin_call();
+    global.begin_call(rater.params.max_grid_cells_per_call);
     if global.active && global::clear_way(rater, global, req, obstacles, &normal)? {
         global.leave();
         return Ok((normal, rater.dest));
     }
-    global::escape(rater, global, req, obstacles, normal)
+    let chosen = global::escape(rater, global, req, obstacles, normal);
+    rater.counters.grid_cells_expanded = global.cells_expanded;
+    rater.counters.grid_cap_hit = global.cells_cap_hit;
+    chosen
 }
 
 /// Rates the direct trajectory (section 2.3), compared with the hysteresis grace when it

@@ -130,3 +130,88 @@ fn constellation_obstacles(c: &sslplan_world::constellation::Constellation, set:
     w.robots.remove(0); // robot 0 plans; independent checks need no obstacle of its own
     sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], set);
 }
+
+/// An adversarial trap for the global path's grid (`scenarios/trap_lattice.json`): the
+/// destination inside a lattice of standing opponents 0.3 m apart in the corner of the
+/// field. With no way, the search has to close the whole rest of the field to find the
+/// reachable point nearest to the destination.
+fn lattice() -> (ObstacleSet, DVec2) {
+    let mut w = sslplan_world::WorldSnapshot::new(0.0, sslplan_world::Field::DIVISION_A);
+    let mut id = 0;
+    for ix in 0..9 {
+        for iy in 0..10 {
+            let p = DVec2::new(3.45 + 0.3 * ix as f64, 1.65 + 0.3 * iy as f64);
+            w.robots.push(sslplan_world::RobotSnapshot::at_rest(
+                sslplan_world::Team::Yellow,
+                id,
+                p,
+            ));
+            id += 1;
+        }
+    }
+    let mut set = ObstacleSet::new();
+    let model = sslplan_planner::TeamModel::default();
+    sslplan_planner::team::build_obstacles(&model, sslplan_world::Team::Blue, &w, &[], &mut set);
+    (set, DVec2::new(5.0, 3.0))
+}
+
+#[test]
+fn an_adversarial_lattice_spreads_the_global_search_over_calls() {
+    let (set, dest) = lattice();
+    let cap = PlannerParams::default().max_grid_cells_per_call;
+    let mut uncapped = PlannerParams::default();
+    uncapped.max_grid_cells_per_call = u32::MAX;
+    let mut one = Planner::new(uncapped);
+    let mut capped = Planner::default();
+    // The robot drives towards the lattice; until a search needs more than the cap, both
+    // planners plan the same.
+    let (mut pos, mut vel) = (DVec2::new(-2.0, -1.0), DVec2::ZERO);
+    let (req, expected, first) = (0..1500)
+        .find_map(|_| {
+            let req = PlanRequest::new(0, pos, vel, dest, lim());
+            let a = one.plan(&req, &set).unwrap();
+            let b = capped.plan(&req, &set).unwrap();
+            if a.counters.grid_cells_expanded > cap {
+                return Some((req, a, b));
+            }
+            assert_eq!(a, b);
+            let s = a.trajectory.state(0.01);
+            (pos, vel) = (s.pos, s.vel);
+            None
+        })
+        .expect("a search larger than the cap");
+    let total = expected.counters.grid_cells_expanded;
+    assert!(!expected.counters.grid_cap_hit);
+    assert!(first.counters.grid_cap_hit);
+    assert_eq!(first.counters.grid_cells_expanded, cap);
+    assert_finite(&first);
+    // The capped planner closed only the cap in that call, and going on from where it
+    // stopped (the same request again) it closes together what the one search closed,
+    // then holds.
+    let mut closed = cap;
+    for call in 1.. {
+        let r = capped.plan(&req, &set).unwrap();
+        let n = r.counters;
+        assert!(n.grid_cells_expanded <= cap, "{n:?}");
+        assert_finite(&r);
+        closed += n.grid_cells_expanded;
+        if !n.grid_cap_hit {
+            assert_eq!(closed, total);
+            // No way: it holds at a reachable point outside the lattice (the route itself
+            // is the one search's, `global::tests`).
+            assert_eq!(r.kind, CandidateKind::Global);
+            assert!(r.dest.x < 3.45 - 0.18, "{:?}", r.dest);
+            break;
+        }
+        assert_eq!(n.grid_cells_expanded, cap);
+        assert!(call <= total / cap, "{call} calls");
+    }
+    // The next call keeps holding without a long search.
+    let r = capped.plan(&req, &set).unwrap();
+    assert!(!r.counters.grid_cap_hit);
+    assert!(r.counters.grid_cells_expanded < cap);
+    // A zero cap is refused.
+    let mut zero = PlannerParams::default();
+    zero.max_grid_cells_per_call = 0;
+    assert!(Planner::new(zero).plan(&req, &set).is_err());
+}

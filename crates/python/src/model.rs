@@ -94,6 +94,7 @@ record!(PlannerParams {
     seed random_seed, real reset_position_threshold, real reset_velocity_threshold,
     real slow_down_time, real slow_down_time_static, real slow_down_factor,
     real emergency_brake_time, real emergency_brake_speed, count max_trajectories_per_call,
+    count max_grid_cells_per_call,
     real destination_clearance, flag batched_stepping, real moving_brake_closing_speed,
     real moving_brake_margin,
 });

@@ -86,6 +86,13 @@ pub struct CallEvents {
     pub state_resets: u64,
     /// Calls that failed (the robot kept its previous trajectory).
     pub errors: u64,
+    /// Calls that reached the planner's cap on trajectories per call.
+    pub trajectory_cap_hits: u64,
+    /// Calls that reached the planner's cap on grid cells per call (the global path's
+    /// search went on in the next call).
+    pub grid_cap_hits: u64,
+    /// Most grid cells one call's global path searches closed.
+    pub max_grid_cells: u32,
 }
 
 /// One run in brief.
@@ -529,6 +536,13 @@ pub fn summarize(
             emergency_brakes: sum_u(&|r| r.calls.emergency_brakes),
             state_resets: sum_u(&|r| r.calls.state_resets),
             errors: sum_u(&|r| r.calls.errors),
+            trajectory_cap_hits: sum_u(&|r| r.calls.trajectory_cap_hits),
+            grid_cap_hits: sum_u(&|r| r.calls.grid_cap_hits),
+            max_grid_cells: results
+                .iter()
+                .flat_map(|r| r.calls.grid_cells.iter().copied())
+                .max()
+                .unwrap_or(0),
         },
         simulated_s: results.iter().map(|r| r.end_time).sum(),
         wall_clock_s,

@@ -14,6 +14,13 @@
 //! it. The path there is then the search from the start to that cell. While the grid, the
 //! goal cell and the opened cells are the same and a new start lies in the component
 //! remembered, only that second search runs (ours): the result is the fresh one exactly.
+//!
+//! A call closes at most its budget of cells (`PlannerParams::max_grid_cells_per_call`,
+//! over all its searches). A search that runs out is kept as it stands, its tree, open
+//! list and phase, and the next call continues it from there while the grid and the goal
+//! cell are the same and the start has moved less than [`RESUME_RADIUS`] (ours): the result
+//! is then that of the search from where it began, so a search of any size is spread over
+//! calls instead of making one call long. Searches within the budget are not changed.
 
 use super::grid::{Grid, BLOCKED_CLEARANCE, CLEARANCE_CAP};
 use glam::DVec2;
@@ -25,6 +32,37 @@ const CLEARANCE_WEIGHT: f32 = 2.0;
 /// Around the start and the goal, cells that are not inside an obstacle are passable even
 /// when blocked (m): a robot standing close to an obstacle, a destination at its edge.
 const ENDPOINT_RADIUS: f64 = 0.25;
+/// A search that ran out of budget is continued on the next call while its start is
+/// within this distance of the start it began from (m): at 3 m/s a robot moves 0.03 m per
+/// call, so a search needs ten calls to be dropped.
+pub(crate) const RESUME_RADIUS: f64 = 0.3;
+
+/// A search under way, spread over calls ([`AStar::search`]).
+#[derive(Debug, Clone, Copy)]
+struct Job {
+    /// The grid generation, the root (start) cell and the goal cell.
+    generation: u64,
+    s: usize,
+    t: usize,
+    /// The start and goal the search began for (m): they decide the endpoint rule.
+    start: DVec2,
+    goal: DVec2,
+    /// Whether the start cell is passable (for the component).
+    passable_start: bool,
+    /// Where it stands.
+    phase: Phase,
+    /// The closed cell nearest to the target so far (octile distance, index).
+    best: (f32, usize),
+}
+
+/// The phase of a [`Job`].
+#[derive(Debug, Clone, Copy)]
+enum Phase {
+    /// The search to the goal cell.
+    Main,
+    /// No way: the search to the end found (the component's cell nearest to the goal).
+    ToEnd(Found),
+}
 
 /// The search's buffers, reused call after call.
 #[derive(Debug, Clone, Default)]
@@ -35,7 +73,7 @@ pub(crate) struct AStar {
     stamp: Vec<u32>,
     closed: Vec<u32>,
     current: u32,
-    heap: BinaryHeap<Reverse<(u32, u32)>>,
+    heap: BinaryHeap<Reverse<u64>>,
     /// The last search's grid generation, start and goal cells, and its result.
     memo: Option<(u64, usize, usize, Found)>,
     /// The cells the endpoint rule opened for the last search, and for this one.
@@ -52,6 +90,10 @@ pub(crate) struct AStar {
     pub(crate) component_reuses: u64,
     /// Per cell, the stamp of the exhausted search that closed it.
     component: Vec<u32>,
+    /// The search under way when the last call ran out of budget.
+    job: Option<Job>,
+    /// The endpoint rule's cells of the search under way (as `open`).
+    job_open: Vec<u32>,
 }
 
 /// Most cells the endpoint rule can open around one point (a disc of
@@ -80,10 +122,25 @@ fn passable(grid: &Grid, start: DVec2, goal: DVec2, i: usize) -> bool {
 
 /// Octile distance between two cells (in cells).
 fn octile(grid: &Grid, a: usize, b: usize) -> f32 {
-    let dx = (a % grid.nx).abs_diff(b % grid.nx) as f32;
-    let dy = (a / grid.nx).abs_diff(b / grid.nx) as f32;
+    octile_of(
+        (a % grid.nx).abs_diff(b % grid.nx),
+        (a / grid.nx).abs_diff(b / grid.nx),
+    )
+}
+
+/// Octile distance of a cell offset (in cells).
+#[inline]
+fn octile_of(dx: usize, dy: usize) -> f32 {
+    let (dx, dy) = (dx as f32, dy as f32);
     let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
     hi + (std::f32::consts::SQRT_2 - 1.0) * lo
+}
+
+/// A heap entry: the key in the high half, the cell in the low half, so that entries
+/// order by key, then by cell (one comparison).
+#[inline]
+fn entry(key: u32, cell: usize) -> Reverse<u64> {
+    Reverse(((key as u64) << 32) | cell as u64)
 }
 
 /// Most heap entries one search can push on `n` cells: every cell is closed at most once
@@ -117,6 +174,7 @@ impl AStar {
             &mut self.memo_open,
             &mut self.open_set,
             &mut self.component_open,
+            &mut self.job_open,
         ] {
             v.reserve((2 * open_bound()).saturating_sub(v.len()));
         }
@@ -179,21 +237,52 @@ impl AStar {
         self.parent[i] as usize
     }
 
-    /// Searches from `start` to `goal` (m).
-    pub(crate) fn search(&mut self, grid: &Grid, start: DVec2, goal: DVec2) -> Found {
+    /// Searches from `start` to `goal` (m), closing at most `budget` cells (what it
+    /// closes is taken off). `None`: the budget ran out, the search is kept and the next
+    /// call continues it ([`RESUME_RADIUS`]). The tree of a result leads from its end
+    /// back to the cell the search began from ([`AStar::parent`]; the root is its own
+    /// parent), which is the start's cell unless the search was continued.
+    pub(crate) fn search(
+        &mut self,
+        grid: &Grid,
+        start: DVec2,
+        goal: DVec2,
+        budget: &mut u32,
+    ) -> Option<Found> {
         let (s, t) = (grid.cell_of(start), grid.cell_of(goal));
         self.collect_open(grid, start, goal);
         if let Some((generation, ms, mt, found)) = self.memo {
             if (generation, ms, mt) == (grid.generation, s, t) && self.open == self.memo_open {
-                return found;
+                return Some(found);
             }
         }
+        if let Some(job) = self.job {
+            if (job.generation, job.t) == (grid.generation, t)
+                && job.start.distance(start) <= RESUME_RADIUS
+                && job.goal.distance(goal) <= RESUME_RADIUS
+            {
+                return self.run(grid, budget);
+            }
+        }
+        // A new search overwrites the tree the memo refers to.
+        self.memo = None;
         self.open_set.clear();
         self.open_set.extend_from_slice(&self.open);
         self.open_set.sort_unstable();
         self.open_set.dedup();
+        self.job_open.clone_from(&self.open);
         let passable_start = passable(grid, start, goal, s);
-        let found = match self.component_memo {
+        let mut job = Job {
+            generation: grid.generation,
+            s,
+            t,
+            start,
+            goal,
+            passable_start,
+            phase: Phase::Main,
+            best: (f32::INFINITY, s),
+        };
+        let target = match self.component_memo {
             Some((generation, mt, end))
                 if (generation, mt) == (grid.generation, t)
                     && passable_start
@@ -202,26 +291,66 @@ impl AStar {
             {
                 // Same component as the last exhausted search: the same end.
                 self.component_reuses += 1;
-                self.search_fresh(grid, start, goal, s, end);
-                Found {
+                job.phase = Phase::ToEnd(Found {
                     end,
                     reached_goal: false,
-                }
+                });
+                end
             }
-            _ => {
-                let found = self.search_fresh(grid, start, goal, s, t);
-                if !found.reached_goal {
-                    self.remember_component(grid, t, found.end, passable_start);
-                    if found.end != s {
-                        self.search_fresh(grid, start, goal, s, found.end);
-                    }
-                }
-                found
-            }
+            _ => t,
         };
-        self.memo = Some((grid.generation, s, t, found));
-        std::mem::swap(&mut self.open, &mut self.memo_open);
-        found
+        self.job = Some(job);
+        self.begin(grid, target);
+        self.run(grid, budget)
+    }
+
+    /// Starts the search of the kept job towards cell `target`.
+    fn begin(&mut self, grid: &Grid, target: usize) {
+        let Some(job) = self.job.as_mut() else {
+            return;
+        };
+        let s = job.s;
+        job.best = (octile(grid, s, target), s);
+        let n = grid.nx * grid.ny;
+        self.prepare(n);
+        let cur = self.current;
+        self.g[s] = 0.0;
+        self.parent[s] = s as u32;
+        self.stamp[s] = cur;
+        self.heap.push(entry(key(octile(grid, s, target)), s));
+    }
+
+    /// Runs the kept job within `budget` through its phases; its result when it ends.
+    fn run(&mut self, grid: &Grid, budget: &mut u32) -> Option<Found> {
+        loop {
+            let job = self.job?;
+            let target = match job.phase {
+                Phase::Main => job.t,
+                Phase::ToEnd(found) => found.end,
+            };
+            let reached = self.search_fresh(grid, target, budget)?;
+            let job = self.job?;
+            let found = match job.phase {
+                Phase::ToEnd(found) => found,
+                Phase::Main if reached.reached_goal => reached,
+                Phase::Main => {
+                    self.remember_component(grid, job.t, reached.end, job.passable_start);
+                    if reached.end != job.s {
+                        self.job = Some(Job {
+                            phase: Phase::ToEnd(reached),
+                            ..job
+                        });
+                        self.begin(grid, reached.end);
+                        continue;
+                    }
+                    reached
+                }
+            };
+            self.job = None;
+            self.memo = Some((job.generation, job.s, job.t, found));
+            self.memo_open.clone_from(&self.job_open);
+            return Some(found);
+        }
     }
 
     /// Remembers the cells the exhausted search closed, its component, when its start
@@ -237,35 +366,33 @@ impl AStar {
         self.component_memo = Some((grid.generation, t, end));
     }
 
-    /// The search itself, from cell `s` (at `start`) to cell `t` (at `goal`).
-    fn search_fresh(
-        &mut self,
-        grid: &Grid,
-        start: DVec2,
-        goal: DVec2,
-        s: usize,
-        t: usize,
-    ) -> Found {
-        let n = grid.nx * grid.ny;
-        self.prepare(n);
+    /// The kept job's search towards cell `t`, continued until it ends or `budget` cells
+    /// are closed (`None`, the search kept as it stands).
+    fn search_fresh(&mut self, grid: &Grid, t: usize, budget: &mut u32) -> Option<Found> {
+        let mut job = self.job?;
+        let (start, goal) = (job.start, job.goal);
         let passable = |i: usize| passable(grid, start, goal, i);
         let cur = self.current;
-        self.g[s] = 0.0;
-        self.parent[s] = s as u32;
-        self.stamp[s] = cur;
-        self.heap.push(Reverse((key(octile(grid, s, t)), s as u32)));
-        let mut best = (octile(grid, s, t), s);
-        while let Some(Reverse((_, i))) = self.heap.pop() {
-            let i = i as usize;
+        let mut best = job.best;
+        let mut result = None;
+        while let Some(&Reverse(e)) = self.heap.peek() {
+            let i = (e & u64::from(u32::MAX)) as usize;
             if self.closed[i] == cur {
+                self.heap.pop();
                 continue;
             }
+            if *budget == 0 {
+                break;
+            }
+            self.heap.pop();
+            *budget -= 1;
             self.closed[i] = cur;
             if i == t {
-                return Found {
+                result = Some(Found {
                     end: t,
                     reached_goal: true,
-                };
+                });
+                break;
             }
             let h = octile(grid, i, t);
             if h < best.0 || (h == best.0 && i < best.1) {
@@ -273,16 +400,22 @@ impl AStar {
             }
             self.expand(grid, i, t, &passable);
         }
-        Found {
-            end: best.1,
-            reached_goal: false,
+        if result.is_none() && self.heap.is_empty() {
+            result = Some(Found {
+                end: best.1,
+                reached_goal: false,
+            });
         }
+        job.best = best;
+        self.job = Some(job);
+        result
     }
 
     /// Relaxes the 8 neighbours of `i`.
-    fn expand(&mut self, grid: &Grid, i: usize, t: usize, passable: &dyn Fn(usize) -> bool) {
+    fn expand(&mut self, grid: &Grid, i: usize, t: usize, passable: &impl Fn(usize) -> bool) {
         let cur = self.current;
         let (ix, iy) = ((i % grid.nx) as isize, (i / grid.nx) as isize);
+        let (tx, ty) = ((t % grid.nx) as isize, (t / grid.nx) as isize);
         for (dx, dy) in [
             (1, 0),
             (-1, 0),
@@ -321,8 +454,8 @@ impl AStar {
                 self.stamp[j] = cur;
                 self.g[j] = g;
                 self.parent[j] = i as u32;
-                self.heap
-                    .push(Reverse((key(g + octile(grid, j, t)), j as u32)));
+                let h = octile_of(jx.abs_diff(tx), jy.abs_diff(ty));
+                self.heap.push(entry(key(g + h), j));
             }
         }
     }
@@ -351,14 +484,15 @@ mod tests {
         // Two starts in the same cell: the door is within reach of the first only.
         let (near, far) = (DVec2::new(0.69, 0.59), DVec2::new(0.61, 0.51));
         assert_eq!(grid.cell_of(near), grid.cell_of(far));
-        let fresh = |p| AStar::default().search(&grid, p, goal);
+        let fresh = |p| AStar::default().search(&grid, p, goal, &mut { u32::MAX }).unwrap();
         assert!(fresh(near).reached_goal && !fresh(far).reached_goal);
         let mut a = AStar::default();
-        assert_eq!(a.search(&grid, near, goal), fresh(near));
-        assert_eq!(a.search(&grid, far, goal), fresh(far));
-        assert_eq!(a.search(&grid, near, goal), fresh(near));
+        let mut search = |p| a.search(&grid, p, goal, &mut { u32::MAX }).unwrap();
+        assert_eq!(search(near), fresh(near));
+        assert_eq!(search(far), fresh(far));
+        assert_eq!(search(near), fresh(near));
         // Same cells open: the remembered result, and the tree it leaves is intact.
-        let end = a.search(&grid, near + DVec2::splat(0.001), goal).end;
+        let end = search(near + DVec2::splat(0.001)).end;
         assert_eq!(end, grid.cell_of(goal));
         let (mut i, mut hops) = (end, 0);
         while i != grid.cell_of(near) && hops < 1000 {

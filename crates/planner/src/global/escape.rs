@@ -73,6 +73,10 @@ pub(crate) fn escape(
     }
     global.build_grid(req, obstacles, rater.start_pos, dest);
     let route = global.search(rater.start_pos, dest);
+    if route.pending {
+        // Out of grid cells this call, and no route so far (the cap): the search's choice.
+        return Ok((normal, dest));
+    }
     if route.reaches && global.waypoints.len() <= 1 {
         global.leave();
         return Ok((normal, dest));

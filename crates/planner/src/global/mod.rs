@@ -54,6 +54,15 @@ pub(crate) struct GlobalPlanner {
     /// to it: from [`SETTLED_CALLS`] on, the search may rate fewer destinations
     /// (`PlannerParams::global_follow_angles`).
     pub(crate) free_calls: u32,
+    /// The grid generation and destination cell of the route in `waypoints`, and whether
+    /// it reaches: the route found so far, used while a new search runs over calls.
+    route_of: Option<(u64, usize, bool)>,
+    /// Grid cells this call may still close (`PlannerParams::max_grid_cells_per_call`).
+    cells_left: u32,
+    /// Grid cells closed this call.
+    pub(crate) cells_expanded: u32,
+    /// This call's search ran out of cells.
+    pub(crate) cells_cap_hit: bool,
 }
 
 /// Standing obstacles the buffers have room for from the first call (more grow them once).
@@ -73,6 +82,9 @@ pub(crate) struct Route {
     pub(crate) reaches: bool,
     /// Its length (m), start to end along the waypoints.
     pub(crate) length: f64,
+    /// The search is under way (out of cells this call) and no route found so far leads
+    /// to this destination: there is no route yet.
+    pub(crate) pending: bool,
 }
 
 impl GlobalPlanner {
@@ -105,9 +117,24 @@ impl GlobalPlanner {
         self.waypoints.reserve(n + 2);
     }
 
-    /// Starts a planning call: the standing obstacles are collected again when needed.
-    pub(crate) fn begin_call(&mut self) {
+    /// Starts a planning call: the standing obstacles are collected again when needed,
+    /// and the searches may close `max_cells` grid cells in all.
+    pub(crate) fn begin_call(&mut self, max_cells: u32) {
         self.standing_ready = false;
+        self.cells_left = max_cells;
+        self.cells_expanded = 0;
+        self.cells_cap_hit = false;
+    }
+
+    /// One search within what is left of this call's cells; `None` when they ran out.
+    fn run_search(&mut self, start: DVec2, goal: DVec2) -> Option<astar::Found> {
+        let before = self.cells_left;
+        let found = self
+            .astar
+            .search(&self.grid, start, goal, &mut self.cells_left);
+        self.cells_expanded += before - self.cells_left;
+        self.cells_cap_hit |= found.is_none();
+        found
     }
 
     /// This call's standing obstacles that count for the robot (collected once per call).
@@ -141,53 +168,96 @@ impl GlobalPlanner {
     }
 
     /// The global path from `start` to `dest` (m) on the grid built last; its waypoints
-    /// are in [`GlobalPlanner::waypoints`].
+    /// are in [`GlobalPlanner::waypoints`]. While a search runs over calls (out of this
+    /// call's cells) the route found last for the same grid and destination stands, or
+    /// the route is [`Route::pending`].
     pub(crate) fn search(&mut self, start: DVec2, dest: DVec2) -> Route {
         if let Some(h) = self.hold.filter(|h| h.distance(start) <= HOLD_RADIUS) {
             // Still no way? Searching from the destination ends as soon as its (small)
-            // region is exhausted; then the robot keeps holding where it holds.
-            if !self.astar.search(&self.grid, dest, start).reached_goal {
-                self.waypoints.clear();
-                self.waypoints.push(h);
-                return Route {
-                    reaches: false,
-                    length: start.distance(h),
-                };
+            // region is exhausted; then the robot keeps holding where it holds. Until the
+            // search has ended, it holds too.
+            match self.run_search(dest, start) {
+                Some(found) if found.reached_goal => self.hold = None,
+                _ => {
+                    self.waypoints.clear();
+                    self.waypoints.push(h);
+                    self.route_of = None;
+                    return Route {
+                        reaches: false,
+                        length: start.distance(h),
+                        pending: false,
+                    };
+                }
             }
         }
-        let found = self.astar.search(&self.grid, start, dest);
+        let dest_cell = self.grid.cell_of(dest);
+        let Some(found) = self.run_search(start, dest) else {
+            return match self.route_of {
+                Some((generation, cell, reaches))
+                    if (generation, cell) == (self.grid.generation, dest_cell) =>
+                {
+                    Route {
+                        reaches,
+                        length: self.length_from(start),
+                        pending: false,
+                    }
+                }
+                _ => Route {
+                    reaches: false,
+                    length: 0.0,
+                    pending: true,
+                },
+            };
+        };
         self.points.clear();
         let mut i = found.end;
-        let s = self.grid.cell_of(start);
+        // The root of the tree: the start's cell, or where a continued search began.
+        let n = self.grid.nx * self.grid.ny;
+        let mut root = i;
+        for _ in 0..n {
+            let p = self.astar.parent(root);
+            if p == root {
+                break;
+            }
+            root = p;
+        }
         if found.reached_goal {
             self.points.push(dest);
-        } else if i != s {
+        } else if i != root {
             self.points.push(self.grid.center(i));
         }
-        while i != s {
+        while i != root {
             i = self.astar.parent(i);
-            if i != s {
+            if i != root {
                 self.points.push(self.grid.center(i));
             }
         }
         self.points.push(start);
         self.points.reverse();
         smooth::shorten(&self.grid, &self.points, &mut self.waypoints);
+        let length = self.length_from(start);
+        self.hold = if found.reached_goal {
+            None
+        } else {
+            Some(self.waypoints.last().copied().unwrap_or(start))
+        };
+        self.route_of = Some((self.grid.generation, dest_cell, found.reached_goal));
+        Route {
+            reaches: found.reached_goal,
+            length,
+            pending: false,
+        }
+    }
+
+    /// The length of the route from `start` along the waypoints (m).
+    fn length_from(&self, start: DVec2) -> f64 {
         let mut length = 0.0;
         let mut from = start;
         for w in &self.waypoints {
             length += from.distance(*w);
             from = *w;
         }
-        self.hold = if found.reached_goal {
-            None
-        } else {
-            Some(self.waypoints.last().copied().unwrap_or(start))
-        };
-        Route {
-            reaches: found.reached_goal,
-            length,
-        }
+        length
     }
 
     /// The first waypoint to use from `start` (m) on the way to `next`: the previous one

@@ -33,7 +33,7 @@ type Outcome = (bool, f64, Vec<DVec2>, Option<DVec2>, Vec<f32>);
 fn call(g: &mut GlobalPlanner, set: &ObstacleSet, start: DVec2, dest: DVec2) -> Outcome {
     let limits = Limits::new(3.0, 3.0).unwrap();
     let req = PlanRequest::new(0, start, DVec2::ZERO, dest, limits);
-    g.begin_call();
+    g.begin_call(u32::MAX);
     g.build_grid(&req, set, start, dest);
     let r = g.search(start, dest);
     (
@@ -218,5 +218,69 @@ fn a_start_in_the_remembered_component_searches_only_to_its_end() {
             g.astar.component_reuses, k,
             "only the search to the end ran"
         );
+    }
+}
+
+/// One call with at most `cap` grid cells: its outcome, whether it is pending, the cells.
+fn call_capped(
+    g: &mut GlobalPlanner,
+    set: &ObstacleSet,
+    start: DVec2,
+    dest: DVec2,
+    cap: u32,
+) -> (Outcome, bool, u32) {
+    let limits = Limits::new(3.0, 3.0).unwrap();
+    let req = PlanRequest::new(0, start, DVec2::ZERO, dest, limits);
+    g.begin_call(cap);
+    g.build_grid(&req, set, start, dest);
+    let r = g.search(start, dest);
+    let out = (
+        r.reaches,
+        r.length,
+        g.waypoints.clone(),
+        g.hold,
+        g.grid.clearance.clone(),
+    );
+    (out, r.pending, g.cells_expanded)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+    /// A search spread over calls by a small cap of cells: no call closes more than the
+    /// cap, the calls close together exactly what one uncapped search closes, and the route
+    /// is the uncapped one bit for bit (with or without a way: sometimes a ring closes the
+    /// destination in).
+    #[test]
+    fn a_search_spread_over_calls_equals_one_search(
+        opponents in prop::collection::vec((-5.5..5.5f64, -4.0..4.0f64), 0..40),
+        closed_in in any::<bool>(),
+        cap in 1..3000u32,
+        sx in -5.0..5.0f64, sy in -4.0..4.0f64, dx in -3.0..3.0f64, dy in -2.0..2.0f64,
+    ) {
+        let mut opponents: Vec<DVec2> = opponents.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
+        let (start, dest) = (DVec2::new(sx, sy), DVec2::new(dx, dy));
+        if closed_in {
+            opponents.extend(ring(dest, 0.7));
+        }
+        let set = set_of(&opponents);
+        let mut one = GlobalPlanner::default();
+        let (expected, pending, total) = call_capped(&mut one, &set, start, dest, u32::MAX);
+        prop_assert!(!pending);
+        let mut spread = GlobalPlanner::default();
+        let mut closed = 0u64;
+        let mut calls = 0u64;
+        loop {
+            let (out, pending, cells) = call_capped(&mut spread, &set, start, dest, cap);
+            prop_assert!(cells <= cap);
+            closed += cells as u64;
+            calls += 1;
+            if !pending {
+                prop_assert_eq!(out, expected.clone());
+                break;
+            }
+            prop_assert_eq!(cells, cap, "a pending call used all its cells");
+            prop_assert!(calls <= total as u64 / cap as u64 + 1);
+        }
+        prop_assert_eq!(closed, total as u64);
     }
 }

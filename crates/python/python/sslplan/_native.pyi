@@ -313,6 +313,7 @@ class TeamModel:
     ``reset_position_threshold``, ``destination_clearance`` (m),
     ``reset_velocity_threshold``, ``emergency_brake_speed``, ``moving_brake_closing_speed`` (m/s), ``num_angles``,
     ``num_distances``, ``global_follow_angles``, ``max_trajectories_per_call``,
+    ``max_grid_cells_per_call``,
     ``random_seed`` (int), ``sampling``
     (``"systematic"`` or ``"random"``), ``swept_collision_check``,
     ``direct_continuation_grace``, ``committed_moving_obstacles``, ``batched_stepping``

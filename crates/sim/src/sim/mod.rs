@@ -330,6 +330,9 @@ impl Sim {
                     self.calls
                         .trajectories
                         .push(r.counters.trajectories_generated);
+                    self.calls.grid_cells.push(r.counters.grid_cells_expanded);
+                    self.calls.trajectory_cap_hits += r.counters.work_cap_hit as u32;
+                    self.calls.grid_cap_hits += r.counters.grid_cap_hit as u32;
                     // A waived slow-down (less safe than the plan, see
                     // `TeamModel::check_slow_down`) still counts as the planner's verdict.
                     match r.safety {

@@ -104,6 +104,13 @@ pub struct CallStats {
     pub emergency_brakes: u32,
     /// Calls that reset the planner's assumed state from the measurement.
     pub state_resets: u32,
+    /// Grid cells the global path's searches closed per call, in call order.
+    pub grid_cells: Vec<u32>,
+    /// Calls that reached the planner's cap on trajectories
+    /// (`PlanCounters::work_cap_hit`).
+    pub trajectory_cap_hits: u32,
+    /// Calls that reached the planner's cap on grid cells (`PlanCounters::grid_cap_hit`).
+    pub grid_cap_hits: u32,
 }
 
 /// Event counts of one run.
