@@ -484,7 +484,11 @@ mod tests {
         // Two starts in the same cell: the door is within reach of the first only.
         let (near, far) = (DVec2::new(0.69, 0.59), DVec2::new(0.61, 0.51));
         assert_eq!(grid.cell_of(near), grid.cell_of(far));
-        let fresh = |p| AStar::default().search(&grid, p, goal, &mut { u32::MAX }).unwrap();
+        let fresh = |p| {
+            AStar::default()
+                .search(&grid, p, goal, &mut { u32::MAX })
+                .unwrap()
+        };
         assert!(fresh(near).reached_goal && !fresh(far).reached_goal);
         let mut a = AStar::default();
         let mut search = |p| a.search(&grid, p, goal, &mut { u32::MAX }).unwrap();
