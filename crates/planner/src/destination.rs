@@ -21,6 +21,11 @@ pub(crate) fn destination_clear(
 ) -> bool {
     let dt = params.collision_step;
     let reach = 0.5 * limits.amax * (2.0 * dt) * (2.0 * dt) + 1e-6;
+    if params.batched_stepping {
+        let others = &s.others[..s.n_steps * s.n_others];
+        return !others.iter().any(|o| o.signed_distance(dest) <= reach)
+            && circles_clear(s, dest, reach);
+    }
     for k in 0..s.n_steps {
         for shape in &s.others[k * s.n_others..(k + 1) * s.n_others] {
             if shape.signed_distance(dest) <= reach {
@@ -38,6 +43,37 @@ pub(crate) fn destination_clear(
             if (dest - c.center).length_squared() <= r * r {
                 return false;
             }
+        }
+    }
+    true
+}
+
+/// The circle part of [`destination_clear`] from the coordinate arrays, a whole step's
+/// circles at a time without branches (the loop the compiler vectorizes): the same
+/// arithmetic in the same order, so the same verdict bit for bit.
+fn circles_clear(s: &SampledObstacles, dest: DVec2, reach: f64) -> bool {
+    let nc = s.n_circles;
+    fn row(v: &[f64], k: usize, nc: usize) -> &[f64] {
+        &v[k * nc..(k + 1) * nc]
+    }
+    for k in 0..s.n_steps {
+        let (cx, cy, r2) = (row(&s.cx, k, nc), row(&s.cy, k, nc), row(&s.r2, k, nc));
+        let kp = k.saturating_sub(1);
+        let (px, py) = (row(&s.cx, kp, nc), row(&s.cy, kp, nc));
+        let mut near = false;
+        for j in 0..nc {
+            let moved = if k > 0 {
+                let (mx, my) = (cx[j] - px[j], cy[j] - py[j]);
+                (mx * mx + my * my).sqrt()
+            } else {
+                0.0
+            };
+            let r = r2[j].sqrt() + reach + moved;
+            let (dx, dy) = (dest.x - cx[j], dest.y - cy[j]);
+            near |= dx * dx + dy * dy <= r * r;
+        }
+        if near {
+            return false;
         }
     }
     true

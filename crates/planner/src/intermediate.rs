@@ -7,7 +7,7 @@ use crate::{CandidateKind, PlanError, PlannerParams, Sampling};
 use glam::DVec2;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use sslplan_trajectory::Traj2d;
+use sslplan_trajectory::{Request2d, Traj2d, TrajError, LANES};
 
 /// Tolerance of the pruning comparison (s).
 pub(crate) const PRUNE_EPS: f64 = 1e-9;
@@ -53,6 +53,54 @@ pub(crate) fn intermediate_destination(
         Sampling::Systematic => systematic_destination(p, i, start, dir),
         Sampling::Random => random_destination(p, rng, start),
     }
+}
+
+/// Up to [`LANES`] intermediate destinations of a call and their first trajectories,
+/// generated together ([`first_trajectories`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FirstBatch {
+    pub(crate) points: [DVec2; LANES],
+    pub(crate) firsts: [Result<Traj2d, TrajError>; LANES],
+    /// Entries `next..len` are still to be rated.
+    pub(crate) len: usize,
+    pub(crate) next: usize,
+}
+
+impl Default for FirstBatch {
+    fn default() -> Self {
+        FirstBatch {
+            points: [DVec2::ZERO; LANES],
+            firsts: [Err(TrajError::InvalidLimit {
+                name: "vmax",
+                value: 0.0,
+            }); LANES],
+            len: 0,
+            next: 0,
+        }
+    }
+}
+
+/// Fills `batch` with the intermediate destinations `points` (at most [`LANES`]) and the
+/// first trajectories to them from `s0` with velocity `v0` under `limits`, all generated
+/// together by [`Traj2d::new_batch`] (each bit for bit what [`Traj2d::new`] gives).
+pub(crate) fn first_trajectories(
+    batch: &mut FirstBatch,
+    points: &[DVec2],
+    s0: DVec2,
+    v0: DVec2,
+    limits: sslplan_trajectory::Limits,
+) {
+    let n = points.len().min(LANES);
+    let requests: [Request2d; LANES] = core::array::from_fn(|l| Request2d {
+        s0,
+        v0,
+        s1: points.get(l).copied().unwrap_or(s0),
+        limits,
+    });
+    batch.points[..n].copy_from_slice(&points[..n]);
+    Traj2d::new_batch(&requests[..n], &mut batch.firsts[..n]);
+    batch.len = n;
+    batch.next = 0;
 }
 
 /// The first switch time of a grid of `switch_step`: `switch_step`, or on the grid through
@@ -111,7 +159,25 @@ impl Rater<'_> {
         if !self.work_left_for(2) {
             return Ok(());
         }
-        let first = Traj2d::new(self.start_pos, self.start_vel, intermediate, self.limits)?;
+        let first = Traj2d::new(self.start_pos, self.start_vel, intermediate, self.limits);
+        self.along_first_trajectory(intermediate, first, grid, best, to_beat)
+    }
+
+    /// [`Self::along_intermediate`] with the first trajectory to `intermediate` already
+    /// generated (`first`, as [`Traj2d::new`] gives it from the start state: generated in
+    /// batches by [`first_trajectories`]).
+    pub(crate) fn along_first_trajectory(
+        &mut self,
+        intermediate: DVec2,
+        first: Result<Traj2d, TrajError>,
+        grid: SwitchGrid,
+        best: &mut Option<RatedCandidate>,
+        to_beat: &dyn Fn(&Option<RatedCandidate>) -> f64,
+    ) -> Result<(), PlanError> {
+        if !self.work_left_for(2) {
+            return Ok(());
+        }
+        let first = first?;
         self.counters.trajectories_generated += 1;
         let t1 = first.total_time();
         self.start_first_trajectory(first);

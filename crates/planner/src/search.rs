@@ -22,7 +22,9 @@
 use crate::border::{allowed_area, point_excursion};
 use crate::destination::{destination_clear, project_destination};
 use crate::global;
-use crate::intermediate::{intermediate_destination, SwitchGrid, PRUNE_EPS};
+use crate::intermediate::{
+    first_trajectories, intermediate_destination, FirstBatch, SwitchGrid, PRUNE_EPS,
+};
 use crate::penalty::{continuation_penalty, grace_start};
 use crate::rating::{RatedCandidate, Rater};
 use crate::safety::safety_verdict;
@@ -30,7 +32,7 @@ use crate::state::{PreviousPlan, State};
 use crate::{CandidateKind, ObstacleSet, PlanError, PlanRequest, PlanResult, PlannerParams};
 use glam::DVec2;
 use rand::SeedableRng;
-use sslplan_trajectory::{Composed2d, Traj2d};
+use sslplan_trajectory::{Composed2d, Traj2d, LANES};
 
 fn check(name: &'static str, value: f64) -> Result<(), PlanError> {
     if value.is_finite() {
@@ -320,15 +322,42 @@ fn rate_new_destinations(
     let na = params.num_angles.max(1) as usize;
     let skip =
         |i: usize| angles > 0 && params.sampling == crate::Sampling::Systematic && i % na >= angles;
-    for i in 0..params.num_intermediate_destinations() {
+    let n = params.num_intermediate_destinations();
+    // With the fast paths, the first trajectories of the next few destinations are
+    // generated together (the same trajectories; the destinations in the same order, so
+    // the random ones draw the same numbers).
+    let mut batch = FirstBatch::default();
+    let mut i_next = 0usize;
+    for i in 0..n {
         if rater.counters.work_cap_hit {
             break;
         }
         if skip(i) {
             continue;
         }
-        let p = intermediate_destination(params, i, &mut rng, rater.start_pos, dir);
-        rater.along_intermediate(p, grid, &mut best_new, &to_beat)?;
+        if !params.batched_stepping {
+            let p = intermediate_destination(params, i, &mut rng, rater.start_pos, dir);
+            rater.along_intermediate(p, grid, &mut best_new, &to_beat)?;
+            continue;
+        }
+        if batch.next == batch.len {
+            let mut points = [DVec2::ZERO; LANES];
+            let mut m = 0;
+            i_next = i_next.max(i);
+            while m < LANES && i_next < n {
+                if !skip(i_next) {
+                    points[m] =
+                        intermediate_destination(params, i_next, &mut rng, rater.start_pos, dir);
+                    m += 1;
+                }
+                i_next += 1;
+            }
+            let (s0, v0, limits) = (rater.start_pos, rater.start_vel, rater.limits);
+            first_trajectories(&mut batch, &points[..m], s0, v0, limits);
+        }
+        let (p, first) = (batch.points[batch.next], batch.firsts[batch.next]);
+        batch.next += 1;
+        rater.along_first_trajectory(p, first, grid, &mut best_new, &to_beat)?;
     }
     Ok(best_new.unwrap_or(direct))
 }
