@@ -3,7 +3,7 @@
 //! candidate can end inside one, which saves stepping candidates backwards from their end).
 
 use crate::obstacle::{ObstacleEntry, ObstacleSet, Shape};
-use crate::obstacle_samples::{counts_for, SampledObstacles};
+use crate::obstacle_samples::{counts_for, Samples};
 use crate::{PlanRequest, PlannerParams};
 use glam::DVec2;
 use sslplan_trajectory::Limits;
@@ -15,7 +15,7 @@ use sslplan_world::RobotId;
 /// Then no candidate's last step collides, hence none has a back collision.
 pub(crate) fn destination_clear(
     params: &PlannerParams,
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     dest: DVec2,
     limits: Limits,
 ) -> bool {
@@ -51,7 +51,7 @@ pub(crate) fn destination_clear(
 /// The circle part of [`destination_clear`] from the coordinate arrays, a whole step's
 /// circles at a time without branches (the loop the compiler vectorizes): the same
 /// arithmetic in the same order, so the same verdict bit for bit.
-fn circles_clear(s: &SampledObstacles, dest: DVec2, reach: f64) -> bool {
+fn circles_clear(s: &Samples<'_>, dest: DVec2, reach: f64) -> bool {
     let nc = s.n_circles;
     fn row(v: &[f64], k: usize, nc: usize) -> &[f64] {
         &v[k * nc..(k + 1) * nc]
@@ -61,7 +61,9 @@ fn circles_clear(s: &SampledObstacles, dest: DVec2, reach: f64) -> bool {
         let kp = k.saturating_sub(1);
         let (px, py) = (row(&s.cx, kp, nc), row(&s.cy, kp, nc));
         let mut near = false;
+        let mask = s.mask.map(|m| &m[..nc]);
         for j in 0..nc {
+            let counts = mask.is_none_or(|m| m[j]);
             let moved = if k > 0 {
                 let (mx, my) = (cx[j] - px[j], cy[j] - py[j]);
                 (mx * mx + my * my).sqrt()
@@ -70,7 +72,7 @@ fn circles_clear(s: &SampledObstacles, dest: DVec2, reach: f64) -> bool {
             };
             let r = r2[j].sqrt() + reach + moved;
             let (dx, dy) = (dest.x - cx[j], dest.y - cy[j]);
-            near |= dx * dx + dy * dy <= r * r;
+            near |= (dx * dx + dy * dy <= r * r) & counts;
         }
         if near {
             return false;

@@ -44,32 +44,204 @@ impl Aabb {
     }
 }
 
-/// The obstacles of one call at its collision steps (read-only while rating).
+/// Circle obstacles at the collision steps as separate coordinate arrays (the layout that
+/// collision stepping tests several circles at a time from), `cx[k * n_circles + j]` for
+/// circle j at step k, with each circle's bounding box per window of steps.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct SampledObstacles {
-    pub(crate) n_steps: usize,
-    pub(crate) n_windows: usize,
+pub(crate) struct CircleSoa {
     pub(crate) n_circles: usize,
-    pub(crate) n_others: usize,
-    /// `circles[k * n_circles + j]`: circle obstacle j at step k.
-    pub(crate) circles: Vec<Circle>,
-    /// The same circles as separate coordinate arrays, `cx[k * n_circles + j]` (the layout
-    /// that collision stepping tests several circles at a time from).
     pub(crate) cx: Vec<f64>,
     pub(crate) cy: Vec<f64>,
+    /// Squared radii (m^2).
     pub(crate) r2: Vec<f64>,
-    pub(crate) circle_kind: Vec<ObstacleKind>,
-    /// `circle_box[w * n_circles + j]`: its bounding box over the steps of window w (and the
+    pub(crate) kind: Vec<ObstacleKind>,
+    /// `box_*[w * n_circles + j]`: the box of circle j over the steps of window w (and the
     /// step before, which the swept check of the window's first step reaches back to).
-    circle_box: Vec<Aabb>,
-    /// The same boxes as separate coordinate arrays (for a branch-free culling loop).
     box_min_x: Vec<f64>,
     box_min_y: Vec<f64>,
     box_max_x: Vec<f64>,
     box_max_y: Vec<f64>,
+}
+
+impl CircleSoa {
+    /// Room for `n_circles` circles at `n_steps` steps, every box empty (allocates only to
+    /// grow). The kinds are left to the caller.
+    pub(crate) fn reset(&mut self, n_steps: usize, n_windows: usize, n_circles: usize) {
+        self.n_circles = n_circles;
+        for v in [&mut self.cx, &mut self.cy, &mut self.r2] {
+            v.clear();
+            v.resize(n_steps * n_circles, 0.0);
+        }
+        for (v, x) in [
+            (&mut self.box_min_x, f64::INFINITY),
+            (&mut self.box_min_y, f64::INFINITY),
+            (&mut self.box_max_x, f64::NEG_INFINITY),
+            (&mut self.box_max_y, f64::NEG_INFINITY),
+        ] {
+            v.clear();
+            v.resize(n_windows * n_circles, x);
+        }
+    }
+
+    /// Empties the boxes of circle `j` (before it is put again at every step).
+    pub(crate) fn reset_boxes_of(&mut self, n_windows: usize, j: usize) {
+        let nc = self.n_circles;
+        for w in 0..n_windows {
+            self.box_min_x[w * nc + j] = f64::INFINITY;
+            self.box_min_y[w * nc + j] = f64::INFINITY;
+            self.box_max_x[w * nc + j] = f64::NEG_INFINITY;
+            self.box_max_y[w * nc + j] = f64::NEG_INFINITY;
+        }
+    }
+
+    /// Grows box `i` to contain the circle around `center` of `radius` (m).
+    #[inline]
+    fn add_to_box(&mut self, i: usize, center: DVec2, radius: f64) {
+        let mut b = Aabb {
+            min: DVec2::new(self.box_min_x[i], self.box_min_y[i]),
+            max: DVec2::new(self.box_max_x[i], self.box_max_y[i]),
+        };
+        b.add_circle(center, radius);
+        (self.box_min_x[i], self.box_min_y[i]) = (b.min.x, b.min.y);
+        (self.box_max_x[i], self.box_max_y[i]) = (b.max.x, b.max.y);
+    }
+
+    /// Circle `j` at step `k` is `shape` (a circle; anything else counts as an empty
+    /// circle at the origin), in the arrays and in its box per window.
+    #[inline]
+    pub(crate) fn put(&mut self, n_windows: usize, k: usize, j: usize, shape: Shape) -> Circle {
+        let nc = self.n_circles;
+        let (center, radius) = match shape {
+            Shape::Circle { center, radius } => (center, radius),
+            _ => (DVec2::ZERO, 0.0),
+        };
+        let c = Circle {
+            center,
+            radius_sq: radius * radius,
+        };
+        (self.cx[k * nc + j], self.cy[k * nc + j]) = (center.x, center.y);
+        self.r2[k * nc + j] = c.radius_sq;
+        self.add_to_box((k / WINDOW) * nc + j, center, radius);
+        // The swept check of a window's first step reaches back one step.
+        if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < n_windows {
+            self.add_to_box(((k + 1) / WINDOW) * nc + j, center, radius);
+        }
+        c
+    }
+
+    /// Culling: writes to `out` the indices of the circles whose box over window `w` meets
+    /// the box of `positions` (the track's positions there and at the step before) and
+    /// that `mask` keeps (all without one); returns how many.
+    pub(crate) fn circles_near(
+        &self,
+        positions: &[DVec2],
+        w: usize,
+        mask: Option<&[bool]>,
+        out: &mut [u16],
+    ) -> usize {
+        let nc = self.n_circles;
+        let mut bb = Aabb::EMPTY;
+        for p in positions {
+            bb.add_point(*p);
+        }
+        let base = w * nc;
+        let (ax, ay) = (
+            &self.box_min_x[base..base + nc],
+            &self.box_min_y[base..base + nc],
+        );
+        let (bx, by) = (
+            &self.box_max_x[base..base + nc],
+            &self.box_max_y[base..base + nc],
+        );
+        let near = |j: usize| {
+            (ax[j] <= bb.max.x) & (bb.min.x <= bx[j]) & (ay[j] <= bb.max.y) & (bb.min.y <= by[j])
+        };
+        // Branch-free compaction: every index is written, the count moves on the near ones
+        // (`out[n]` exists: `n <= j < nc`).
+        let mut n = 0usize;
+        match mask {
+            None => {
+                for j in 0..nc {
+                    out[n] = j as u16;
+                    n += near(j) as usize;
+                }
+            }
+            Some(m) => {
+                let m = &m[..nc];
+                for j in 0..nc {
+                    out[n] = j as u16;
+                    n += (near(j) & m[j]) as usize;
+                }
+            }
+        }
+        n
+    }
+}
+
+/// The obstacles of one call at its collision steps, owned by the robot's planner: the
+/// non-circle shapes, and the circles either sampled here or (the fast paths in a team
+/// call) read from the team's shared samples ([`ObstacleSet::sample_steps`]) through a
+/// mask of the circles that count for the robot. Read through [`Samples`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SampledObstacles {
+    n_steps: usize,
+    n_windows: usize,
+    n_circles: usize,
+    n_others: usize,
+    /// `circles[k * n_circles + j]`: circle obstacle j at step k (sampled here only).
+    circles: Vec<Circle>,
+    /// The same circles as coordinate arrays (sampled here only).
+    own: CircleSoa,
+    /// The circles are the team's shared ones, `mask[j]` whether circle j counts here.
+    shared: bool,
+    mask: Vec<bool>,
     /// `others[k * n_others + j]`: any other obstacle j at step k.
-    pub(crate) others: Vec<Shape>,
-    pub(crate) other_kind: Vec<ObstacleKind>,
+    others: Vec<Shape>,
+    other_kind: Vec<ObstacleKind>,
+}
+
+/// What one call's rating reads: the obstacles at the collision steps, wherever the
+/// circles live (read-only, `Copy`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Samples<'a> {
+    pub(crate) n_steps: usize,
+    pub(crate) n_windows: usize,
+    pub(crate) n_circles: usize,
+    pub(crate) n_others: usize,
+    /// The circles as structs, `circles[k * n_circles + j]`: only when sampled per robot
+    /// (the scalar baseline reads these); empty otherwise.
+    pub(crate) circles: &'a [Circle],
+    /// The circles as coordinate arrays, and their boxes.
+    pub(crate) soa: &'a CircleSoa,
+    pub(crate) cx: &'a [f64],
+    pub(crate) cy: &'a [f64],
+    pub(crate) r2: &'a [f64],
+    pub(crate) circle_kind: &'a [ObstacleKind],
+    /// Which circles count for the robot (`None`: all).
+    pub(crate) mask: Option<&'a [bool]>,
+    pub(crate) others: &'a [Shape],
+    pub(crate) other_kind: &'a [ObstacleKind],
+}
+
+impl Samples<'_> {
+    /// Whether circle `j` counts for the planning robot.
+    #[inline(always)]
+    pub(crate) fn counts(&self, j: usize) -> bool {
+        self.mask.is_none_or(|m| m[j])
+    }
+
+    /// Center of circle `j` at step `k` (m).
+    #[inline(always)]
+    pub(crate) fn center(&self, k: usize, j: usize) -> DVec2 {
+        let i = k * self.n_circles + j;
+        DVec2::new(self.cx[i], self.cy[i])
+    }
+
+    /// Culling ([`CircleSoa::circles_near`]) with the robot's mask.
+    #[inline]
+    pub(crate) fn circles_near(&self, positions: &[DVec2], w: usize, out: &mut [u16]) -> usize {
+        self.soa.circles_near(positions, w, self.mask, out)
+    }
 }
 
 /// Whether the obstacle counts for the planning robot: not its own obstacle, not one of a
@@ -88,7 +260,7 @@ pub(crate) fn counts_for(req: &PlanRequest, e: &ObstacleEntry) -> bool {
 }
 
 /// Whether the obstacle is always a circle (stepped by the fast circle path).
-fn is_circle(e: &ObstacleEntry) -> bool {
+pub(crate) fn is_circle(e: &ObstacleEntry) -> bool {
     matches!(
         e,
         ObstacleEntry::Circle(_)
@@ -105,7 +277,9 @@ impl SampledObstacles {
         (params.collision_lookahead / params.collision_step + 1e-9).floor() as usize + 1
     }
 
-    /// Samples the obstacles that count for `req` (priority map) at every step.
+    /// Samples the obstacles that count for `req` (priority map) at every step. With the
+    /// fast paths and the team's shared samples, only the mask of the circles that count
+    /// and the other shapes are taken here.
     ///
     /// Errors: more than [`MAX_CIRCLE_OBSTACLES`] circle obstacles count for the robot.
     pub(crate) fn sample(
@@ -119,34 +293,36 @@ impl SampledObstacles {
         self.n_steps = n_steps;
         self.n_windows = n_windows;
         self.circles.clear();
-        self.circle_kind.clear();
-        self.circle_box.clear();
+        self.own.kind.clear();
+        self.mask.clear();
         self.others.clear();
         self.other_kind.clear();
-        for e in obstacles.entries().iter().filter(|e| counts_for(req, e)) {
+        let mut counting = 0usize;
+        for e in obstacles.entries().iter() {
+            let counts = counts_for(req, e);
             if is_circle(e) {
-                self.circle_kind.push(e.as_obstacle().kind());
-            } else {
+                self.mask.push(counts);
+                if counts {
+                    counting += 1;
+                    self.own.kind.push(e.as_obstacle().kind());
+                }
+            } else if counts {
                 self.other_kind.push(e.as_obstacle().kind());
             }
         }
-        if self.circle_kind.len() > MAX_CIRCLE_OBSTACLES {
-            let count = self.circle_kind.len();
-            self.circle_kind.clear();
+        if counting > MAX_CIRCLE_OBSTACLES {
+            self.own.kind.clear();
             self.other_kind.clear();
+            self.mask.clear();
             self.n_circles = 0;
             self.n_others = 0;
+            self.shared = false;
             return Err(PlanError::TooManyObstacles {
-                count,
+                count: counting,
                 max: MAX_CIRCLE_OBSTACLES,
             });
         }
-        self.n_circles = self.circle_kind.len();
         self.n_others = self.other_kind.len();
-        self.circles
-            .resize(n_steps * self.n_circles, Circle::default());
-        self.circle_box
-            .resize(n_windows * self.n_circles, Aabb::EMPTY);
         self.others.resize(n_steps * self.n_others, Shape::Empty);
         // The team's samples when it took them, else every obstacle asked here.
         let shared = if params.batched_stepping {
@@ -154,24 +330,45 @@ impl SampledObstacles {
         } else {
             None
         };
+        let shared_circles = if params.batched_stepping {
+            obstacles.step_circles(params.collision_step, n_steps)
+        } else {
+            None
+        };
+        self.shared = shared_circles.is_some_and(|c| c.n_circles <= MAX_CIRCLE_OBSTACLES);
+        self.n_circles = if self.shared {
+            self.mask.len()
+        } else {
+            self.own.kind.len()
+        };
+        if self.shared {
+            // Nothing of its own (a view without the shared samples sees no circles).
+            self.own.reset(0, 0, 0);
+        } else {
+            self.mask.clear();
+            self.own.reset(n_steps, n_windows, self.n_circles);
+            self.circles
+                .resize(n_steps * self.n_circles, Circle::default());
+        }
         let n_all = obstacles.len();
         let dt = params.collision_step;
-        for v in [&mut self.cx, &mut self.cy, &mut self.r2] {
-            v.clear();
-            v.resize(n_steps * self.n_circles, 0.0);
-        }
         let (mut circle, mut other) = (0usize, 0usize);
         let counted = obstacles.entries().iter().enumerate();
         for (idx, e) in counted.filter(|(_, e)| counts_for(req, e)) {
             let (j, no, circ) = (other, self.n_others, is_circle(e));
             if circ {
                 circle += 1;
+                if self.shared {
+                    continue;
+                }
             } else {
                 other += 1;
             }
+            let nc = self.n_circles;
             let mut put = |k: usize, shape: Shape| {
                 if circ {
-                    self.put_circle(k, circle - 1, shape);
+                    let c = self.own.put(n_windows, k, circle - 1, shape);
+                    self.circles[k * nc + circle - 1] = c;
                 } else {
                     self.others[k * no + j] = shape;
                 }
@@ -183,71 +380,35 @@ impl SampledObstacles {
                 None => (0..n_steps).for_each(|k| put(k, e.shape_at(k as f64 * dt))),
             }
         }
-        self.box_min_x.clear();
-        self.box_min_y.clear();
-        self.box_max_x.clear();
-        self.box_max_y.clear();
-        for b in &self.circle_box {
-            self.box_min_x.push(b.min.x);
-            self.box_min_y.push(b.min.y);
-            self.box_max_x.push(b.max.x);
-            self.box_max_y.push(b.max.y);
-        }
         Ok(())
     }
 
-    /// Circle obstacle number `j` at step `k` is `shape` (a circle), in both layouts and in
-    /// its box per window.
-    #[inline]
-    fn put_circle(&mut self, k: usize, j: usize, shape: Shape) {
-        let nc = self.n_circles;
-        let (center, radius) = match shape {
-            Shape::Circle { center, radius } => (center, radius),
-            _ => (DVec2::ZERO, 0.0),
+    /// The samples of the last [`Self::sample`], its circles from `obstacles` (the set it
+    /// sampled) when they are the team's shared ones.
+    pub(crate) fn view<'a>(&'a self, obstacles: &'a ObstacleSet) -> Samples<'a> {
+        let shared = if self.shared {
+            obstacles.step_circles_any()
+        } else {
+            None
         };
-        let c = Circle {
-            center,
-            radius_sq: radius * radius,
+        let (soa, circles, mask) = match shared {
+            Some(c) => (c, &[][..], Some(&self.mask[..])),
+            None => (&self.own, &self.circles[..], None),
         };
-        self.circles[k * nc + j] = c;
-        (self.cx[k * nc + j], self.cy[k * nc + j]) = (center.x, center.y);
-        self.r2[k * nc + j] = c.radius_sq;
-        self.circle_box[(k / WINDOW) * nc + j].add_circle(center, radius);
-        // The swept check of a window's first step reaches back one step.
-        if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < self.n_windows {
-            self.circle_box[((k + 1) / WINDOW) * nc + j].add_circle(center, radius);
+        Samples {
+            n_steps: self.n_steps,
+            n_windows: self.n_windows,
+            n_circles: soa.n_circles,
+            n_others: self.n_others,
+            circles,
+            soa,
+            cx: &soa.cx,
+            cy: &soa.cy,
+            r2: &soa.r2,
+            circle_kind: &soa.kind,
+            mask,
+            others: &self.others,
+            other_kind: &self.other_kind,
         }
-    }
-
-    /// Culling: writes to `out` the indices of the circles whose box over window `w` meets
-    /// the box of `positions` (the track's positions there and at the step before); returns
-    /// how many.
-    pub(crate) fn circles_near(&self, positions: &[DVec2], w: usize, out: &mut [u16]) -> usize {
-        let nc = self.n_circles;
-        let mut bb = Aabb::EMPTY;
-        for p in positions {
-            bb.add_point(*p);
-        }
-        let base = w * nc;
-        let (ax, ay) = (
-            &self.box_min_x[base..base + nc],
-            &self.box_min_y[base..base + nc],
-        );
-        let (bx, by) = (
-            &self.box_max_x[base..base + nc],
-            &self.box_max_y[base..base + nc],
-        );
-        // Branch-free compaction: every index is written, the count moves on the near ones
-        // (`out[n]` exists: `n <= j < nc`).
-        let mut n = 0usize;
-        for j in 0..nc {
-            let near = (ax[j] <= bb.max.x)
-                & (bb.min.x <= bx[j])
-                & (ay[j] <= bb.max.y)
-                & (bb.min.y <= by[j]);
-            out[n] = j as u16;
-            n += near as usize;
-        }
-        n
     }
 }

@@ -6,7 +6,7 @@
 use crate::border::{excursion, BORDER_TOLERANCE};
 use crate::bound::lower_bound_2d;
 use crate::obstacle::ObstacleKind;
-use crate::obstacle_samples::SampledObstacles;
+use crate::obstacle_samples::Samples;
 use crate::penalty::{continuation_penalty, penalty_lower_bound, penalty_of, KnownBeforeSwitch};
 use crate::stepping::{collision_at_step, obstacle_moving, StepTrack};
 use crate::{
@@ -45,7 +45,7 @@ pub(crate) struct Scratch {
 
 impl Scratch {
     /// Sizes the buffers for the call's samples and forgets the previous call.
-    pub(crate) fn prepare(&mut self, s: &SampledObstacles) {
+    pub(crate) fn prepare(&mut self, s: &Samples<'_>) {
         self.candidate.prepare(s.n_windows, s.n_circles, s.n_steps);
         self.first.prepare(s.n_windows, s.n_circles, s.n_steps);
         self.first_collisions.resize(s.n_steps, None);
@@ -82,7 +82,7 @@ impl RatedCandidate {
 /// Everything one call's search needs while rating candidates.
 pub(crate) struct Rater<'a> {
     pub(crate) params: &'a PlannerParams,
-    pub(crate) sampled: &'a SampledObstacles,
+    pub(crate) sampled: &'a Samples<'a>,
     pub(crate) scratch: &'a mut Scratch,
     pub(crate) debug: Option<&'a mut Vec<DebugCandidate>>,
     pub(crate) dest: DVec2,

@@ -3,7 +3,7 @@
 //! into an obstacle the robot already is in faster than the emergency brake speed.
 
 use crate::obstacle::ObstacleKind;
-use crate::obstacle_samples::SampledObstacles;
+use crate::obstacle_samples::Samples;
 use crate::rating::RatedCandidate;
 use crate::{PlannerParams, Safety};
 use glam::DVec2;
@@ -27,7 +27,7 @@ pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,
     trajectory: &Composed2d,
-    sampled: &SampledObstacles,
+    sampled: &Samples<'_>,
     start_vel: DVec2,
     limits: Limits,
 ) -> Safety {
@@ -80,7 +80,7 @@ pub(crate) fn safety_verdict(
 /// to shed the excess at `amax`, plus `moving_brake_margin`. Only while we approach it.
 fn closing_brake_due(
     p: &PlannerParams,
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     trajectory: &Composed2d,
     start_vel: DVec2,
     limits: Limits,
@@ -93,19 +93,16 @@ fn closing_brake_due(
     let k = ((t / p.collision_step).round() as usize).clamp(1, s.n_steps - 1);
     let at = trajectory.position(t);
     let nearest = (0..nc)
-        .filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent)
+        .filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent && s.counts(j))
         .min_by(|&a, &b| {
-            let da = (s.circles[k * nc + a].center - at).length_squared();
-            let db = (s.circles[k * nc + b].center - at).length_squared();
+            let da = (s.center(k, a) - at).length_squared();
+            let db = (s.center(k, b) - at).length_squared();
             da.total_cmp(&db)
         });
     let Some(j) = nearest else {
         return false;
     };
-    let (then, before) = (
-        s.circles[k * nc + j].center,
-        s.circles[(k - 1) * nc + j].center,
-    );
+    let (then, before) = (s.center(k, j), s.center(k - 1, j));
     let obstacle_vel = (then - before) / p.collision_step;
     // The line of centres one step before the contact: at the contact step the centres
     // may already overlap deeply (3 m/s closing covers 0.3 m in a 0.1 s step).
@@ -144,7 +141,7 @@ fn inside_verdict(p: &PlannerParams, speed: f64, limits: Limits, kind: ObstacleK
 /// the robot's doing), if any.
 fn deeper_into_start_obstacle(
     p: &PlannerParams,
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     trajectory: &Composed2d,
 ) -> Option<ObstacleKind> {
     let k = 1.min(s.n_steps.saturating_sub(1));
@@ -157,11 +154,10 @@ fn deeper_into_start_obstacle(
             return Some(s.other_kind[j]);
         }
     }
-    for j in 0..nc {
-        let (now, then) = (s.circles[j], s.circles[k * nc + j]);
-        let inside = (start - now.center).length_squared() < now.radius_sq;
-        if inside && (next - then.center).length_squared() < (start - then.center).length_squared()
-        {
+    for j in (0..nc).filter(|&j| s.counts(j)) {
+        let (now, then) = (s.center(0, j), s.center(k, j));
+        let inside = (start - now).length_squared() < s.r2[j];
+        if inside && (next - then).length_squared() < (start - then).length_squared() {
             return Some(s.circle_kind[j]);
         }
     }

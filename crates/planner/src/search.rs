@@ -102,7 +102,8 @@ pub(crate) fn plan(
     let start = state.assumed_start(params, req);
     let dest = project_destination(req, obstacles, params.destination_clearance);
     state.sampled.sample(params, req, obstacles)?;
-    state.scratch.prepare(&state.sampled);
+    let sampled = state.sampled.view(obstacles);
+    state.scratch.prepare(&sampled);
     let hysteresis = Hysteresis::of(params, state, req, start.reset);
     let calls = state.calls;
 
@@ -112,7 +113,7 @@ pub(crate) fn plan(
     let start_vel = direct_traj.velocity(0.0);
     let mut rater = Rater {
         params,
-        sampled: &state.sampled,
+        sampled: &sampled,
         scratch: &mut state.scratch,
         debug: req.debug.then_some(&mut state.debug),
         dest,
@@ -122,7 +123,7 @@ pub(crate) fn plan(
         first: direct_traj,
         prune: !req.debug,
         bound_valid: start_vel.length() <= req.limits.vmax + 1e-6,
-        dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
+        dest_clear: destination_clear(params, &sampled, dest, req.limits),
         grace_start: hysteresis.grace_start,
         border: allowed_area(obstacles).map(|a| (a, point_excursion(start.pos, a))),
         counters: Default::default(),
@@ -151,7 +152,7 @@ pub(crate) fn plan(
         params,
         &chosen,
         &trajectory,
-        &state.sampled,
+        &sampled,
         start_vel,
         req.limits,
     );

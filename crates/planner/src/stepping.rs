@@ -3,7 +3,7 @@
 //! motion since the previous step.
 
 use crate::obstacle::{ObstacleKind, Shape};
-use crate::obstacle_samples::{SampledObstacles, WINDOW};
+use crate::obstacle_samples::{Samples, WINDOW};
 use crate::{PlanCounters, PlannerParams};
 use glam::DVec2;
 use sslplan_world::Rect;
@@ -55,7 +55,7 @@ impl StepTrack {
 
     /// The circles near the track in window `w` (built on first use).
     #[inline]
-    fn circles_near(&mut self, s: &SampledObstacles, w: usize) -> &[u16] {
+    fn circles_near(&mut self, s: &Samples<'_>, w: usize) -> &[u16] {
         let nc = s.n_circles;
         if self.near_len[w] == NOT_BUILT {
             // The window's steps and the step before it (the swept check reaches back).
@@ -82,7 +82,7 @@ impl StepTrack {
 /// what the swept check can miss or add.
 pub(crate) fn collision_at_step(
     params: &PlannerParams,
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     track: &mut StepTrack,
     position: &impl Fn(f64) -> DVec2,
     counters: &mut PlanCounters,
@@ -133,7 +133,7 @@ const LANES: usize = 4;
 /// (from `prev` to `p` when `swept`, else at `p`), one circle at a time (the baseline).
 #[inline(always)]
 fn first_circle_hit_scalar(
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     k: usize,
     near: &[u16],
     prev: DVec2,
@@ -168,7 +168,7 @@ fn first_circle_hit_scalar(
 /// the coordinate arrays: the same arithmetic, so the same verdict bit for bit.
 #[inline(always)]
 fn first_circle_hit(
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     k: usize,
     near: &[u16],
     prev: DVec2,
@@ -371,12 +371,7 @@ fn segment_meets_box(a: DVec2, b: DVec2, min: DVec2, max: DVec2) -> bool {
 
 /// Whether the obstacle of `kind` that `p` hits at step `k` (the nearest one, as the swept
 /// check also counts near misses) has moved since step 0 by more than 1 cm.
-pub(crate) fn obstacle_moving(
-    s: &SampledObstacles,
-    p: DVec2,
-    k: usize,
-    kind: ObstacleKind,
-) -> bool {
+pub(crate) fn obstacle_moving(s: &Samples<'_>, p: DVec2, k: usize, kind: ObstacleKind) -> bool {
     const AT_REST: f64 = 0.01;
     let mut best = f64::INFINITY;
     let mut moving = false;
@@ -394,14 +389,14 @@ pub(crate) fn obstacle_moving(
     }
     let nc = s.n_circles;
     for j in 0..nc {
-        if s.circle_kind[j] != kind {
+        if s.circle_kind[j] != kind || !s.counts(j) {
             continue;
         }
-        let c = s.circles[k * nc + j];
-        let d = (p - c.center).length() - c.radius_sq.sqrt();
+        let center = s.center(k, j);
+        let d = (p - center).length() - s.r2[k * nc + j].sqrt();
         if d < best {
             best = d;
-            moving = (c.center - s.circles[j].center).length() > AT_REST;
+            moving = (center - s.center(0, j)).length() > AT_REST;
         }
     }
     moving

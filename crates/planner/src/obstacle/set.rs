@@ -5,6 +5,7 @@ use super::{
     FieldBorderObstacle, Obstacle, OpponentObstacle, OwnRobotObstacle, RectObstacle,
     RuleZoneObstacle, Shape,
 };
+use crate::obstacle_samples::{is_circle, CircleSoa, WINDOW};
 use glam::DVec2;
 
 /// One obstacle stored in an [`ObstacleSet`]: the built-in ones inline, others boxed.
@@ -131,6 +132,10 @@ struct StepSamples {
     dt: f64,
     n_steps: usize,
     shapes: Vec<Shape>,
+    /// The circle obstacles among them (in entry order) as coordinate arrays with their
+    /// boxes per window, shared read-only by the team's planners (each with a mask of the
+    /// circles that count for it).
+    circles: CircleSoa,
 }
 
 impl ObstacleSet {
@@ -205,8 +210,34 @@ impl ObstacleSet {
         for (e, item) in self.items.iter().enumerate() {
             item.shapes_at_steps(params.collision_step, n_steps, |k, s| shapes[k * n + e] = s);
         }
+        let n_windows = n_steps.div_ceil(WINDOW);
+        let circles = &mut self.steps.circles;
+        circles.reset(
+            n_steps,
+            n_windows,
+            self.items.iter().filter(|e| is_circle(e)).count(),
+        );
+        circles.kind.clear();
+        let entries = self.items.iter().enumerate().filter(|(_, e)| is_circle(e));
+        for (j, (e, item)) in entries.enumerate() {
+            circles.kind.push(item.as_obstacle().kind());
+            for k in 0..n_steps {
+                circles.put(n_windows, k, j, self.steps.shapes[k * n + e]);
+            }
+        }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
+    }
+
+    /// The circles of [`Self::sample_steps`] as coordinate arrays, if they were taken at
+    /// step `dt` (s) for `n_steps` steps.
+    pub(crate) fn step_circles(&self, dt: f64, n_steps: usize) -> Option<&CircleSoa> {
+        self.step_samples(dt, n_steps).map(|_| &self.steps.circles)
+    }
+
+    /// The circles of [`Self::sample_steps`] as coordinate arrays, if there are samples.
+    pub(crate) fn step_circles_any(&self) -> Option<&CircleSoa> {
+        (self.steps.n_steps > 0).then_some(&self.steps.circles)
     }
 
     /// The samples of [`Self::sample_steps`], if they were taken at step `dt` (s) for
@@ -233,6 +264,15 @@ impl ObstacleSet {
         let s = &mut self.steps;
         for k in 0..s.n_steps {
             s.shapes[k * n + e] = o.shape_at(k as f64 * s.dt);
+        }
+        if s.n_steps > 0 {
+            // Its column of the shared circles, boxes and all.
+            let j = self.items[..e].iter().filter(|x| is_circle(x)).count();
+            let n_windows = s.n_steps.div_ceil(WINDOW);
+            s.circles.reset_boxes_of(n_windows, j);
+            for k in 0..s.n_steps {
+                s.circles.put(n_windows, k, j, s.shapes[k * n + e]);
+            }
         }
         true
     }
