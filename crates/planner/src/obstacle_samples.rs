@@ -110,6 +110,21 @@ impl CircleSoa {
     /// circle at the origin), in the arrays and in its box per window.
     #[inline]
     pub(crate) fn put(&mut self, n_windows: usize, k: usize, j: usize, shape: Shape) -> Circle {
+        self.put_run(n_windows, k, k + 1, j, shape)
+    }
+
+    /// Circle `j` is `shape` at every step `k0 <= k < k1` (`k0 < k1`), as [`Self::put`]
+    /// at each of them: each box the run reaches grows once (growing a box by the same
+    /// circle again leaves it as it is).
+    #[inline]
+    pub(crate) fn put_run(
+        &mut self,
+        n_windows: usize,
+        k0: usize,
+        k1: usize,
+        j: usize,
+        shape: Shape,
+    ) -> Circle {
         let nc = self.n_circles;
         let (center, radius) = match shape {
             Shape::Circle { center, radius } => (center, radius),
@@ -119,12 +134,16 @@ impl CircleSoa {
             center,
             radius_sq: radius * radius,
         };
-        (self.cx[k * nc + j], self.cy[k * nc + j]) = (center.x, center.y);
-        self.r2[k * nc + j] = c.radius_sq;
-        self.add_to_box((k / WINDOW) * nc + j, center, radius);
+        for k in k0..k1 {
+            (self.cx[k * nc + j], self.cy[k * nc + j]) = (center.x, center.y);
+            self.r2[k * nc + j] = c.radius_sq;
+        }
+        for w in k0 / WINDOW..=(k1 - 1) / WINDOW {
+            self.add_to_box(w * nc + j, center, radius);
+        }
         // The swept check of a window's first step reaches back one step.
-        if (k + 1) % WINDOW == 0 && (k + 1) / WINDOW < n_windows {
-            self.add_to_box(((k + 1) / WINDOW) * nc + j, center, radius);
+        if k1 % WINDOW == 0 && k1 / WINDOW < n_windows {
+            self.add_to_box((k1 / WINDOW) * nc + j, center, radius);
         }
         c
     }
@@ -347,8 +366,10 @@ impl SampledObstacles {
         } else {
             self.mask.clear();
             self.own.reset(n_steps, n_windows, self.n_circles);
-            self.circles
-                .resize(n_steps * self.n_circles, Circle::default());
+            if !params.batched_stepping {
+                self.circles
+                    .resize(n_steps * self.n_circles, Circle::default());
+            }
         }
         let n_all = obstacles.len();
         let dt = params.collision_step;
@@ -365,19 +386,29 @@ impl SampledObstacles {
                 other += 1;
             }
             let nc = self.n_circles;
-            let mut put = |k: usize, shape: Shape| {
+            let batched = params.batched_stepping;
+            let mut put = |k0: usize, k1: usize, shape: Shape| {
                 if circ {
-                    let c = self.own.put(n_windows, k, circle - 1, shape);
-                    self.circles[k * nc + circle - 1] = c;
+                    let c = self.own.put_run(n_windows, k0, k1, circle - 1, shape);
+                    // The structs only for the scalar baseline.
+                    if !batched {
+                        self.circles[k0 * nc + circle - 1..]
+                            .iter_mut()
+                            .step_by(nc)
+                            .take(k1 - k0)
+                            .for_each(|x| *x = c);
+                    }
                 } else {
-                    self.others[k * no + j] = shape;
+                    for k in k0..k1 {
+                        self.others[k * no + j] = shape;
+                    }
                 }
             };
             match shared {
-                Some(sh) => (0..n_steps).for_each(|k| put(k, sh[k * n_all + idx])),
+                Some(sh) => (0..n_steps).for_each(|k| put(k, k + 1, sh[k * n_all + idx])),
                 // The same shapes, evaluated only until the obstacle rests (the fast path).
-                None if params.batched_stepping => e.shapes_at_steps(dt, n_steps, put),
-                None => (0..n_steps).for_each(|k| put(k, e.shape_at(k as f64 * dt))),
+                None if batched => e.shape_runs_at_steps(dt, n_steps, put),
+                None => (0..n_steps).for_each(|k| put(k, k + 1, e.shape_at(k as f64 * dt))),
             }
         }
         Ok(())

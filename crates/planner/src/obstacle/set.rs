@@ -88,17 +88,28 @@ impl ObstacleEntry {
     /// first step at rest again (the same shapes, with fewer evaluations).
     #[inline]
     pub fn shapes_at_steps(&self, dt: f64, n_steps: usize, mut put: impl FnMut(usize, Shape)) {
+        self.shape_runs_at_steps(dt, n_steps, |k0, k1, shape| {
+            (k0..k1).for_each(|k| put(k, shape));
+        });
+    }
+
+    /// [`Self::shapes_at_steps`] as runs: `put(k0, k1, shape)` for the steps
+    /// `k0 <= k < k1` of one shape (one step each until the obstacle rests, then the rest).
+    #[inline]
+    pub(crate) fn shape_runs_at_steps(
+        &self,
+        dt: f64,
+        n_steps: usize,
+        mut put: impl FnMut(usize, usize, Shape),
+    ) {
         let rest = self.at_rest_from().unwrap_or(f64::INFINITY);
         let mut k = 0;
         while k < n_steps && (k as f64 * dt) < rest {
-            put(k, self.shape_at(k as f64 * dt));
+            put(k, k + 1, self.shape_at(k as f64 * dt));
             k += 1;
         }
         if k < n_steps {
-            let shape = self.shape_at(k as f64 * dt);
-            for k in k..n_steps {
-                put(k, shape);
-            }
+            put(k, n_steps, self.shape_at(k as f64 * dt));
         }
     }
 
@@ -206,24 +217,24 @@ impl ObstacleSet {
         let n = self.items.len();
         self.steps.shapes.clear();
         self.steps.shapes.resize(n_steps * n, Shape::Empty);
-        let shapes = &mut self.steps.shapes;
-        for (e, item) in self.items.iter().enumerate() {
-            item.shapes_at_steps(params.collision_step, n_steps, |k, s| shapes[k * n + e] = s);
-        }
         let n_windows = n_steps.div_ceil(WINDOW);
-        let circles = &mut self.steps.circles;
-        circles.reset(
-            n_steps,
-            n_windows,
-            self.items.iter().filter(|e| is_circle(e)).count(),
-        );
+        let (shapes, circles) = (&mut self.steps.shapes, &mut self.steps.circles);
+        let n_circles = self.items.iter().filter(|e| is_circle(e)).count();
+        circles.reset(n_steps, n_windows, n_circles);
         circles.kind.clear();
-        let entries = self.items.iter().enumerate().filter(|(_, e)| is_circle(e));
-        for (j, (e, item)) in entries.enumerate() {
-            circles.kind.push(item.as_obstacle().kind());
-            for k in 0..n_steps {
-                circles.put(n_windows, k, j, self.steps.shapes[k * n + e]);
+        let mut j = 0;
+        for (e, item) in self.items.iter().enumerate() {
+            let circle = is_circle(item);
+            if circle {
+                circles.kind.push(item.as_obstacle().kind());
             }
+            item.shape_runs_at_steps(params.collision_step, n_steps, |k0, k1, s| {
+                (k0..k1).for_each(|k| shapes[k * n + e] = s);
+                if circle {
+                    circles.put_run(n_windows, k0, k1, j, s);
+                }
+            });
+            j += circle as usize;
         }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
