@@ -396,6 +396,13 @@ mod tests {
             fresh.step_samples(params.collision_step, n).unwrap(),
         );
         assert_eq!(a, b);
+        // The shared circles too: coordinates, kinds and window boxes.
+        let (ca, cb) = (
+            replaced.step_circles(params.collision_step, n).unwrap(),
+            fresh.step_circles(params.collision_step, n).unwrap(),
+        );
+        assert_eq!(ca.n_circles, 3);
+        assert_eq!(ca, cb);
         assert!(matches!(replaced.entries()[2], ObstacleEntry::OwnRobot(o) if o == new));
         // A robot the set does not have: nothing changes.
         assert!(!replaced.replace_own_robot(OwnRobotObstacle::standing(9, DVec2::ZERO)));
