@@ -57,9 +57,9 @@ fn circles_clear(s: &Samples<'_>, dest: DVec2, reach: f64) -> bool {
         &v[k * nc..(k + 1) * nc]
     }
     for k in 0..s.n_steps {
-        let (cx, cy, r2) = (row(&s.cx, k, nc), row(&s.cy, k, nc), row(&s.r2, k, nc));
+        let (cx, cy, r2) = (row(s.cx, k, nc), row(s.cy, k, nc), row(s.r2, k, nc));
         let kp = k.saturating_sub(1);
-        let (px, py) = (row(&s.cx, kp, nc), row(&s.cy, kp, nc));
+        let (px, py) = (row(s.cx, kp, nc), row(s.cy, kp, nc));
         let mut near = false;
         let mask = s.mask.map(|m| &m[..nc]);
         for j in 0..nc {

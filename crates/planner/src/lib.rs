@@ -102,8 +102,13 @@
 //! # Speed, without changing the result
 //!
 //! Obstacles are sampled once per call at the collision steps into buffers of the planner;
-//! circles are culled per window of eight steps by bounding boxes and tested with squared
-//! distances. A candidate is neither generated nor stepped when a lower bound of its
+//! in a team call of several robots, the circle obstacles are sampled once for the whole
+//! team into coordinate arrays (structure of arrays, with their boxes per window) that
+//! every robot reads through a mask of the circles that count for it (not its own, not
+//! the neglected ones). Circles are culled per window of eight steps by bounding boxes and
+//! tested with squared distances, four at a time from the arrays. The first trajectories
+//! of the intermediate destinations are generated four at a time
+//! (`Traj2d::new_batch`, the same trajectories). A candidate is neither generated nor stepped when a lower bound of its
 //! penalty (its switch time plus a physical lower bound of the second trajectory's time,
 //! plus eq. (2), (4), (5) when the shared first trajectory already collides before the
 //! switch) reaches the best penalty it would have to beat; the hysteresis rule tightens that

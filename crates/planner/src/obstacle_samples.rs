@@ -1,7 +1,9 @@
 //! Obstacles sampled once per call at the collision steps `t = 0, dt, 2 dt, ...` up to the
 //! lookahead (section 2.3), and the culling of circles per window of steps by bounding
 //! boxes, so that collision stepping reads plain numbers and tests only the circles near
-//! the candidate.
+//! the candidate. The circles live in coordinate arrays ([`CircleSoa`]): the robot's own,
+//! or in a team call the team's, sampled once by [`ObstacleSet::sample_steps`] and read
+//! through the robot's mask ([`Samples`]).
 
 use crate::obstacle::{ObstacleEntry, ObstacleKind, ObstacleSet, Shape};
 use crate::{PlanError, PlanRequest, PlannerParams, MAX_CIRCLE_OBSTACLES};
@@ -186,10 +188,9 @@ impl CircleSoa {
                 }
             }
             Some(m) => {
-                let m = &m[..nc];
-                for j in 0..nc {
+                for (j, &counts) in m[..nc].iter().enumerate() {
                     out[n] = j as u16;
-                    n += (near(j) & m[j]) as usize;
+                    n += (near(j) & counts) as usize;
                 }
             }
         }

@@ -5,7 +5,8 @@
 //!
 //! Speed without changing the result:
 //! * obstacle shapes are sampled once per call at the collision steps (t = 0, 0.1, ... 3 s)
-//!   into buffers owned by the planner; circles are tested by squared distance
+//!   into buffers owned by the planner, the circles of a team call once for the team
+//!   (read through the robot's mask); circles are tested by squared distance
 //!   ([`crate::obstacle_samples`]);
 //! * per candidate and window of steps, only obstacles whose bounding box over that window
 //!   meets the candidate's bounding box over that window are tested;

@@ -204,7 +204,9 @@ impl ObstacleSet {
     /// Samples every obstacle once at the collision steps of `params` (`t = 0, dt, ...` up
     /// to the lookahead), for all the planners that then plan against this set with
     /// [`PlannerParams::batched_stepping`]: they read these samples instead of asking
-    /// every obstacle again (the same shapes). Invalid parameters: nothing is sampled.
+    /// every obstacle again (the same shapes), and its circles as coordinate arrays with
+    /// their window boxes, which they read through a mask of the circles that count for
+    /// them instead of copying them. Invalid parameters: nothing is sampled.
     /// Any change of the set forgets the samples. Allocates only to grow.
     ///
     /// [`PlannerParams::batched_stepping`]: crate::PlannerParams::batched_stepping
