@@ -5,6 +5,7 @@ use super::{
     FieldBorderObstacle, Obstacle, OpponentObstacle, OwnRobotObstacle, RectObstacle,
     RuleZoneObstacle, Shape,
 };
+use crate::obstacle_samples::{is_circle, CircleSoa, WINDOW};
 use glam::DVec2;
 
 /// One obstacle stored in an [`ObstacleSet`]: the built-in ones inline, others boxed.
@@ -87,17 +88,28 @@ impl ObstacleEntry {
     /// first step at rest again (the same shapes, with fewer evaluations).
     #[inline]
     pub fn shapes_at_steps(&self, dt: f64, n_steps: usize, mut put: impl FnMut(usize, Shape)) {
+        self.shape_runs_at_steps(dt, n_steps, |k0, k1, shape| {
+            (k0..k1).for_each(|k| put(k, shape));
+        });
+    }
+
+    /// [`Self::shapes_at_steps`] as runs: `put(k0, k1, shape)` for the steps
+    /// `k0 <= k < k1` of one shape (one step each until the obstacle rests, then the rest).
+    #[inline]
+    pub(crate) fn shape_runs_at_steps(
+        &self,
+        dt: f64,
+        n_steps: usize,
+        mut put: impl FnMut(usize, usize, Shape),
+    ) {
         let rest = self.at_rest_from().unwrap_or(f64::INFINITY);
         let mut k = 0;
         while k < n_steps && (k as f64 * dt) < rest {
-            put(k, self.shape_at(k as f64 * dt));
+            put(k, k + 1, self.shape_at(k as f64 * dt));
             k += 1;
         }
         if k < n_steps {
-            let shape = self.shape_at(k as f64 * dt);
-            for k in k..n_steps {
-                put(k, shape);
-            }
+            put(k, n_steps, self.shape_at(k as f64 * dt));
         }
     }
 
@@ -131,6 +143,10 @@ struct StepSamples {
     dt: f64,
     n_steps: usize,
     shapes: Vec<Shape>,
+    /// The circle obstacles among them (in entry order) as coordinate arrays with their
+    /// boxes per window, shared read-only by the team's planners (each with a mask of the
+    /// circles that count for it).
+    circles: CircleSoa,
 }
 
 impl ObstacleSet {
@@ -188,7 +204,9 @@ impl ObstacleSet {
     /// Samples every obstacle once at the collision steps of `params` (`t = 0, dt, ...` up
     /// to the lookahead), for all the planners that then plan against this set with
     /// [`PlannerParams::batched_stepping`]: they read these samples instead of asking
-    /// every obstacle again (the same shapes). Invalid parameters: nothing is sampled.
+    /// every obstacle again (the same shapes), and its circles as coordinate arrays with
+    /// their window boxes, which they read through a mask of the circles that count for
+    /// them instead of copying them. Invalid parameters: nothing is sampled.
     /// Any change of the set forgets the samples. Allocates only to grow.
     ///
     /// [`PlannerParams::batched_stepping`]: crate::PlannerParams::batched_stepping
@@ -201,12 +219,38 @@ impl ObstacleSet {
         let n = self.items.len();
         self.steps.shapes.clear();
         self.steps.shapes.resize(n_steps * n, Shape::Empty);
-        let shapes = &mut self.steps.shapes;
+        let n_windows = n_steps.div_ceil(WINDOW);
+        let (shapes, circles) = (&mut self.steps.shapes, &mut self.steps.circles);
+        let n_circles = self.items.iter().filter(|e| is_circle(e)).count();
+        circles.reset(n_steps, n_windows, n_circles);
+        circles.kind.clear();
+        let mut j = 0;
         for (e, item) in self.items.iter().enumerate() {
-            item.shapes_at_steps(params.collision_step, n_steps, |k, s| shapes[k * n + e] = s);
+            let circle = is_circle(item);
+            if circle {
+                circles.kind.push(item.as_obstacle().kind());
+            }
+            item.shape_runs_at_steps(params.collision_step, n_steps, |k0, k1, s| {
+                (k0..k1).for_each(|k| shapes[k * n + e] = s);
+                if circle {
+                    circles.put_run(n_windows, k0, k1, j, s);
+                }
+            });
+            j += circle as usize;
         }
         self.steps.dt = params.collision_step;
         self.steps.n_steps = n_steps;
+    }
+
+    /// The circles of [`Self::sample_steps`] as coordinate arrays, if they were taken at
+    /// step `dt` (s) for `n_steps` steps.
+    pub(crate) fn step_circles(&self, dt: f64, n_steps: usize) -> Option<&CircleSoa> {
+        self.step_samples(dt, n_steps).map(|_| &self.steps.circles)
+    }
+
+    /// The circles of [`Self::sample_steps`] as coordinate arrays, if there are samples.
+    pub(crate) fn step_circles_any(&self) -> Option<&CircleSoa> {
+        (self.steps.n_steps > 0).then_some(&self.steps.circles)
     }
 
     /// The samples of [`Self::sample_steps`], if they were taken at step `dt` (s) for
@@ -233,6 +277,15 @@ impl ObstacleSet {
         let s = &mut self.steps;
         for k in 0..s.n_steps {
             s.shapes[k * n + e] = o.shape_at(k as f64 * s.dt);
+        }
+        if s.n_steps > 0 {
+            // Its column of the shared circles, boxes and all.
+            let j = self.items[..e].iter().filter(|x| is_circle(x)).count();
+            let n_windows = s.n_steps.div_ceil(WINDOW);
+            s.circles.reset_boxes_of(n_windows, j);
+            for k in 0..s.n_steps {
+                s.circles.put(n_windows, k, j, s.shapes[k * n + e]);
+            }
         }
         true
     }
@@ -345,6 +398,13 @@ mod tests {
             fresh.step_samples(params.collision_step, n).unwrap(),
         );
         assert_eq!(a, b);
+        // The shared circles too: coordinates, kinds and window boxes.
+        let (ca, cb) = (
+            replaced.step_circles(params.collision_step, n).unwrap(),
+            fresh.step_circles(params.collision_step, n).unwrap(),
+        );
+        assert_eq!(ca.n_circles, 3);
+        assert_eq!(ca, cb);
         assert!(matches!(replaced.entries()[2], ObstacleEntry::OwnRobot(o) if o == new));
         // A robot the set does not have: nothing changes.
         assert!(!replaced.replace_own_robot(OwnRobotObstacle::standing(9, DVec2::ZERO)));
