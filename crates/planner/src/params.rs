@@ -135,6 +135,14 @@ pub struct PlannerParams {
     pub moving_brake_closing_speed: f64,
     /// ... the margin (s). Default 0.25.
     pub moving_brake_margin: f64,
+    /// Ours: a moving opponent that the chosen trajectory passes closer than this (m, beyond
+    /// the obstacle's radius) counts for that brake as a collision at the closest approach:
+    /// a near miss at a closing speed above [`Self::moving_brake_closing_speed`] has no room
+    /// for the opponent's prediction error (a braking opponent is predicted on at its
+    /// filtered velocity for the latency and the lookahead). 0 turns it off. Default 0.15
+    /// (closed loop, `realistic`: `rows` seeds 0-29 and the touch-line crossing seeds 0-23
+    /// without bot crashes; 0.05 and 0.1 left one in `rows`).
+    pub moving_brake_clearance: f64,
     /// Most trajectories one call generates (and steps), the direct one, first parts and
     /// two-part candidates counted as in [`crate::PlanCounters::trajectories_generated`]
     /// (ours). When the search reaches it, it stops and the call returns the best candidate
@@ -187,6 +195,7 @@ impl Default for PlannerParams {
             emergency_brake_speed: 1.0,
             moving_brake_closing_speed: sslplan_world::rules::BOT_CRASH_SPEED,
             moving_brake_margin: 0.25,
+            moving_brake_clearance: 0.15,
             max_trajectories_per_call: 3000,
             destination_clearance: 0.01,
             batched_stepping: true,
@@ -235,6 +244,7 @@ impl PlannerParams {
                 self.moving_brake_closing_speed,
             ),
             ("moving_brake_margin", self.moving_brake_margin),
+            ("moving_brake_clearance", self.moving_brake_clearance),
             ("destination_clearance", self.destination_clearance),
         ];
         for (name, value) in non_negative {

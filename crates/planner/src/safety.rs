@@ -47,9 +47,22 @@ pub(crate) fn safety_verdict(
             return inside_verdict(p, speed, limits, kind);
         }
     }
+    let near_miss = near_miss_brake_due(p, sampled, trajectory, start_vel, limits);
     let (Some(t), Some(kind)) = (c.first_collision_time, c.first_collision_kind) else {
-        return Safety::Free;
+        return match near_miss {
+            Some(t) => Safety::EmergencyBrake {
+                time_to_collision: t,
+                kind: ObstacleKind::Opponent,
+            },
+            None => Safety::Free,
+        };
     };
+    if let Some(tm) = near_miss.filter(|&tm| tm < t) {
+        return Safety::EmergencyBrake {
+            time_to_collision: tm,
+            kind: ObstacleKind::Opponent,
+        };
+    }
     let closing_brake = kind == ObstacleKind::Opponent
         && c.first_collision_moving
         && closing_brake_due(p, sampled, trajectory, start_vel, limits, t);
@@ -117,6 +130,64 @@ fn closing_brake_due(
     let closing = (trajectory.velocity(t) - obstacle_vel).dot(n);
     let excess = closing - p.moving_brake_closing_speed;
     excess > 0.0 && t <= excess / limits.amax + p.moving_brake_margin
+}
+
+/// Ours: the first near miss of a moving opponent along `trajectory` that calls for the
+/// moving brake, as its time (s). Per collision step `k` and opponent circle, the closest
+/// distance between the trajectory and the circle's centre over the step (both linear
+/// between the samples) below its radius plus `moving_brake_clearance` is a near miss at
+/// the step's start; it is due as [`closing_brake_due`] says for a collision (the closing
+/// speed along the line of centres at the step's start, our planned velocity against the
+/// circle's, while we approach it). Opponents standing still (circle moving slower than
+/// 0.1 m/s) do not count. `None` when off (clearance 0) or none is due.
+fn near_miss_brake_due(
+    p: &PlannerParams,
+    s: &SampledObstacles,
+    trajectory: &Composed2d,
+    start_vel: DVec2,
+    limits: Limits,
+) -> Option<f64> {
+    if p.moving_brake_clearance <= 0.0 || s.n_steps < 2 || limits.amax <= 0.0 {
+        return None;
+    }
+    let nc = s.n_circles;
+    let dt = p.collision_step;
+    let mut before = trajectory.position(0.0);
+    for k in 1..s.n_steps {
+        let t0 = (k - 1) as f64 * dt;
+        let at = trajectory.position(k as f64 * dt);
+        for j in (0..nc).filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent) {
+            let (c0, c1) = (s.circles[(k - 1) * nc + j], s.circles[k * nc + j]);
+            let obstacle_vel = (c1.center - c0.center) / dt;
+            if obstacle_vel.length_squared() < 0.01 {
+                continue;
+            }
+            // Relative position (opponent minus us) at both ends of the step.
+            let (a, b) = (c0.center - before, c1.center - at);
+            let d = b - a;
+            let u = if d.length_squared() > 0.0 {
+                (-a.dot(d) / d.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let closest = (a + d * u).length();
+            let reach = c1.radius_sq.max(0.0).sqrt() + p.moving_brake_clearance;
+            if closest >= reach {
+                continue;
+            }
+            let n = a.normalize_or_zero();
+            if start_vel.dot(n) <= 0.0 {
+                continue;
+            }
+            let closing = (trajectory.velocity(t0) - obstacle_vel).dot(n);
+            let excess = closing - p.moving_brake_closing_speed;
+            if excess > 0.0 && t0 <= excess / limits.amax + p.moving_brake_margin {
+                return Some(t0);
+            }
+        }
+        before = at;
+    }
+    None
 }
 
 /// Inside an obstacle of `kind` without a way out: brake at speed, else drive no faster

@@ -199,3 +199,68 @@ fn a_fast_closing_opponent_brakes_a_slow_robot() {
         plan(off).safety
     );
 }
+
+/// Ours: a fast opponent (constant velocity) that passes our straight line closer than the
+/// near-miss clearance but clear of its circle. Computed here: the plan is the direct one
+/// without a collision, its closest approach to the opponent's centre (sampled finely) lies
+/// between the circle's radius and the radius plus `moving_brake_clearance`, at a closing
+/// speed above the crash speed and within the time to shed the excess plus the margin: the
+/// robot brakes; with the clearance 0 it drives on.
+#[test]
+fn a_near_miss_at_a_high_closing_speed_brakes() {
+    let (opp0, opp_v) = (DVec2::new(1.2, 0.27), DVec2::new(-2.0, 0.0));
+    let plan = |params: PlannerParams| {
+        let mut set = field_only();
+        let mut opp = OpponentObstacle::new(opp0, opp_v);
+        opp.horizon = 3.0;
+        opp.acc = 0.0;
+        set.push(opp);
+        let req = PlanRequest::new(
+            0,
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(2.5, 0.0),
+            DVec2::new(2.0, 0.0),
+            lim(),
+        );
+        Planner::new(params).plan(&req, &set).unwrap()
+    };
+    let params = PlannerParams::default();
+    let mut off = params;
+    off.moving_brake_clearance = 0.0;
+    let free = plan(off);
+    assert_eq!(
+        free.collision.first_collision_time, None,
+        "{:?}",
+        free.collision
+    );
+    assert_eq!(free.safety, Safety::Free);
+    let r = plan(params);
+    let (mut closest, mut t_closest) = (f64::INFINITY, 0.0);
+    for k in 0..=30_000 {
+        let t = k as f64 * 1e-4;
+        let d = (opp0 + opp_v * t - r.trajectory.position(t)).length();
+        if d < closest {
+            (closest, t_closest) = (d, t);
+        }
+    }
+    let radius = OpponentObstacle::DEFAULT_RADIUS;
+    assert!(
+        closest > radius && closest < radius + params.moving_brake_clearance,
+        "{closest}"
+    );
+    let n = (opp0 + opp_v * (t_closest - 0.1) - r.trajectory.position(t_closest - 0.1)).normalize();
+    let closing = (r.trajectory.velocity(t_closest) - opp_v).dot(n);
+    let excess = closing - params.moving_brake_closing_speed;
+    assert!(excess > 0.0 && t_closest <= excess / lim().amax + params.moving_brake_margin);
+    assert!(
+        matches!(
+            r.safety,
+            Safety::EmergencyBrake {
+                kind: ObstacleKind::Opponent,
+                ..
+            }
+        ),
+        "{:?}",
+        r.safety
+    );
+}

@@ -133,6 +133,12 @@ pub struct ControlParams {
     /// velocity. Calibrate with [`crate::filter::FilterParams::vision_delay`] (README,
     /// "Latency"); default 20 ms, the response lag of the `realistic` profile.
     pub command_delay: f64,
+    /// Acceleration (m/s^2) at which a robot's drive reaches a new command velocity, for the
+    /// prediction of our robots over the latency ([`predict`]): a braking robot slides on.
+    /// Default 6 m/s^2, the simulator's robots ([`sslplan_sim::dynamics::RobotDynamics`]'s
+    /// default `acc_max`); infinite: at once, not positive: the same. Calibrate it like the
+    /// delays: time a robot's stop from full speed.
+    pub drive_acc: f64,
 }
 
 impl Default for ControlParams {
@@ -152,6 +158,7 @@ impl Default for ControlParams {
             settle_deadband: 0.003,
             settle_release: 0.1,
             command_delay: 0.02,
+            drive_acc: sslplan_sim::dynamics::RobotDynamics::default().acc_max,
         }
     }
 }
@@ -303,13 +310,14 @@ impl Controller {
     }
 
     /// Advances our robots in `world` (the filter's, predicted at constant velocity to
-    /// [`Controller::effect_time`]) by the commands sent to them since their capture, for a
-    /// cycle at `now` (s) ([`predict`]).
+    /// [`Controller::effect_time`]) by the commands sent to them since their capture, each
+    /// reached at [`ControlParams::drive_acc`], for a cycle at `now` (s) ([`predict`]).
     pub fn compensate(&self, world: &mut WorldState, now: f64) {
         let delay = self.params.command_delay.max(0.0);
         let time = world.time;
         for r in world.robots.iter_mut().filter(|r| r.team == self.team) {
-            self.sent.predict(r, time, now, delay);
+            self.sent
+                .predict(r, time, now, (delay, self.params.drive_acc));
         }
     }
 

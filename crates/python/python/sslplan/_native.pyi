@@ -310,7 +310,7 @@ class TeamModel:
     ``collision_penalty``, ``border_penalty``, ``slow_down_time``, ``slow_down_time_static``,
     ``emergency_brake_time``, ``moving_brake_margin`` (s), ``front_collision_factor``, ``slow_down_factor``,
     ``angle_step`` (rad), ``distance_offset``, ``distance_step``,
-    ``reset_position_threshold``, ``destination_clearance`` (m),
+    ``reset_position_threshold``, ``destination_clearance``, ``moving_brake_clearance`` (m),
     ``reset_velocity_threshold``, ``emergency_brake_speed``, ``moving_brake_closing_speed`` (m/s), ``num_angles``,
     ``num_distances``, ``global_follow_angles``, ``max_trajectories_per_call``,
     ``random_seed`` (int), ``sampling``

@@ -135,7 +135,7 @@ fn touch_line() -> Scenario {
 #[test]
 fn rows_cross_from_one_touch_line_without_bot_crashes() {
     let s = touch_line();
-    for seed in 0..3 {
+    for seed in 0..12 {
         let run = run_closed(&s, &SimConfig::default(), realistic(), seed);
         let r = &run.result;
         let (blue, yellow): (Vec<_>, Vec<_>) = r
@@ -164,11 +164,30 @@ fn rows_cross_from_one_touch_line_without_bot_crashes() {
             "the teams never came close: {min_distance}"
         );
         assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
-        // Issue 17's target, 0 bot crashes: met on these seeds since the moving-opponent
-        // brake (before it 1/1/1, and 2/1/0 before the priority order); over seeds 0-11 one
-        // crash is left (seed 6, release build), a head-on meeting at the center line.
+        // Issue 17's target, 0 bot crashes: seeds 0-2 since the moving-opponent brake
+        // (before it 1/1/1, and 2/1/0 before the priority order), seeds 0-11 (and 0-23)
+        // since the near-miss brake (seed 6 had a head-on meeting at the center line).
         assert!(
             r.events.bot_crashes == 0,
+            "seed {seed}: {:?}",
+            run.contact_log
+        );
+    }
+}
+
+/// Issue 10's target: `rows` (seeds 0-29) without bot crashes in the realistic closed loop.
+/// The seeds that had one before the drive-limited prediction of our robots and the
+/// near-miss brake: seed 1 (blue 12 into a braking yellow 14 at 1.8 m/s) and seed 9 (yellow
+/// 12, predicted at rest at once after an emergency brake, slid on into yellow 10).
+#[test]
+fn rows_seeds_that_crashed_in_the_closed_loop_do_not() {
+    for seed in [1, 9] {
+        let s = sslplan_sim::scenario::rows(seed, 16);
+        let run = run_closed(&s, &SimConfig::default(), realistic(), seed);
+        let r = &run.result;
+        assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
+        assert_eq!(
+            r.events.bot_crashes, 0,
             "seed {seed}: {:?}",
             run.contact_log
         );
