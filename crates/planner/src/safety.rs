@@ -22,7 +22,9 @@ use sslplan_trajectory::{Composed2d, Limits};
 ///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
 ///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
 /// * Ours: a first collision with a moving opponent at a closing speed above
-///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]).
+///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]); so
+///   does a near miss of one, closer than `moving_brake_clearance` beyond its circle
+///   ([`near_miss_brake_due`]), before any collision.
 pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,

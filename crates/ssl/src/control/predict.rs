@@ -153,6 +153,12 @@ impl CommandHistory {
 /// `pos += (vel + target) / 2 * tau + target * (dt - tau)` when `tau <= dt`, else the
 /// velocity after `dt` and the mean of both.
 fn drive(pos: &mut DVec2, vel: &mut DVec2, target: DVec2, dt: f64, acc: f64) {
+    if acc == f64::INFINITY {
+        // At once, also for a command that takes effect just now.
+        *pos += target * dt.max(0.0);
+        *vel = target;
+        return;
+    }
     if dt <= 0.0 {
         return;
     }
