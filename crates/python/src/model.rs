@@ -96,7 +96,7 @@ record!(PlannerParams {
     real emergency_brake_time, real emergency_brake_speed, count max_trajectories_per_call,
     count max_grid_cells_per_call,
     real destination_clearance, flag batched_stepping, real moving_brake_closing_speed,
-    real moving_brake_margin,
+    real moving_brake_margin, real moving_brake_clearance,
 });
 
 fn type_name(v: &Bound<'_, PyAny>) -> String {
