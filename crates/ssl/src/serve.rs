@@ -146,11 +146,14 @@ impl Clock for WallClock {
     }
 }
 
+/// Where the loop's vision datagrams go.
+type VisionSink = Box<dyn FnMut(&[u8]) + Send>;
+
 /// The bound sockets of a server (bind first, so a caller can start clients right after).
 pub struct Server {
     cfg: ServeConfig,
     /// Publishes one vision datagram (to `cfg.vision_addr`; tests record instead).
-    vision: Box<dyn FnMut(&[u8]) + Send>,
+    vision: VisionSink,
     control: UdpSocket,
     blue: UdpSocket,
     yellow: UdpSocket,
