@@ -174,6 +174,7 @@ pub use obstacle::{
 };
 pub use params::{
     PlannerParams, Sampling, MAX_CIRCLE_OBSTACLES, MAX_INTERMEDIATES, MAX_STEPS, MAX_SWITCH_TIMES,
+    MOVING_BRAKE_CLEARANCE_LIVE,
 };
 pub use regenerate::{brake_along, slow_along};
 pub use request::{default_priority, PlanRequest};

@@ -139,9 +139,10 @@ pub struct PlannerParams {
     /// the obstacle's radius) counts for that brake as a collision at the closest approach:
     /// a near miss at a closing speed above [`Self::moving_brake_closing_speed`] has no room
     /// for the opponent's prediction error (a braking opponent is predicted on at its
-    /// filtered velocity for the latency and the lookahead). 0 turns it off. Default 0.15
-    /// (closed loop, `realistic`: `rows` seeds 0-29 and the touch-line crossing seeds 0-23
-    /// without bot crashes; 0.05 and 0.1 left one in `rows`).
+    /// filtered velocity for the latency and the lookahead). 0 turns it off. Default 0 (the
+    /// simulator's planners see every robot where it is); the live loop's model
+    /// ([`MOVING_BRAKE_CLEARANCE_LIVE`]) uses 0.15, as it plans on a world predicted over
+    /// its latency.
     pub moving_brake_clearance: f64,
     /// Most trajectories one call generates (and steps), the direct one, first parts and
     /// two-part candidates counted as in [`crate::PlanCounters::trajectories_generated`]
@@ -206,7 +207,7 @@ impl Default for PlannerParams {
             emergency_brake_speed: 1.0,
             moving_brake_closing_speed: sslplan_world::rules::BOT_CRASH_SPEED,
             moving_brake_margin: 0.25,
-            moving_brake_clearance: 0.15,
+            moving_brake_clearance: 0.0,
             max_trajectories_per_call: 3000,
             max_grid_cells_per_call: 4000,
             destination_clearance: 0.01,
@@ -327,3 +328,9 @@ pub const MAX_INTERMEDIATES: usize = 4096;
 /// 200 s at the default 0.2 s step, 64 s at the hysteresis step), where it keeps a call
 /// bounded instead of looping for ages.
 pub const MAX_SWITCH_TIMES: usize = 1024;
+
+/// [`PlannerParams::moving_brake_clearance`] of the live loop's team model (m): closed loop,
+/// `realistic` profile, `rows` seeds 0-29 and the touch-line crossing seeds 0-23 without bot
+/// crashes (0.05 and 0.1 left one in `rows`). The ideal evaluation keeps 0: with it `rows`
+/// seed 46 crashes (a brake in front of a crossing robot).
+pub const MOVING_BRAKE_CLEARANCE_LIVE: f64 = 0.15;

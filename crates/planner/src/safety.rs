@@ -141,7 +141,7 @@ fn closing_brake_due(
 /// 0.1 m/s) do not count. `None` when off (clearance 0) or none is due.
 fn near_miss_brake_due(
     p: &PlannerParams,
-    s: &SampledObstacles,
+    s: &Samples<'_>,
     trajectory: &Composed2d,
     start_vel: DVec2,
     limits: Limits,
@@ -155,14 +155,14 @@ fn near_miss_brake_due(
     for k in 1..s.n_steps {
         let t0 = (k - 1) as f64 * dt;
         let at = trajectory.position(k as f64 * dt);
-        for j in (0..nc).filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent) {
-            let (c0, c1) = (s.circles[(k - 1) * nc + j], s.circles[k * nc + j]);
-            let obstacle_vel = (c1.center - c0.center) / dt;
+        for j in (0..nc).filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent && s.counts(j)) {
+            let (c0, c1) = (s.center(k - 1, j), s.center(k, j));
+            let obstacle_vel = (c1 - c0) / dt;
             if obstacle_vel.length_squared() < 0.01 {
                 continue;
             }
             // Relative position (opponent minus us) at both ends of the step.
-            let (a, b) = (c0.center - before, c1.center - at);
+            let (a, b) = (c0 - before, c1 - at);
             let d = b - a;
             let u = if d.length_squared() > 0.0 {
                 (-a.dot(d) / d.length_squared()).clamp(0.0, 1.0)
@@ -170,7 +170,7 @@ fn near_miss_brake_due(
                 0.0
             };
             let closest = (a + d * u).length();
-            let reach = c1.radius_sq.max(0.0).sqrt() + p.moving_brake_clearance;
+            let reach = s.r2[k * nc + j].max(0.0).sqrt() + p.moving_brake_clearance;
             if closest >= reach {
                 continue;
             }

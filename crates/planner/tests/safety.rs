@@ -224,7 +224,8 @@ fn a_near_miss_at_a_high_closing_speed_brakes() {
         );
         Planner::new(params).plan(&req, &set).unwrap()
     };
-    let params = PlannerParams::default();
+    let mut params = PlannerParams::default();
+    params.moving_brake_clearance = sslplan_planner::MOVING_BRAKE_CLEARANCE_LIVE;
     let mut off = params;
     off.moving_brake_clearance = 0.0;
     let free = plan(off);

@@ -105,7 +105,7 @@ fn team_loop(
     let mut team = config.team;
     team.defense_areas &= s.defense_areas;
     team.limits = limits?;
-    cfg.control.team = team;
+    cfg.control.team = crate::control::live_team_model(team);
     cfg.control.parallel = false;
     latency.apply(&mut cfg);
     Some(Live::new(&cfg))

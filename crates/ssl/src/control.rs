@@ -97,6 +97,15 @@ pub fn parse_targets(json: &str) -> Result<BTreeMap<RobotId, Target>, String> {
     Ok(out)
 }
 
+/// The team model the control loop plans with, made from `model`: the loop plans on a world
+/// predicted over its latency, so it also brakes for near misses of moving opponents
+/// ([`sslplan_planner::PlannerParams::moving_brake_clearance`] set to
+/// [`sslplan_planner::MOVING_BRAKE_CLEARANCE_LIVE`]); everything else as given.
+pub fn live_team_model(mut model: TeamModel) -> TeamModel {
+    model.planner.moving_brake_clearance = sslplan_planner::MOVING_BRAKE_CLEARANCE_LIVE;
+    model
+}
+
 /// Parameters of the control cycle (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlParams {
@@ -144,7 +153,7 @@ pub struct ControlParams {
 impl Default for ControlParams {
     fn default() -> Self {
         let spec = RobotSpec::V2019;
-        let mut team = TeamModel::default();
+        let mut team = live_team_model(TeamModel::default());
         team.limits = spec.limits;
         ControlParams {
             team,
