@@ -70,17 +70,32 @@ pub(crate) struct SampledObstacles {
     /// `others[k * n_others + j]`: any other obstacle j at step k.
     pub(crate) others: Vec<Shape>,
     pub(crate) other_kind: Vec<ObstacleKind>,
+    /// How many obstacles the priority map left out of these samples.
+    pub(crate) n_neglected: usize,
 }
 
 /// Whether the obstacle counts for the planning robot: not its own obstacle, not one of a
 /// planner-controlled robot of lower priority (priority map, section 2.6), not a rule zone
 /// that exempts it.
 pub(crate) fn counts_for(req: &PlanRequest, e: &ObstacleEntry) -> bool {
+    counts_with(req, e, true)
+}
+
+/// Whether the priority map makes the planning robot neglect the obstacle: one of our
+/// planner-controlled robots of lower priority.
+fn neglected_by_priority(req: &PlanRequest, e: &ObstacleEntry) -> bool {
+    e.as_obstacle()
+        .robot_tag()
+        .is_some_and(|tag| tag.id != req.id && tag.priority.is_some_and(|p| p < req.priority))
+}
+
+/// [`counts_for`], with the priority map applied (`neglect`) or not (every robot counts).
+fn counts_with(req: &PlanRequest, e: &ObstacleEntry, neglect: bool) -> bool {
     if e.as_obstacle().exempts(req.id) {
         return false;
     }
     if let Some(tag) = e.as_obstacle().robot_tag() {
-        if tag.id == req.id || tag.priority.is_some_and(|p| p < req.priority) {
+        if tag.id == req.id || (neglect && neglected_by_priority(req, e)) {
             return false;
         }
     }
@@ -114,6 +129,34 @@ impl SampledObstacles {
         req: &PlanRequest,
         obstacles: &ObstacleSet,
     ) -> Result<(), PlanError> {
+        self.sample_with(params, req, obstacles, true)
+    }
+
+    /// Samples every obstacle that counts for `req` without the priority map: the robots
+    /// it neglects for the choice of path count again (for the safety verdict).
+    pub(crate) fn sample_all_robots(
+        &mut self,
+        params: &PlannerParams,
+        req: &PlanRequest,
+        obstacles: &ObstacleSet,
+    ) -> Result<(), PlanError> {
+        self.sample_with(params, req, obstacles, false)
+    }
+
+    fn sample_with(
+        &mut self,
+        params: &PlannerParams,
+        req: &PlanRequest,
+        obstacles: &ObstacleSet,
+        neglect: bool,
+    ) -> Result<(), PlanError> {
+        let counts_for = |req: &PlanRequest, e: &ObstacleEntry| counts_with(req, e, neglect);
+        self.n_neglected = if neglect {
+            let entries = obstacles.entries().iter();
+            entries.filter(|e| neglected_by_priority(req, e)).count()
+        } else {
+            0
+        };
         let n_steps = Self::steps_of(params);
         let n_windows = n_steps.div_ceil(WINDOW);
         self.n_steps = n_steps;

@@ -145,14 +145,18 @@ pub(crate) fn plan(
             Composed2d::new(first, chosen.t_switch, end, req.limits)?
         }
     };
-    let safety = safety_verdict(
-        params,
-        &chosen,
-        &trajectory,
-        &state.sampled,
-        start_vel,
-        req.limits,
-    );
+    let safety = if state.sampled.n_neglected > 0 {
+        verdict_with_every_robot(params, state, req, obstacles, &chosen, &trajectory, dest)?
+    } else {
+        safety_verdict(
+            params,
+            &chosen,
+            &trajectory,
+            &state.sampled,
+            start_vel,
+            req.limits,
+        )
+    };
     state.previous_intermediate = chosen.intermediate;
     state.previous_graced = chosen.compared_penalty < chosen.penalty.total;
     state.previous = Some(PreviousPlan {
@@ -174,6 +178,57 @@ pub(crate) fn plan(
         safety,
         counters,
     })
+}
+
+/// The safety verdict (section 2.6) on the chosen `trajectory` when the priority map
+/// neglected some of our robots in the choice of path: the robots it neglected count again
+/// (the trajectory is stepped once more against every robot), so that a robot of higher
+/// priority still slows down or brakes for a lower one that did not get out of its way.
+/// The priority map decides who gives way, never who may drive into whom. Against a robot
+/// that only this check sees, the closing-speed brake holds as against a moving opponent
+/// ([`crate::safety`]): the lower robot's plan is known and may not dodge in time.
+fn verdict_with_every_robot(
+    params: &PlannerParams,
+    state: &mut State,
+    req: &PlanRequest,
+    obstacles: &ObstacleSet,
+    chosen: &RatedCandidate,
+    trajectory: &Composed2d,
+    dest: DVec2,
+) -> Result<crate::Safety, PlanError> {
+    state.sampled.sample_all_robots(params, req, obstacles)?;
+    state.scratch.prepare(&state.sampled);
+    let start_vel = trajectory.velocity(0.0);
+    let mut rater = Rater {
+        params,
+        sampled: &state.sampled,
+        scratch: &mut state.scratch,
+        debug: None,
+        dest,
+        limits: req.limits,
+        start_pos: trajectory.position(0.0),
+        start_vel,
+        first: *trajectory.first(),
+        prune: false,
+        bound_valid: false,
+        dest_clear: destination_clear(params, &state.sampled, dest, req.limits),
+        grace_start: 0.0,
+        border: None,
+        counters: Default::default(),
+    };
+    let (_, collision) = rater.rate(trajectory, 0);
+    let judged = RatedCandidate {
+        collision,
+        ..*chosen
+    };
+    Ok(safety_verdict(
+        params,
+        &judged,
+        trajectory,
+        &state.sampled,
+        start_vel,
+        req.limits,
+    ))
 }
 
 /// The chosen candidate and where its trajectory ends (m): the direct trajectory when it
