@@ -22,14 +22,16 @@ use sslplan_trajectory::{Composed2d, Limits};
 ///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
 ///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
 /// * Ours: a first collision with a moving opponent at a closing speed above
-///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]).
+///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]); with
+///   `own_closing`, a moving robot of ours too (the priority map's check against every
+///   robot: a lower robot that does not get out of the way is braked for like an opponent).
 pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,
     trajectory: &Composed2d,
     sampled: &SampledObstacles,
-    start_vel: DVec2,
-    limits: Limits,
+    (start_vel, limits): (DVec2, Limits),
+    own_closing: bool,
 ) -> Safety {
     let speed = start_vel.length();
     let c = &chosen.collision;
@@ -50,9 +52,11 @@ pub(crate) fn safety_verdict(
     let (Some(t), Some(kind)) = (c.first_collision_time, c.first_collision_kind) else {
         return Safety::Free;
     };
-    let closing_brake = kind == ObstacleKind::Opponent
+    let closing_kind =
+        kind == ObstacleKind::Opponent || (own_closing && kind == ObstacleKind::OwnRobot);
+    let closing_brake = closing_kind
         && c.first_collision_moving
-        && closing_brake_due(p, sampled, trajectory, start_vel, limits, t);
+        && closing_brake_due(p, sampled, trajectory, (start_vel, limits), t, kind);
     if closing_brake || (t <= p.emergency_brake_time && speed > p.emergency_brake_speed) {
         return Safety::EmergencyBrake {
             time_to_collision: t,
@@ -74,17 +78,18 @@ pub(crate) fn safety_verdict(
     }
 }
 
-/// Ours, for a moving opponent first hit at `t`: the closing speed along the line of
-/// centres just before the contact (our planned velocity against the opponent's predicted one)
+/// Ours, for a moving robot (an opponent, or with the priority map one of ours) of `kind`
+/// first hit at `t`: the closing speed along the line of centres just before the contact
+/// (our planned velocity against the nearest such robot's predicted one)
 /// above `moving_brake_closing_speed` calls for braking once `t` is no longer than the time
 /// to shed the excess at `amax`, plus `moving_brake_margin`. Only while we approach it.
 fn closing_brake_due(
     p: &PlannerParams,
     s: &SampledObstacles,
     trajectory: &Composed2d,
-    start_vel: DVec2,
-    limits: Limits,
+    (start_vel, limits): (DVec2, Limits),
     t: f64,
+    kind: ObstacleKind,
 ) -> bool {
     if s.n_steps < 2 {
         return false;
@@ -93,7 +98,7 @@ fn closing_brake_due(
     let k = ((t / p.collision_step).round() as usize).clamp(1, s.n_steps - 1);
     let at = trajectory.position(t);
     let nearest = (0..nc)
-        .filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent)
+        .filter(|&j| s.circle_kind[j] == kind)
         .min_by(|&a, &b| {
             let da = (s.circles[k * nc + a].center - at).length_squared();
             let db = (s.circles[k * nc + b].center - at).length_squared();

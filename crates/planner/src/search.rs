@@ -148,13 +148,14 @@ pub(crate) fn plan(
     let safety = if state.sampled.n_neglected > 0 {
         verdict_with_every_robot(params, state, req, obstacles, &chosen, &trajectory, dest)?
     } else {
+        let (sampled, limits) = (&state.sampled, req.limits);
         safety_verdict(
             params,
             &chosen,
             &trajectory,
-            &state.sampled,
-            start_vel,
-            req.limits,
+            sampled,
+            (start_vel, limits),
+            false,
         )
     };
     state.previous_intermediate = chosen.intermediate;
@@ -221,13 +222,14 @@ fn verdict_with_every_robot(
         collision,
         ..*chosen
     };
+    let (sampled, limits) = (&state.sampled, req.limits);
     Ok(safety_verdict(
         params,
         &judged,
         trajectory,
-        &state.sampled,
-        start_vel,
-        req.limits,
+        sampled,
+        (start_vel, limits),
+        true,
     ))
 }
 
