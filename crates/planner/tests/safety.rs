@@ -199,3 +199,74 @@ fn a_fast_closing_opponent_brakes_a_slow_robot() {
         plan(off).safety
     );
 }
+
+/// Robot 5 at 2.5 m/s along y = 0 towards (3, 0); robot 1, of lower priority and on its
+/// way, crosses its line slowly at x = `cross_x` (0.3 m/s from y = -0.1 to 0.3). With the
+/// priority map, robot 5's planner neglects robot 1. Returns robot 5's plan and robot 1's
+/// trajectory.
+fn plan_past_a_neglected_robot(cross_x: f64) -> (sslplan_planner::PlanResult, Composed2d) {
+    use sslplan_planner::OwnRobotObstacle;
+    use sslplan_trajectory::Traj2d;
+    let slow = Limits::new(0.3, 3.0).unwrap();
+    let (a, b) = (DVec2::new(cross_x, -0.1), DVec2::new(cross_x, 0.3));
+    let crossing = Composed2d::single(Traj2d::new(a, DVec2::new(0.0, 0.3), b, slow).unwrap());
+    let mut set = field_only();
+    set.push(OwnRobotObstacle::new(1, crossing, 0.0).with_priority(1));
+    let req = PlanRequest::new(
+        5,
+        DVec2::new(-0.6, 0.0),
+        DVec2::new(2.5, 0.0),
+        DVec2::new(3.0, 0.0),
+        lim(),
+    )
+    .with_priority(5);
+    let r = Planner::default().plan(&req, &set).unwrap();
+    (r, crossing)
+}
+
+/// Closest approach (m) of the centres of `a` and `b` over `0..=horizon` s (every 1 ms).
+fn closest_approach(a: &Composed2d, b: &Composed2d, horizon: f64) -> (f64, f64) {
+    (0..=(horizon * 1000.0) as usize)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            ((a.position(t) - b.position(t)).length(), t)
+        })
+        .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m })
+}
+
+#[test]
+fn the_priority_map_neglects_a_lower_robot_for_the_path_but_brakes_for_it() {
+    // Robot 1 crosses 1 m ahead: the straight path (neglecting it) runs into it within
+    // 0.4 s at 2.5 m/s closing, which no slow-down avoids: the verdict brakes.
+    let (r, crossing) = plan_past_a_neglected_robot(0.4);
+    assert!(
+        r.intermediate_destination.is_none(),
+        "the path neglects robot 1"
+    );
+    let (d, t) = closest_approach(&r.trajectory, &crossing, 1.0);
+    assert!(
+        d < 2.0 * ROBOT_RADIUS && t < 0.5,
+        "the straight path meets it: {d} m at {t} s"
+    );
+    assert!(
+        matches!(
+            r.safety,
+            Safety::EmergencyBrake {
+                kind: ObstacleKind::OwnRobot,
+                ..
+            }
+        ),
+        "{:?}",
+        r.safety
+    );
+}
+
+#[test]
+fn the_priority_map_drives_on_past_a_lower_robot_that_is_out_of_the_way() {
+    // Robot 1 crosses far beyond the destination: the straight path stays clear of it.
+    let (r, crossing) = plan_past_a_neglected_robot(4.0);
+    assert!(r.intermediate_destination.is_none());
+    let (d, _) = closest_approach(&r.trajectory, &crossing, 3.0);
+    assert!(d > 2.0 * ROBOT_RADIUS + 0.2, "closest {d}");
+    assert_eq!(r.safety, Safety::Free);
+}
