@@ -89,6 +89,26 @@ fn neglected_by_priority(req: &PlanRequest, e: &ObstacleEntry) -> bool {
         .is_some_and(|tag| tag.id != req.id && tag.priority.is_some_and(|p| p < req.priority))
 }
 
+/// Whether the robot starting at `start` (position, m, and velocity, m/s) could reach
+/// obstacle `e` within the slow-down time ([`PlannerParams::slow_down_time`]): at some
+/// collision step `t` up to it, the obstacle comes within `amax t^2 / 2` of where the
+/// robot would be coasting, `pos + vel t`. A robot of lower priority that close cannot be
+/// expected to get out of the way; the priority map does not neglect it.
+fn within_reach(
+    params: &PlannerParams,
+    req: &PlanRequest,
+    (pos, vel): (DVec2, DVec2),
+    e: &ObstacleEntry,
+) -> bool {
+    let dt = params.collision_step;
+    let steps = (params.slow_down_time / dt + 1e-9).floor().clamp(0.0, 1e3) as usize;
+    (0..=steps).any(|k| {
+        let t = k as f64 * dt;
+        let reach = 0.5 * req.limits.amax * t * t;
+        e.as_obstacle().shape_at(t).signed_distance(pos + vel * t) <= reach
+    })
+}
+
 /// [`counts_for`], with the priority map applied (`neglect`) or not (every robot counts).
 fn counts_with(req: &PlanRequest, e: &ObstacleEntry, neglect: bool) -> bool {
     if e.as_obstacle().exempts(req.id) {
@@ -120,7 +140,10 @@ impl SampledObstacles {
         (params.collision_lookahead / params.collision_step + 1e-9).floor() as usize + 1
     }
 
-    /// Samples the obstacles that count for `req` (priority map) at every step.
+    /// Samples the obstacles that count for `req` (priority map) at every step. A robot of
+    /// lower priority counts all the same when the planning robot, starting from `start`
+    /// (position, m, and velocity, m/s), could reach it within the slow-down time
+    /// ([`within_reach`]): it has no time left to get out of the way.
     ///
     /// Errors: more than [`MAX_CIRCLE_OBSTACLES`] circle obstacles count for the robot.
     pub(crate) fn sample(
@@ -128,8 +151,9 @@ impl SampledObstacles {
         params: &PlannerParams,
         req: &PlanRequest,
         obstacles: &ObstacleSet,
+        start: (DVec2, DVec2),
     ) -> Result<(), PlanError> {
-        self.sample_with(params, req, obstacles, true)
+        self.sample_with(params, req, obstacles, Some(start))
     }
 
     /// Samples every obstacle that counts for `req` without the priority map: the robots
@@ -140,23 +164,24 @@ impl SampledObstacles {
         req: &PlanRequest,
         obstacles: &ObstacleSet,
     ) -> Result<(), PlanError> {
-        self.sample_with(params, req, obstacles, false)
+        self.sample_with(params, req, obstacles, None)
     }
 
+    /// `neglect`: the planning robot's start when the priority map applies.
     fn sample_with(
         &mut self,
         params: &PlannerParams,
         req: &PlanRequest,
         obstacles: &ObstacleSet,
-        neglect: bool,
+        neglect: Option<(DVec2, DVec2)>,
     ) -> Result<(), PlanError> {
-        let counts_for = |req: &PlanRequest, e: &ObstacleEntry| counts_with(req, e, neglect);
-        self.n_neglected = if neglect {
-            let entries = obstacles.entries().iter();
-            entries.filter(|e| neglected_by_priority(req, e)).count()
-        } else {
-            0
+        let neglects = |e: &ObstacleEntry| match neglect {
+            Some(start) => neglected_by_priority(req, e) && !within_reach(params, req, start, e),
+            None => false,
         };
+        let counts_for =
+            |req: &PlanRequest, e: &ObstacleEntry| counts_with(req, e, false) && !neglects(e);
+        self.n_neglected = obstacles.entries().iter().filter(|e| neglects(e)).count();
         let n_steps = Self::steps_of(params);
         let n_windows = n_steps.div_ceil(WINDOW);
         self.n_steps = n_steps;

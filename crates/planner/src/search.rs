@@ -99,7 +99,9 @@ pub(crate) fn plan(
     state.debug.clear();
     let start = state.assumed_start(params, req);
     let dest = project_destination(req, obstacles, params.destination_clearance);
-    state.sampled.sample(params, req, obstacles)?;
+    state
+        .sampled
+        .sample(params, req, obstacles, (start.pos, start.vel))?;
     state.scratch.prepare(&state.sampled);
     let hysteresis = Hysteresis::of(params, state, req, start.reset);
     let calls = state.calls;

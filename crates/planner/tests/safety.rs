@@ -200,31 +200,25 @@ fn a_fast_closing_opponent_brakes_a_slow_robot() {
     );
 }
 
-/// Robot 5 at 2.5 m/s along y = 0 towards (3, 0); robot 1, of lower priority and on its
-/// way, crosses its line slowly at x = `cross_x` (0.3 m/s from y = -0.1 to 0.3). With the
-/// priority map, robot 5's planner neglects robot 1. Returns robot 5's plan and robot 1's
-/// trajectory.
-fn plan_past_a_neglected_robot(cross_x: f64) -> (sslplan_planner::PlanResult, Composed2d) {
+/// Robot 5 at 2.5 m/s along y = 0 from (-0.6, 0) towards (3, 0), past robot 1 of lower
+/// priority driving `lower` (on its way). Returns robot 5's plan.
+fn plan_past_a_lower_robot(lower: Composed2d) -> sslplan_planner::PlanResult {
     use sslplan_planner::OwnRobotObstacle;
-    use sslplan_trajectory::Traj2d;
-    let slow = Limits::new(0.3, 3.0).unwrap();
-    let (a, b) = (DVec2::new(cross_x, -0.1), DVec2::new(cross_x, 0.3));
-    let crossing = Composed2d::single(Traj2d::new(a, DVec2::new(0.0, 0.3), b, slow).unwrap());
     let mut set = field_only();
-    set.push(OwnRobotObstacle::new(1, crossing, 0.0).with_priority(1));
-    let req = PlanRequest::new(
-        5,
-        DVec2::new(-0.6, 0.0),
-        DVec2::new(2.5, 0.0),
-        DVec2::new(3.0, 0.0),
-        lim(),
-    )
-    .with_priority(5);
-    let r = Planner::default().plan(&req, &set).unwrap();
-    (r, crossing)
+    set.push(OwnRobotObstacle::new(1, lower, 0.0).with_priority(1));
+    let (start, dest) = (DVec2::new(-0.6, 0.0), DVec2::new(3.0, 0.0));
+    let req = PlanRequest::new(5, start, DVec2::new(2.5, 0.0), dest, lim()).with_priority(5);
+    Planner::default().plan(&req, &set).unwrap()
 }
 
-/// Closest approach (m) of the centres of `a` and `b` over `0..=horizon` s (every 1 ms).
+/// Robot 1's trajectory from `a` at `vel` to `b` at no more than `vmax` (m, m/s).
+fn lower_robot(a: DVec2, vel: DVec2, b: DVec2, vmax: f64) -> Composed2d {
+    let limits = Limits::new(vmax, 3.0).unwrap();
+    Composed2d::single(sslplan_trajectory::Traj2d::new(a, vel, b, limits).unwrap())
+}
+
+/// Closest approach (m) of the centres of `a` and `b` over `0..=horizon` s (every 1 ms),
+/// and when (s).
 fn closest_approach(a: &Composed2d, b: &Composed2d, horizon: f64) -> (f64, f64) {
     (0..=(horizon * 1000.0) as usize)
         .map(|i| {
@@ -235,17 +229,47 @@ fn closest_approach(a: &Composed2d, b: &Composed2d, horizon: f64) -> (f64, f64) 
 }
 
 #[test]
+fn a_lower_robot_within_reach_is_not_neglected() {
+    // Robot 1 crosses slowly 1 m ahead: robot 5 would be on it within 0.4 s, too soon for
+    // robot 1 to get out of the way, so robot 5 goes round it.
+    let (a, b) = (DVec2::new(0.4, -0.1), DVec2::new(0.4, 0.3));
+    let crossing = lower_robot(a, DVec2::new(0.0, 0.3), b, 0.3);
+    let straight = lower_robot(
+        DVec2::new(-0.6, 0.0),
+        DVec2::new(2.5, 0.0),
+        DVec2::new(3.0, 0.0),
+        3.0,
+    );
+    let (d, _) = closest_approach(&straight, &crossing, 1.0);
+    assert!(
+        d < 2.0 * ROBOT_RADIUS,
+        "the straight path meets robot 1: {d} m"
+    );
+    let r = plan_past_a_lower_robot(crossing);
+    assert!(r.intermediate_destination.is_some(), "robot 5 goes round");
+    let (d, t) = closest_approach(&r.trajectory, &crossing, 3.0);
+    assert!(d >= 2.0 * ROBOT_RADIUS, "closest {d} m at {t} s");
+}
+
+#[test]
 fn the_priority_map_neglects_a_lower_robot_for_the_path_but_brakes_for_it() {
-    // Robot 1 crosses 1 m ahead: the straight path (neglecting it) runs into it within
-    // 0.4 s at 2.5 m/s closing, which no slow-down avoids: the verdict brakes.
-    let (r, crossing) = plan_past_a_neglected_robot(0.4);
+    // Robot 1 comes head-on at 2 m/s from 4.5 m away: out of reach within the slow-down
+    // time, so the path neglects it, but at 4.5 m/s closing the contact (about 0.85 s
+    // ahead) is sooner than shedding the closing speed takes: the verdict brakes.
+    let head_on = lower_robot(
+        DVec2::new(3.9, 0.0),
+        DVec2::new(-2.0, 0.0),
+        DVec2::new(-3.0, 0.0),
+        2.0,
+    );
+    let r = plan_past_a_lower_robot(head_on);
     assert!(
         r.intermediate_destination.is_none(),
         "the path neglects robot 1"
     );
-    let (d, t) = closest_approach(&r.trajectory, &crossing, 1.0);
+    let (d, t) = closest_approach(&r.trajectory, &head_on, 3.0);
     assert!(
-        d < 2.0 * ROBOT_RADIUS && t < 0.5,
+        d < 2.0 * ROBOT_RADIUS && t < 1.2,
         "the straight path meets it: {d} m at {t} s"
     );
     assert!(
@@ -263,8 +287,10 @@ fn the_priority_map_neglects_a_lower_robot_for_the_path_but_brakes_for_it() {
 
 #[test]
 fn the_priority_map_drives_on_past_a_lower_robot_that_is_out_of_the_way() {
-    // Robot 1 crosses far beyond the destination: the straight path stays clear of it.
-    let (r, crossing) = plan_past_a_neglected_robot(4.0);
+    // Robot 1 crosses beyond the destination: the straight path stays clear of it.
+    let (a, b) = (DVec2::new(4.0, -0.3), DVec2::new(4.0, 0.3));
+    let crossing = lower_robot(a, DVec2::new(0.0, 0.3), b, 0.3);
+    let r = plan_past_a_lower_robot(crossing);
     assert!(r.intermediate_destination.is_none());
     let (d, _) = closest_approach(&r.trajectory, &crossing, 3.0);
     assert!(d > 2.0 * ROBOT_RADIUS + 0.2, "closest {d}");
