@@ -278,3 +278,18 @@ fn rows_seeds_that_crashed_before_cross_without_bot_crashes() {
         assert_eq!(r.events.bot_crashes, 0, "seed {seed}");
     }
 }
+
+#[test]
+fn rows_seeds_that_crashed_with_the_priority_map_cross_without_bot_crashes() {
+    // `rows` seeds with bot crashes between robots of one team while the priority map
+    // neglected lower robots entirely (1, 18 with 2, 26, 88 with 3): now a lower robot
+    // within reach is not neglected and the safety verdict steps against every robot.
+    let mut config = SimConfig::default();
+    config.team.priority_map = true;
+    for seed in [1, 18, 26, 88] {
+        let s = sslplan_sim::scenario::rows(seed, 16);
+        let r = Sim::new(&s, config, seed).run(|_| {});
+        assert!(r.reach_times.iter().all(Option::is_some), "seed {seed}");
+        assert_eq!(r.events.bot_crashes, 0, "seed {seed}: {:?}", r.events);
+    }
+}
