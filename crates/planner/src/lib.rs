@@ -77,8 +77,13 @@
 //!   0.3 m/s off.
 //! * Priority map (section 2.6): an own-robot obstacle marked planner-controlled with a
 //!   priority ([`OwnRobotObstacle::with_priority`]) is neglected by planners of a higher
-//!   priority ([`PlanRequest::priority`], by default the id). Own robots without a priority
-//!   (standing, or driven by something else) are never neglected.
+//!   priority ([`PlanRequest::priority`], by default the id) in the choice of path, so that
+//!   the lower robot gives way. Own robots without a priority (standing, or driven by
+//!   something else) are never neglected; nor is a lower robot the planning one could reach
+//!   within the slow-down time (it has no time left to get out of the way, ours). The
+//!   safety verdict of a plan that neglected some robot steps the chosen trajectory again
+//!   against every robot and brakes by the closing speed for our moving robots as for
+//!   opponents (ours): the map decides who gives way, never who may drive into whom.
 //! * Safety (section 2.6 gives no numbers): a collision on the chosen trajectory within
 //!   0.6 s (robots, ball; 0.3 s for static obstacles) reduces the velocity limit to half;
 //!   within 0.2 s at more than 1 m/s it asks for the emergency brake ([`Safety`]). A start

@@ -123,10 +123,11 @@ pub struct TeamModel {
     /// timeout, half time, the game's end); otherwise they stop as in HALT. Default false.
     pub stopped_free_movement: bool,
     /// Priority map (section 2.6): planners neglect our planner-controlled robots of lower
-    /// priority while those are on their way (not once they have arrived). Default off:
-    /// every robot avoids every other one, the priority map with all priorities equal
-    /// (`rows` seeds 0-99 with it: 43 bot crashes, without: 4; a neglected robot does not
-    /// get out of the way in time).
+    /// priority in the choice of path while those are on their way (not once they have
+    /// arrived) and out of reach within the slow-down time; the safety verdict keeps every
+    /// robot. Default off: every robot avoids every other one, the priority map with all
+    /// priorities equal (`rows` seeds 0-99 with it: 2 bot crashes, both between the teams,
+    /// without: 0; 36 when the verdict neglected the lower robots too).
     pub priority_map: bool,
     /// Our robots plan one after the other in priority order (section 2.6's priority map;
     /// highest first, ties by id), each against the plans made before it in the same call
