@@ -22,16 +22,18 @@ use sslplan_trajectory::{Composed2d, Limits};
 ///   `emergency_brake_speed`: the emergency brake; within `slow_down_time` (robots, ball) or
 ///   `slow_down_time_static` (the rest): the velocity limit `slow_down_factor * vmax`.
 /// * Ours: a first collision with a moving opponent at a closing speed above
-///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]); so
-///   does a near miss of one, closer than `moving_brake_clearance` beyond its circle
-///   ([`near_miss_brake_due`]), before any collision.
+///   `moving_brake_closing_speed` brakes sooner, at any speed ([`closing_brake_due`]); with
+///   `own_closing`, a moving robot of ours too (the priority map's check against every
+///   robot: a lower robot that does not get out of the way is braked for like an opponent);
+///   a near miss of a moving opponent, closer than `moving_brake_clearance` beyond its
+///   circle ([`near_miss_brake_due`]), brakes before any collision.
 pub(crate) fn safety_verdict(
     p: &PlannerParams,
     chosen: &RatedCandidate,
     trajectory: &Composed2d,
     sampled: &Samples<'_>,
-    start_vel: DVec2,
-    limits: Limits,
+    (start_vel, limits): (DVec2, Limits),
+    own_closing: bool,
 ) -> Safety {
     let speed = start_vel.length();
     let c = &chosen.collision;
@@ -65,9 +67,11 @@ pub(crate) fn safety_verdict(
             kind: ObstacleKind::Opponent,
         };
     }
-    let closing_brake = kind == ObstacleKind::Opponent
+    let closing_kind =
+        kind == ObstacleKind::Opponent || (own_closing && kind == ObstacleKind::OwnRobot);
+    let closing_brake = closing_kind
         && c.first_collision_moving
-        && closing_brake_due(p, sampled, trajectory, start_vel, limits, t);
+        && closing_brake_due(p, sampled, trajectory, (start_vel, limits), t, kind);
     if closing_brake || (t <= p.emergency_brake_time && speed > p.emergency_brake_speed) {
         return Safety::EmergencyBrake {
             time_to_collision: t,
@@ -89,17 +93,18 @@ pub(crate) fn safety_verdict(
     }
 }
 
-/// Ours, for a moving opponent first hit at `t`: the closing speed along the line of
-/// centres just before the contact (our planned velocity against the opponent's predicted one)
+/// Ours, for a moving robot (an opponent, or with the priority map one of ours) of `kind`
+/// first hit at `t`: the closing speed along the line of centres just before the contact
+/// (our planned velocity against the nearest such robot's predicted one)
 /// above `moving_brake_closing_speed` calls for braking once `t` is no longer than the time
 /// to shed the excess at `amax`, plus `moving_brake_margin`. Only while we approach it.
 fn closing_brake_due(
     p: &PlannerParams,
     s: &Samples<'_>,
     trajectory: &Composed2d,
-    start_vel: DVec2,
-    limits: Limits,
+    (start_vel, limits): (DVec2, Limits),
     t: f64,
+    kind: ObstacleKind,
 ) -> bool {
     if s.n_steps < 2 {
         return false;
@@ -108,7 +113,7 @@ fn closing_brake_due(
     let k = ((t / p.collision_step).round() as usize).clamp(1, s.n_steps - 1);
     let at = trajectory.position(t);
     let nearest = (0..nc)
-        .filter(|&j| s.circle_kind[j] == ObstacleKind::Opponent && s.counts(j))
+        .filter(|&j| s.circle_kind[j] == kind && s.counts(j))
         .min_by(|&a, &b| {
             let da = (s.center(k, a) - at).length_squared();
             let db = (s.center(k, b) - at).length_squared();

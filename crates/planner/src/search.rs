@@ -26,8 +26,9 @@ use crate::global;
 use crate::intermediate::{
     first_trajectories, intermediate_destination, FirstBatch, SwitchGrid, PRUNE_EPS,
 };
+use crate::obstacle_samples::SampledObstacles;
 use crate::penalty::{continuation_penalty, grace_start};
-use crate::rating::{RatedCandidate, Rater};
+use crate::rating::{RatedCandidate, Rater, Scratch};
 use crate::safety::safety_verdict;
 use crate::state::{PreviousPlan, State};
 use crate::{CandidateKind, ObstacleSet, PlanError, PlanRequest, PlanResult, PlannerParams};
@@ -102,7 +103,9 @@ pub(crate) fn plan(
     state.debug.clear();
     let start = state.assumed_start(params, req);
     let dest = project_destination(req, obstacles, params.destination_clearance);
-    state.sampled.sample(params, req, obstacles)?;
+    state
+        .sampled
+        .sample(params, req, obstacles, (start.pos, start.vel))?;
     let sampled = state.sampled.view(obstacles);
     state.scratch.prepare(&sampled);
     let hysteresis = Hysteresis::of(params, state, req, start.reset);
@@ -149,14 +152,20 @@ pub(crate) fn plan(
             Composed2d::new(first, chosen.t_switch, end, req.limits)?
         }
     };
-    let safety = safety_verdict(
-        params,
-        &chosen,
-        &trajectory,
-        &sampled,
-        start_vel,
-        req.limits,
-    );
+    let safety = if state.sampled.n_neglected > 0 {
+        let every = (&mut state.sampled_every_robot, &mut state.scratch);
+        verdict_with_every_robot(params, every, req, obstacles, &chosen, &trajectory, dest)?
+    } else {
+        let limits = req.limits;
+        safety_verdict(
+            params,
+            &chosen,
+            &trajectory,
+            &sampled,
+            (start_vel, limits),
+            false,
+        )
+    };
     state.previous_intermediate = chosen.intermediate;
     state.previous_graced = chosen.compared_penalty < chosen.penalty.total;
     state.previous = Some(PreviousPlan {
@@ -178,6 +187,59 @@ pub(crate) fn plan(
         safety,
         counters,
     })
+}
+
+/// The safety verdict (section 2.6) on the chosen `trajectory` when the priority map
+/// neglected some of our robots in the choice of path: the robots it neglected count again
+/// (the trajectory is stepped once more against every robot but the planning one, through
+/// a second mask over the team's shared circles or samples of its own), so that a robot of
+/// higher priority still slows down or brakes for a lower one that did not get out of its
+/// way. The priority map decides who gives way, never who may drive into whom. Against a
+/// robot that only this check sees, the closing-speed brake holds as against a moving
+/// opponent ([`crate::safety`]): the lower robot's plan is known and may not dodge in time.
+fn verdict_with_every_robot(
+    params: &PlannerParams,
+    (every, scratch): (&mut SampledObstacles, &mut Scratch),
+    req: &PlanRequest,
+    obstacles: &ObstacleSet,
+    chosen: &RatedCandidate,
+    trajectory: &Composed2d,
+    dest: DVec2,
+) -> Result<crate::Safety, PlanError> {
+    every.sample_all_robots(params, req, obstacles)?;
+    let sampled = every.view(obstacles);
+    scratch.prepare(&sampled);
+    let start_vel = trajectory.velocity(0.0);
+    let mut rater = Rater {
+        params,
+        sampled: &sampled,
+        scratch,
+        debug: None,
+        dest,
+        limits: req.limits,
+        start_pos: trajectory.position(0.0),
+        start_vel,
+        first: *trajectory.first(),
+        prune: false,
+        bound_valid: false,
+        dest_clear: destination_clear(params, &sampled, dest, req.limits),
+        grace_start: 0.0,
+        border: None,
+        counters: Default::default(),
+    };
+    let (_, collision) = rater.rate(trajectory, 0);
+    let judged = RatedCandidate {
+        collision,
+        ..*chosen
+    };
+    Ok(safety_verdict(
+        params,
+        &judged,
+        trajectory,
+        &sampled,
+        (start_vel, req.limits),
+        true,
+    ))
 }
 
 /// The chosen candidate and where its trajectory ends (m): the direct trajectory when it
