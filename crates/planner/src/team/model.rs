@@ -127,7 +127,7 @@ pub struct TeamModel {
     /// arrived) and out of reach within the slow-down time; the safety verdict keeps every
     /// robot. Default off: every robot avoids every other one, the priority map with all
     /// priorities equal (`rows` seeds 0-99 with it: 2 bot crashes, both between the teams,
-    /// without: 0; 36 when the verdict neglected the lower robots too).
+    /// without: 0; 37 when the verdict neglected the lower robots too).
     pub priority_map: bool,
     /// Our robots plan one after the other in priority order (section 2.6's priority map;
     /// highest first, ties by id), each against the plans made before it in the same call
