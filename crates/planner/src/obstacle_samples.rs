@@ -218,6 +218,8 @@ pub(crate) struct SampledObstacles {
     /// `others[k * n_others + j]`: any other obstacle j at step k.
     others: Vec<Shape>,
     other_kind: Vec<ObstacleKind>,
+    /// How many obstacles the priority map left out of these samples.
+    pub(crate) n_neglected: usize,
 }
 
 /// What one call's rating reads: the obstacles at the collision steps, wherever the
@@ -268,11 +270,44 @@ impl Samples<'_> {
 /// planner-controlled robot of lower priority (priority map, section 2.6), not a rule zone
 /// that exempts it.
 pub(crate) fn counts_for(req: &PlanRequest, e: &ObstacleEntry) -> bool {
+    counts_with(req, e, true)
+}
+
+/// Whether the priority map makes the planning robot neglect the obstacle: one of our
+/// planner-controlled robots of lower priority.
+fn neglected_by_priority(req: &PlanRequest, e: &ObstacleEntry) -> bool {
+    e.as_obstacle()
+        .robot_tag()
+        .is_some_and(|tag| tag.id != req.id && tag.priority.is_some_and(|p| p < req.priority))
+}
+
+/// Whether the robot starting at `start` (position, m, and velocity, m/s) could reach
+/// obstacle `e` within the slow-down time ([`PlannerParams::slow_down_time`]): at some
+/// collision step `t` up to it, the obstacle comes within `amax t^2 / 2` of where the
+/// robot would be coasting, `pos + vel t`. A robot of lower priority that close cannot be
+/// expected to get out of the way; the priority map does not neglect it.
+fn within_reach(
+    params: &PlannerParams,
+    req: &PlanRequest,
+    (pos, vel): (DVec2, DVec2),
+    e: &ObstacleEntry,
+) -> bool {
+    let dt = params.collision_step;
+    let steps = (params.slow_down_time / dt + 1e-9).floor().clamp(0.0, 1e3) as usize;
+    (0..=steps).any(|k| {
+        let t = k as f64 * dt;
+        let reach = 0.5 * req.limits.amax * t * t;
+        e.as_obstacle().shape_at(t).signed_distance(pos + vel * t) <= reach
+    })
+}
+
+/// [`counts_for`], with the priority map applied (`neglect`) or not (every robot counts).
+fn counts_with(req: &PlanRequest, e: &ObstacleEntry, neglect: bool) -> bool {
     if e.as_obstacle().exempts(req.id) {
         return false;
     }
     if let Some(tag) = e.as_obstacle().robot_tag() {
-        if tag.id == req.id || tag.priority.is_some_and(|p| p < req.priority) {
+        if tag.id == req.id || (neglect && neglected_by_priority(req, e)) {
             return false;
         }
     }
@@ -299,7 +334,10 @@ impl SampledObstacles {
 
     /// Samples the obstacles that count for `req` (priority map) at every step. With the
     /// fast paths and the team's shared samples, only the mask of the circles that count
-    /// and the other shapes are taken here.
+    /// and the other shapes are taken here. A robot of lower priority counts all the same
+    /// when the planning robot, starting from `start` (position, m, and velocity, m/s),
+    /// could reach it within the slow-down time ([`within_reach`]): it has no time left to
+    /// get out of the way.
     ///
     /// Errors: more than [`MAX_CIRCLE_OBSTACLES`] circle obstacles count for the robot.
     pub(crate) fn sample(
@@ -307,7 +345,43 @@ impl SampledObstacles {
         params: &PlannerParams,
         req: &PlanRequest,
         obstacles: &ObstacleSet,
+        start: (DVec2, DVec2),
     ) -> Result<(), PlanError> {
+        self.sample_with(params, req, obstacles, Some(start))
+    }
+
+    /// Samples every obstacle that counts for `req` without the priority map: the robots
+    /// it neglects for the choice of path count again (for the safety verdict); with the
+    /// team's shared samples, a second mask over the same circles that keeps every robot
+    /// but the planning one.
+    ///
+    /// Errors: as [`Self::sample`].
+    pub(crate) fn sample_all_robots(
+        &mut self,
+        params: &PlannerParams,
+        req: &PlanRequest,
+        obstacles: &ObstacleSet,
+    ) -> Result<(), PlanError> {
+        self.sample_with(params, req, obstacles, None)
+    }
+
+    /// `neglect`: the planning robot's start when the priority map applies. Without a
+    /// robot of lower priority in `obstacles`, both masks and samples are those of
+    /// [`counts_for`].
+    fn sample_with(
+        &mut self,
+        params: &PlannerParams,
+        req: &PlanRequest,
+        obstacles: &ObstacleSet,
+        neglect: Option<(DVec2, DVec2)>,
+    ) -> Result<(), PlanError> {
+        let neglects = |e: &ObstacleEntry| match neglect {
+            Some(start) => neglected_by_priority(req, e) && !within_reach(params, req, start, e),
+            None => false,
+        };
+        let counts_for =
+            |req: &PlanRequest, e: &ObstacleEntry| counts_with(req, e, false) && !neglects(e);
+        self.n_neglected = obstacles.entries().iter().filter(|e| neglects(e)).count();
         let n_steps = Self::steps_of(params);
         let n_windows = n_steps.div_ceil(WINDOW);
         self.n_steps = n_steps;
@@ -505,14 +579,19 @@ mod tests {
         /// for that robot alone (one step at a time, the baseline; and in runs): the same
         /// circles in the same order, bit for bit at every step, and culling keeps the same
         /// ones for any track. Independent of the code under test: which circles count is
-        /// decided here from the obstacles' ids and priorities.
+        /// decided here from the obstacles' ids and priorities and, for a lower robot,
+        /// whether it comes within `amax t^2 / 2` of the coasting start at some step up to
+        /// the slow-down time. The second mask (every robot, for the verdict) keeps every
+        /// circle but the robot's own.
         #[test]
         fn shared_circles_through_the_mask_are_the_robots_own(
             seed in proptest::collection::vec(
                 (-4.0f64..4.0, -3.0f64..3.0, -2.0f64..2.0, -2.0f64..2.0), 1..24),
             id in 0u32..8, priority in 0u32..4,
             track in proptest::collection::vec((-5.0f64..5.0, -3.5f64..3.5), 9),
+            start in (-4.0f64..4.0, -3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0),
         ) {
+            let (spos, svel) = (DVec2::new(start.0, start.1), DVec2::new(start.2, start.3));
             let mut set = crowded(&seed);
             let req = PlanRequest::new(id, DVec2::ZERO, DVec2::ZERO, DVec2::X, Limits {
                 vmax: 3.0, amax: 3.0,
@@ -520,13 +599,25 @@ mod tests {
             let fast = PlannerParams::default();
             let base = fast.baseline();
             let (mut alone, mut scalar) = (SampledObstacles::default(), SampledObstacles::default());
-            alone.sample(&fast, &req, &set).unwrap();
-            scalar.sample(&base, &req, &set).unwrap();
+            alone.sample(&fast, &req, &set, (spos, svel)).unwrap();
+            scalar.sample(&base, &req, &set, (spos, svel)).unwrap();
             set.sample_steps(&fast);
-            let mut shared = SampledObstacles::default();
-            shared.sample(&fast, &req, &set).unwrap();
+            let (mut shared, mut every) = (SampledObstacles::default(), SampledObstacles::default());
+            shared.sample(&fast, &req, &set, (spos, svel)).unwrap();
+            every.sample_all_robots(&fast, &req, &set).unwrap();
             let (a, b, c) = (alone.view(&set), scalar.view(&set), shared.view(&set));
             prop_assert!(c.mask.is_some() && a.mask.is_none() && b.mask.is_none());
+            let all = every.view(&set);
+            prop_assert_eq!(all.n_circles, c.n_circles);
+            prop_assert_eq!(every.n_neglected, 0);
+            let reachable = |e: &ObstacleEntry| {
+                let steps = (fast.slow_down_time / fast.collision_step + 1e-9) as usize;
+                (0..=steps).any(|k| {
+                    let t = k as f64 * fast.collision_step;
+                    let d = e.as_obstacle().shape_at(t).signed_distance(spos + svel * t);
+                    d <= 0.5 * 3.0 * t * t
+                })
+            };
             // The columns that count, by the priority map's rule written out here.
             let counting: Vec<usize> = set
                 .entries()
@@ -535,12 +626,24 @@ mod tests {
                 .enumerate()
                 .filter(|(_, e)| match e {
                     ObstacleEntry::OwnRobot(o) => {
-                        o.id != id && o.priority.is_none_or(|p| p >= priority)
+                        o.id != id && (o.priority.is_none_or(|p| p >= priority) || reachable(e))
                     }
                     _ => true,
                 })
                 .map(|(j, _)| j)
                 .collect();
+            let neglected = set
+                .entries()
+                .iter()
+                .filter(|e| matches!(e, ObstacleEntry::OwnRobot(o)
+                    if o.id != id && o.priority.is_some_and(|p| p < priority) && !reachable(e)))
+                .count();
+            prop_assert_eq!(shared.n_neglected, neglected);
+            prop_assert_eq!(alone.n_neglected, neglected);
+            for (j, e) in set.entries().iter().filter(|e| is_circle(e)).enumerate() {
+                let own = matches!(e, ObstacleEntry::OwnRobot(o) if o.id == id);
+                prop_assert_eq!(all.counts(j), !own, "circle {}", j);
+            }
             prop_assert_eq!(a.n_circles, counting.len());
             prop_assert_eq!(b.n_circles, counting.len());
             for (own, &j) in counting.iter().enumerate() {

@@ -27,6 +27,8 @@ pub(crate) struct State {
     pub(crate) previous_intermediate: Option<DVec2>,
     pub(crate) debug: Vec<DebugCandidate>,
     pub(crate) sampled: SampledObstacles,
+    /// The same call's obstacles with every robot (the priority map's safety verdict).
+    pub(crate) sampled_every_robot: SampledObstacles,
     pub(crate) scratch: Scratch,
     /// Calls so far (seeds the random intermediate destinations).
     pub(crate) calls: u64,
