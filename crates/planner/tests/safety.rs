@@ -143,6 +143,22 @@ fn every_step_colliding_brakes_at_speed_and_is_held_slow_otherwise() {
     }
 }
 
+/// The plan of robot 0 from `start` at `vel` to `dest` against one opponent driving from
+/// `opp0` at the constant velocity `opp_v` (m, m/s), with `params`.
+fn plan_against_opponent(
+    params: PlannerParams,
+    (opp0, opp_v): (DVec2, DVec2),
+    (start, vel, dest): (DVec2, DVec2, DVec2),
+) -> sslplan_planner::PlanResult {
+    let mut set = field_only();
+    let mut opp = OpponentObstacle::new(opp0, opp_v);
+    opp.horizon = 3.0;
+    opp.acc = 0.0;
+    set.push(opp);
+    let req = PlanRequest::new(0, start, vel, dest, lim());
+    Planner::new(params).plan(&req, &set).unwrap()
+}
+
 /// Ours below the emergency brake speed, head-on against a fast opponent (constant
 /// velocity): the closing speed at the contact, computed here from the plan and the
 /// opponent's line, is above the crash speed and the contact is sooner than the time to
@@ -151,19 +167,12 @@ fn every_step_colliding_brakes_at_speed_and_is_held_slow_otherwise() {
 fn a_fast_closing_opponent_brakes_a_slow_robot() {
     let (opp0, opp_v) = (DVec2::new(0.6, 0.0), DVec2::new(-2.5, 0.0));
     let plan = |params: PlannerParams| {
-        let mut set = field_only();
-        let mut opp = OpponentObstacle::new(opp0, opp_v);
-        opp.horizon = 3.0;
-        opp.acc = 0.0;
-        set.push(opp);
-        let req = PlanRequest::new(
-            0,
+        let track = (
             DVec2::new(-0.5, 0.0),
             DVec2::new(0.8, 0.0),
             DVec2::new(2.0, 0.0),
-            lim(),
         );
-        Planner::new(params).plan(&req, &set).unwrap()
+        plan_against_opponent(params, (opp0, opp_v), track)
     };
     let params = PlannerParams::default();
     assert!(0.8 < params.emergency_brake_speed);
@@ -210,19 +219,12 @@ fn a_fast_closing_opponent_brakes_a_slow_robot() {
 fn a_near_miss_at_a_high_closing_speed_brakes() {
     let (opp0, opp_v) = (DVec2::new(1.2, 0.27), DVec2::new(-2.0, 0.0));
     let plan = |params: PlannerParams| {
-        let mut set = field_only();
-        let mut opp = OpponentObstacle::new(opp0, opp_v);
-        opp.horizon = 3.0;
-        opp.acc = 0.0;
-        set.push(opp);
-        let req = PlanRequest::new(
-            0,
+        let track = (
             DVec2::new(-1.0, 0.0),
             DVec2::new(2.5, 0.0),
             DVec2::new(2.0, 0.0),
-            lim(),
         );
-        Planner::new(params).plan(&req, &set).unwrap()
+        plan_against_opponent(params, (opp0, opp_v), track)
     };
     let mut params = PlannerParams::default();
     params.moving_brake_clearance = sslplan_planner::MOVING_BRAKE_CLEARANCE_LIVE;

@@ -131,7 +131,9 @@ impl PyPlan {
         Some(self.planned()?.penalty)
     }
 
-    /// Counters: `trajectories_generated`, `candidates`, `collision_checks`, `steps`.
+    /// Counters: `trajectories_generated`, `candidates`, `candidates_pruned`,
+    /// `collision_checks`, `steps`, `grid_cells_expanded` (ints) and the work caps' flags
+    /// `work_cap_hit`, `grid_cap_hit` (bools).
     #[getter]
     fn counters(&self, py: Python<'_>) -> PyResult<Option<Py<PyDict>>> {
         let Some(p) = self.planned() else {
@@ -147,6 +149,10 @@ impl PyPlan {
             d.set_item(intern!(py, "candidates"), c.candidates)?;
             d.set_item(intern!(py, "collision_checks"), c.collision_checks)?;
             d.set_item(intern!(py, "steps"), c.steps)?;
+            d.set_item(intern!(py, "candidates_pruned"), c.candidates_pruned)?;
+            d.set_item(intern!(py, "grid_cells_expanded"), c.grid_cells_expanded)?;
+            d.set_item(intern!(py, "work_cap_hit"), c.work_cap_hit)?;
+            d.set_item(intern!(py, "grid_cap_hit"), c.grid_cap_hit)?;
             PyResult::Ok(d.unbind())
         })?;
         Ok(Some(d.clone_ref(py)))

@@ -22,8 +22,31 @@ def test_a_free_robot_gets_the_direct_trajectory():
     assert plan.counters["trajectories_generated"] >= 1
     # Made on first access, then the same object.
     assert plan.trajectory is plan.trajectory and plan.counters is plan.counters
-    assert set(plan.counters) == {"trajectories_generated", "candidates", "collision_checks", "steps"}
+    assert set(plan.counters) == {
+        "trajectories_generated",
+        "candidates",
+        "candidates_pruned",
+        "collision_checks",
+        "steps",
+        "grid_cells_expanded",
+        "work_cap_hit",
+        "grid_cap_hit",
+    }
+    assert plan.counters["work_cap_hit"] is False and plan.counters["grid_cap_hit"] is False
     assert plan.time_to_collision is None and plan.penalty > 0
+
+
+def test_a_capped_call_says_so():
+    # A wall of standing opponents across the straight line: the robot must search, and a
+    # cap of 5 trajectories stops the search (the counters say so); the default does not.
+    opponents = [{"team": "yellow", "id": i, "pos": (0.0, -1.0 + 0.18 * i)} for i in range(12)]
+    world = sslplan.World(robots=[{"team": "blue", "id": 0, "pos": (-2.0, 0.0)}] + opponents)
+    capped = sslplan.TeamModel(planner={"max_trajectories_per_call": 5})
+    free = sslplan.TeamPlanner("blue", sslplan.TeamModel()).plan(world, {0: (2.0, 0.0)})[0]
+    cut = sslplan.TeamPlanner("blue", capped).plan(world, {0: (2.0, 0.0)})[0]
+    assert free.ok and cut.ok
+    assert free.counters["trajectories_generated"] > 5 and free.counters["work_cap_hit"] is False
+    assert cut.counters["trajectories_generated"] <= 5 and cut.counters["work_cap_hit"] is True
 
 
 def test_the_call_times_are_reported():

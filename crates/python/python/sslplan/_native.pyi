@@ -380,7 +380,10 @@ class Plan:
         """Total penalty of the chosen trajectory (s-like score; lower is better)."""
     @property
     def counters(self) -> Optional[Dict[str, int]]:
-        """``trajectories_generated``, ``candidates``, ``collision_checks``, ``steps``."""
+        """``trajectories_generated``, ``candidates``, ``candidates_pruned``,
+        ``collision_checks``, ``steps``, ``grid_cells_expanded``; ``work_cap_hit`` and
+        ``grid_cap_hit`` (bools): the call reached ``max_trajectories_per_call`` or
+        ``max_grid_cells_per_call`` of the model's planner parameters."""
     @property
     def clock_ms(self) -> float:
         """Wall clock of the robot's planning call (ms)."""
